@@ -1,0 +1,138 @@
+#include "follow_dds/participant.hpp"
+
+#include <cstdlib>
+#include <thread>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/qos/PublisherQos.hpp>
+#include <fastdds/dds/subscriber/qos/SubscriberQos.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include "follow_dds/domain.hpp"
+#include "follow_dds/names.hpp"
+
+namespace follow::dds {
+namespace fdds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastrtps::rtps;
+
+TransportProfile parse_transport_profile(std::string_view text) {
+  if (text == "default" || text == "shm") return TransportProfile::kDefault;
+  if (text == "udp") return TransportProfile::kUdpOnly;
+  if (text == "xml") return TransportProfile::kXml;
+  throw ConfigError("transport '" + std::string(text) + "' is not one of: default, udp, xml");
+}
+
+namespace detail {
+void wait_until_matched(const std::function<int()>& count, int want, Duration timeout,
+                        const std::string& topic, const std::string& type, const char* peer) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (count() < want) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      throw TimeoutError("no " + std::string(peer) + " matched on '" + topic + "' [" + type +
+                         "] within " + std::to_string(timeout.count()) + " s (" +
+                         std::to_string(count()) + " of " + std::to_string(want) +
+                         "); is the peer running, in the same domain, with compatible QoS?");
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+}
+}  // namespace detail
+
+namespace {
+
+rtps::Locator_t udp_locator(const char* address, std::uint32_t port) {
+  rtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  eprosima::fastrtps::rtps::IPLocator::setIPv4(locator, address);
+  locator.port = port;
+  return locator;
+}
+
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id) {
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  qos.name(options.name);
+  if (options.transport == TransportProfile::kXml) {
+    if (std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr)
+      throw ConfigError("transport 'xml' needs FASTRTPS_DEFAULT_PROFILES_FILE to name a profile file");
+    return qos;
+  }
+  const bool local = options.localhost_only.value_or(localhost_only_from_env());
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  udp->maxInitialPeersRange = options.max_local_participants;
+  if (local) udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  qos.transport().use_builtin_transports = false;
+  if (options.transport == TransportProfile::kDefault) {
+    auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
+    shm->segment_size(options.shm_segment_bytes);
+    shm->max_message_size(options.shm_segment_bytes / 2);
+    qos.transport().user_transports.push_back(shm);
+  }
+  qos.transport().user_transports.push_back(udp);
+  // Unicast discovery of the other participants on this host (port 0: every participant
+  // id up to maxInitialPeersRange); multicast as well unless confined to loopback.
+  auto& peers = qos.wire_protocol().builtin.initialPeersList;
+  peers.push_back(udp_locator("127.0.0.1", 0));
+  if (!local) {
+    const std::uint32_t port = 7400u + 250u * static_cast<std::uint32_t>(domain_id);
+    peers.push_back(udp_locator("239.255.0.1", port));
+  }
+  return qos;
+}
+
+}  // namespace
+
+Participant::Participant(const ParticipantOptions& options)
+    : domain_id_(resolve_domain_id(options.domain_id)), namespace_(options.ros_namespace) {
+  validate_ros_name(namespace_, "namespace");
+  if (namespace_.front() != '/') namespace_.insert(namespace_.begin(), '/');
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  participant_ = factory->create_participant(domain_id_, participant_qos(options, domain_id_));
+  if (participant_ == nullptr)
+    throw DdsError("could not create DDS participant '" + options.name + "' in domain " +
+                   std::to_string(domain_id_));
+  publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  if (publisher_ == nullptr || subscriber_ == nullptr) {
+    participant_->delete_contained_entities();
+    factory->delete_participant(participant_);
+    throw DdsError("could not create publisher/subscriber of participant '" + options.name + "'");
+  }
+}
+
+Participant::~Participant() {
+  if (participant_ == nullptr) return;
+  participant_->delete_contained_entities();
+  fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::topic_for(std::string_view ros_name, fdds::TypeSupport type) {
+  const std::string dds_name = ros_to_dds_topic(namespace_, ros_name);
+  // Match by type name alone, as ROS 2 does: no type object, no type information.
+  type->auto_fill_type_object(false);
+  type->auto_fill_type_information(false);
+  const std::string type_name = type.get_type_name();
+  if (auto it = topics_.find(dds_name); it != topics_.end()) {
+    if (it->second->get_type_name() != type_name)
+      throw DdsError("topic '" + dds_name + "' is already used with type " +
+                     it->second->get_type_name() + ", not " + type_name);
+    return it->second;
+  }
+  if (participant_->find_type(type_name).empty() &&
+      type.register_type(participant_) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK)
+    throw DdsError("could not register type " + type_name);
+  fdds::Topic* topic = participant_->create_topic(dds_name, type_name, fdds::TOPIC_QOS_DEFAULT);
+  if (topic == nullptr) throw DdsError("could not create topic '" + dds_name + "' [" + type_name + "]");
+  topics_.emplace(dds_name, topic);
+  return topic;
+}
+
+std::string Participant::creation_failure(const char* what, const fdds::Topic* topic,
+                                          const char* qos_label) {
+  return std::string("could not create ") + what + " on '" + topic->get_name() + "' [" +
+         topic->get_type_name() + "] with QoS " + qos_label;
+}
+
+}  // namespace follow::dds
