@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.22)
+project(follow_tests C CXX)
+find_package(follow_cmake REQUIRED)
+find_package(follow_interfaces REQUIRED)
+find_package(follow_dds REQUIRED)
+include(CTest)
+
+if(BUILD_TESTING)
+  # The Cyclone DDS peer is built from the very IDL files our types come from, with
+  # Cyclone's own compiler: a peer nobody here wrote the wire code of.
+  follow_generate_cyclone(TARGET cyclone_ros_types
+    IDL_ROOT "${FOLLOW_INTERFACES_IDL_DIR}"
+    FILES ${FOLLOW_INTERFACES_IDL_FILES})
+  follow_add_executable(cyclone_peer NO_INSTALL
+    SOURCES interop/cyclone_peer.cpp
+    DEPS cyclone_ros_types)
+  target_include_directories(cyclone_peer PRIVATE interop)
+
+  follow_add_gtest(test_cyclone_interop
+    SOURCES interop/test_cyclone_interop.cpp
+    DEPS follow_dds::follow_dds follow_interfaces::follow_interfaces
+    TIMEOUT 120)
+  target_include_directories(test_cyclone_interop PRIVATE interop)
+  target_compile_definitions(test_cyclone_interop PRIVATE
+    CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>")
+  add_dependencies(test_cyclone_interop cyclone_peer)
+endif()
