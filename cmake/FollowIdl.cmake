@@ -46,7 +46,8 @@ function(follow_generate_fastdds)
     add_custom_command(OUTPUT ${outputs}
       COMMAND ${CMAKE_COMMAND} -E make_directory "${stage_root}/${pkg}" "${gen_root}/${pkg}/msg"
       COMMAND ${FASTDDSGEN} -cs -typeros2 -replace -I . -d "${stage_root}/${pkg}" ${files_${pkg}}
-      COMMAND ${CMAKE_COMMAND} -E copy_if_different ${copies} "${gen_root}/${pkg}/msg/"
+      # A plain copy: outputs newer than their IDL, so nothing regenerates until an IDL changes.
+      COMMAND ${CMAKE_COMMAND} -E copy ${copies} "${gen_root}/${pkg}/msg/"
       DEPENDS ${all_idl}
       WORKING_DIRECTORY "${ARG_IDL_ROOT}"
       COMMENT "fastddsgen: ${pkg} (${names_${pkg}})"
