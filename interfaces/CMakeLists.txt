@@ -24,6 +24,8 @@ set(FOLLOW_IDL_FILES
   follow_msgs/msg/StepReward.idl
   follow_msgs/msg/EpisodeMetrics.idl
   follow_msgs/msg/NodeStatus.idl
+  follow_msgs/msg/Contact.idl
+  follow_msgs/msg/Contacts.idl
 )
 
 follow_generate_fastdds(TARGET follow_interfaces

@@ -7,11 +7,14 @@ find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
 find_package(builtin_interfaces REQUIRED)
 find_package(std_msgs REQUIRED)
+find_package(geometry_msgs REQUIRED)
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/EpisodeControl.idl"
   "msg/StepReward.idl"
   "msg/EpisodeMetrics.idl"
   "msg/NodeStatus.idl"
-  DEPENDENCIES builtin_interfaces std_msgs)
+  "msg/Contact.idl"
+  "msg/Contacts.idl"
+  DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 ament_export_dependencies(rosidl_default_runtime)
 ament_package()
