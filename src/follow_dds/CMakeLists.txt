@@ -6,8 +6,12 @@ find_package(follow_interfaces REQUIRED)
 include(CTest)
 
 follow_add_library(follow_dds
-  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/process.cpp
+  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp
   PUBLIC_DEPS fastrtps)
+# What every node shares on top of the transport: conversions, heartbeat, shutdown.
+follow_add_library(follow_node
+  SOURCES src/node/convert.cpp src/node/status.cpp src/node/shutdown.cpp
+  PUBLIC_DEPS follow_dds follow_interfaces::follow_interfaces)
 
 follow_generate_fastdds(TARGET follow_bench_types NO_EXPORT
   IDL_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/bench/idl"
@@ -21,4 +25,6 @@ follow_add_gtest(test_domain_qos SOURCES test/test_domain_qos.cpp DEPS follow_dd
 follow_add_gtest(test_pubsub SOURCES test/test_pubsub.cpp
   DEPS follow_dds follow_interfaces::follow_interfaces TIMEOUT 120)
 
-follow_export_package(DEPENDENCIES fastrtps)
+follow_add_gtest(test_convert SOURCES test/test_convert.cpp DEPS follow_node)
+
+follow_export_package(DEPENDENCIES fastrtps follow_interfaces)

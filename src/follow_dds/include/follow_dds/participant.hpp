@@ -168,6 +168,12 @@ class Reader {
   }
   const std::string& topic() const { return topic_; }
   const std::string& type_name() const { return type_; }
+  /// Triggers when data is available, for a Waiter.
+  eprosima::fastdds::dds::StatusCondition& data_condition() {
+    auto& condition = reader_->get_statuscondition();
+    condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
+    return condition;
+  }
 
  private:
   friend class Participant;

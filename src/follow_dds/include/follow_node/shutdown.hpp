@@ -1,0 +1,12 @@
+#pragma once
+// SIGINT / SIGTERM turn into a flag that node loops poll; nothing else runs in the handler.
+namespace follow::node {
+
+/// Installs the handlers (idempotent).
+void install_shutdown_handlers();
+/// True once SIGINT or SIGTERM arrived.
+bool shutdown_requested();
+/// The signal that asked for shutdown, 0 if none.
+int shutdown_signal();
+
+}  // namespace follow::node

@@ -1,0 +1,32 @@
+#pragma once
+// A node's heartbeat: follow_msgs/NodeStatus on its namespace's status topic, at a steady
+// wall-clock period (liveness is about the process, not simulated time) and at once on
+// every change of state.
+#include <chrono>
+#include <cstdint>
+#include <string>
+
+#include "follow_dds/participant.hpp"
+#include "follow_msgs/msg/NodeStatusPubSubTypes.h"
+
+namespace follow::node {
+
+enum class NodeState : std::uint8_t { kStarting = 0, kReady = 1, kRunning = 2, kError = 3, kStopping = 4 };
+
+class StatusReporter {
+ public:
+  StatusReporter(dds::Participant& participant, std::string node_name,
+                 std::chrono::milliseconds period = std::chrono::milliseconds(250));
+  /// Publishes when the period has passed or the state changed (or `force`).
+  void report(NodeState state, std::uint32_t episode, std::uint32_t step, std::uint64_t rejected,
+              const std::string& message = {}, bool force = false);
+
+ private:
+  dds::Writer<follow_msgs::msg::NodeStatusPubSubType> writer_;
+  follow_msgs::msg::NodeStatus msg_;
+  std::chrono::steady_clock::time_point last_{};
+  std::chrono::milliseconds period_;
+  bool first_ = true;
+};
+
+}  // namespace follow::node

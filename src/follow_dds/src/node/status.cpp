@@ -1,0 +1,34 @@
+#include "follow_node/status.hpp"
+
+#include <unistd.h>
+
+#include "follow_dds/topics.hpp"
+
+namespace follow::node {
+
+StatusReporter::StatusReporter(dds::Participant& participant, std::string node_name,
+                               std::chrono::milliseconds period)
+    : writer_(participant.make_writer<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus,
+                                                                               dds::QosPreset::kDefault)),
+      period_(period) {
+  msg_.node(std::move(node_name));
+  msg_.pid(static_cast<std::uint32_t>(getpid()));
+}
+
+void StatusReporter::report(NodeState state, std::uint32_t episode, std::uint32_t step,
+                            std::uint64_t rejected, const std::string& message, bool force) {
+  const auto now = std::chrono::steady_clock::now();
+  const bool changed = first_ || msg_.state() != static_cast<std::uint8_t>(state) || msg_.message() != message;
+  if (!force && !changed && now - last_ < period_) return;
+  first_ = false;
+  last_ = now;
+  msg_.state(static_cast<std::uint8_t>(state));
+  msg_.heartbeat(msg_.heartbeat() + 1);
+  msg_.episode(episode);
+  msg_.step(step);
+  msg_.rejected_messages(rejected);
+  msg_.message(message);
+  writer_.write(msg_);
+}
+
+}  // namespace follow::node
