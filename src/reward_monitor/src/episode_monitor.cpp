@@ -1,0 +1,53 @@
+#include "reward_monitor/episode_monitor.hpp"
+
+namespace follow::reward {
+
+const char* to_string(MonitorState state) {
+  switch (state) {
+    case MonitorState::kIdle: return "idle";
+    case MonitorState::kWaitingInitial: return "waiting_initial";
+    case MonitorState::kRunning: return "running";
+    case MonitorState::kFinished: return "finished";
+  }
+  return "unknown";
+}
+
+EpisodeMonitor::EpisodeMonitor(const MonitorParams& params)
+    : params_(params), judge_(params.termination), metrics_(params.metrics) {}
+
+void EpisodeMonitor::reset(const EpisodeId& id) {
+  id_ = id;
+  judge_.reset();
+  metrics_.reset(id);
+  assembler_.clear();
+  state_ = MonitorState::kWaitingInitial;
+}
+
+void EpisodeMonitor::stop() {
+  assembler_.clear();
+  state_ = MonitorState::kIdle;
+}
+
+std::vector<StepOutcome> EpisodeMonitor::poll() {
+  std::vector<StepOutcome> out;
+  while (auto step = assembler_.pop()) {
+    if (state_ == MonitorState::kWaitingInitial) {
+      state_ = MonitorState::kRunning;  // the initial state: the clock's origin, not a step
+      continue;
+    }
+    if (state_ != MonitorState::kRunning) continue;  // idle or finished: nothing to judge
+    StepOutcome o;
+    o.time = step->time;
+    o.terms = compute_reward(params_.reward, step->X_WR, step->X_WH);
+    o.verdict = judge_.judge(o.terms, step->contact);
+    metrics_.add(o.terms, o.verdict);
+    if (o.verdict.finished()) {
+      o.metrics = metrics_.result();
+      state_ = MonitorState::kFinished;
+    }
+    out.push_back(o);
+  }
+  return out;
+}
+
+}  // namespace follow::reward
