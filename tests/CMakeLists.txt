@@ -24,4 +24,14 @@ if(BUILD_TESTING)
   target_compile_definitions(test_cyclone_interop PRIVATE
     CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>")
   add_dependencies(test_cyclone_interop cyclone_peer)
+
+  # Nodes as their own processes over DDS.
+  find_package(reward_monitor REQUIRED)
+  find_program(REWARD_MONITOR_EXE reward_monitor
+    HINTS "${reward_monitor_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_add_gtest(test_reward_monitor_node
+    SOURCES episode/test_reward_monitor_node.cpp
+    DEPS follow_dds::follow_node
+    TIMEOUT 120)
+  target_compile_definitions(test_reward_monitor_node PRIVATE REWARD_MONITOR="${REWARD_MONITOR_EXE}")
 endif()

@@ -9,6 +9,7 @@
   <build_depend>follow_cmake</build_depend>
   <depend>follow_interfaces</depend>
   <depend>follow_dds</depend>
+  <test_depend>reward_monitor</test_depend>
   <test_depend>cyclonedds</test_depend>
   <test_depend>gtest</test_depend>
   <export>
