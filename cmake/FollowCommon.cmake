@@ -61,10 +61,10 @@ function(follow_add_executable name)
   endif()
 endfunction()
 
-# follow_add_gtest(name SOURCES ... [DEPS ...] [TIMEOUT s] [ENV VAR=VALUE ...])
+# follow_add_gtest(name SOURCES ... [DEPS ...] [TIMEOUT s] [DEFINITIONS NAME="value" ...])
 # One ctest entry per test case; test processes stay on the loopback interface.
 function(follow_add_gtest name)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;ENV" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;DEFINITIONS" ${ARGN})
   if(NOT BUILD_TESTING)
     return()
   endif()
@@ -75,10 +75,11 @@ function(follow_add_gtest name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
   follow_target_warnings(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "ROS_LOCALHOST_ONLY=1;${ARG_ENV}")
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
 endfunction()
 
 # follow_export_package([DEPENDENCIES pkg ...] [CONFIG_EXTRA cmake-code])
