@@ -1,0 +1,110 @@
+#pragma once
+// A scenario: a world plus what an episode varies, loaded from a YAML file.
+//
+//   name: base_square_test          # defaults to the file's stem
+//   world: worlds/training_room.world   # relative to the scenario file
+//   actor: person                   # optional when the world has one actor
+//   episodes: 50
+//   seed: 1001
+//   control_period: 0.5             # s of simulated time per decision
+//   person: {speed: 0.55, stride_length: 1.3}
+//   trajectory:                     # optional: replaces the world actor's <script>
+//     shape: polygon | eight | waypoints
+//     points: [[x, y], ...]         # polygon
+//     closed: true                  # polygon
+//     centre: [x, y]                # eight
+//     half_length: 3.0              # eight
+//     yaw_deg: 0                    # eight
+//     waypoints: [{time: 0, pose: [x, y, z, roll, pitch, yaw]}, ...]   # waypoints
+//     loop: true, delay_start: 0, auto_start: true
+//   robot_start: {behind: 2.0, lateral: 0.0, yaw_offset_deg: 0}
+//   randomize:
+//     person_speed_scale: [0.9, 1.1]
+//     start_phase: [0.0, 1.0]      # fraction of the script's loop
+//     light_intensity: [0.8, 1.2]
+//     light_direction_deg: 15
+//     wall_colour_jitter: 0.1
+//     floor_colour_jitter: 0.1
+//     clothing_colours: true
+//   reward: {A: 10, B: 5, C: 10, d: 2.0, alpha: bearing}
+//   termination: {lost_distance: 5.0, lost_steps: 10, max_steps: 150, collisions: true}
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "follow_scenario/world.hpp"
+
+namespace follow::scenario {
+
+struct Range {
+  double lo = 1.0;
+  double hi = 1.0;
+};
+
+struct RobotStart {
+  double behind = 2.0;      ///< m behind the person, measured along the person's path
+  double lateral = 0.0;     ///< m to the left of that point on the path
+  double yaw_offset = 0.0;  ///< rad, added to the bearing that faces the person
+};
+
+struct Randomization {
+  Range person_speed_scale{1.0, 1.0};
+  Range start_phase{0.0, 0.0};
+  Range light_intensity{1.0, 1.0};
+  double light_direction_jitter = 0.0;  ///< rad
+  double wall_colour_jitter = 0.0;
+  double floor_colour_jitter = 0.0;
+  bool clothing_colours = false;
+};
+
+struct RewardConfig {
+  double A = 10.0, B = 5.0, C = 10.0, d = 2.0;
+  std::string alpha = "bearing";
+};
+
+struct TerminationConfig {
+  double lost_distance = 5.0;
+  int lost_steps = 10;
+  int max_steps = 150;
+  bool collisions = true;
+};
+
+struct Scenario {
+  std::string file;
+  std::string name;
+  std::string description;
+  World world;
+  std::string actor;          ///< name of the actor followed
+  ActorScript script;         ///< what it plays (the world's, or the scenario's override)
+  double person_speed = 0.55;
+  double stride_length = 1.3;
+  double control_period = 0.5;
+  int episodes = 50;
+  std::uint64_t seed = 1;
+  RobotStart robot_start;
+  Randomization randomize;
+  RewardConfig reward;
+  TerminationConfig termination;
+};
+
+/// Loads and validates a scenario file; throws ScenarioError "FILE:LINE:COL: key: what".
+Scenario load_scenario(const std::string& path);
+
+/// The scenario files (*.yaml) of a directory, sorted by name.
+std::vector<std::string> list_scenario_files(const std::string& dir);
+
+/// Where scenarios are looked up by name: FOLLOW_SCENARIO_PATH (colon-separated), then
+/// the workspace's installed scenarios.
+std::vector<std::string> scenario_search_path();
+
+/// A scenario file from a name ("base_square") or a path; throws ScenarioError listing
+/// the places searched.
+std::string resolve_scenario(const std::string& name_or_path);
+
+/// The robot's start pose: at `X_WB`, the person's pose `behind` metres back along its
+/// path (the path is clear of walls, which a point straight behind need not be), moved
+/// `lateral` to its left, facing the person at `X_WH`, plus yaw_offset.
+Eigen::Isometry3d robot_start_pose(const Eigen::Isometry3d& X_WB, const Eigen::Isometry3d& X_WH,
+                                   const RobotStart& start);
+
+}  // namespace follow::scenario

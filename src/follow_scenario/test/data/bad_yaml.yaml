@@ -1,0 +1,2 @@
+world: gazebo_style_actor.world
+trajectory: [unclosed

@@ -1,0 +1,1 @@
+world: worlds/does_not_exist.world

@@ -1,0 +1,3 @@
+world: gazebo_style_actor.world
+person:
+  speed: -0.5

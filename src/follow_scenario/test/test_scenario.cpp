@@ -1,0 +1,97 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+
+#include "follow_scenario/scenario.hpp"
+#include "follow_scenario/shapes.hpp"
+
+namespace follow::scenario {
+namespace {
+
+std::string data(const std::string& name) { return std::string(FOLLOW_TEST_DATA) + "/" + name; }
+
+void expect_error(const std::string& file, std::initializer_list<const char*> parts) {
+  try {
+    load_scenario(data(file));
+    ADD_FAILURE() << file << " loaded";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
+    for (const char* p : parts) EXPECT_NE(what.find(p), std::string::npos) << "'" << p << "' not in: " << what;
+  }
+}
+
+TEST(Scenario, EveryWorkspaceScenarioLoadsAndValidates) {
+  const auto files = list_scenario_files(FOLLOW_SCENARIOS_DIR);
+  ASSERT_EQ(files.size(), 6u);
+  for (const auto& f : files) {
+    SCOPED_TRACE(f);
+    const Scenario s = load_scenario(f);
+    EXPECT_FALSE(s.name.empty());
+    EXPECT_FALSE(s.description.empty());
+    EXPECT_TRUE(s.world.has_floor());
+    EXPECT_GT(s.script.duration(), 10.0);
+    EXPECT_DOUBLE_EQ(s.person_speed, 0.55);
+    EXPECT_DOUBLE_EQ(s.control_period, 0.5);
+    EXPECT_EQ(s.termination.max_steps, 150);
+  }
+}
+
+TEST(Scenario, PaperEpisodeCountsAndNamesResolve) {
+  EXPECT_EQ(load_scenario(resolve_scenario("test_base_square")).episodes, 50);
+  EXPECT_EQ(load_scenario(resolve_scenario("test_irregular_room")).episodes, 100);
+  EXPECT_THROW(resolve_scenario("no_such_scenario"), ScenarioError);
+}
+
+TEST(Scenario, ShapesDeriveTimesFromTheWalkingSpeed) {
+  const Scenario s = load_scenario(resolve_scenario("test_base_square"));
+  const auto& wps = s.script.trajectories.at(0).waypoints;
+  double length = 0;
+  for (std::size_t i = 1; i < wps.size(); ++i)
+    length += (wps[i].X_WA.translation() - wps[i - 1].X_WA.translation()).norm();
+  // Times come from the arc length of the rounded path; the chords between waypoints
+  // are a hair shorter on the curves.
+  EXPECT_NEAR(s.script.duration(), length / 0.55, 0.005 * s.script.duration());
+  // 16 m of square less what the four rounded corners cut (about 0.15 m each).
+  EXPECT_GT(length, 15.3);
+  EXPECT_LT(length, 16.0);
+}
+
+TEST(Scenario, MalformedInputFailsWithFilePlaceAndReason) {
+  expect_error("missing_world.yaml", {"missing_world.yaml:1:", "world", "does_not_exist.world"});
+  expect_error("negative_speed.yaml", {"negative_speed.yaml:3:", "person.speed", "outside"});
+  expect_error("unknown_key.yaml", {"unknown_key.yaml:3:", "randomise", "unknown key"});
+  expect_error("bad_yaml.yaml", {"bad_yaml.yaml:", "not valid YAML"});
+  expect_error("bad_waypoints.yaml", {"bad_waypoints.yaml:7:", "trajectory.waypoints[2].time", "does not increase"});
+}
+
+TEST(Shapes, PolygonAndEight) {
+  PathOptions o;
+  const Trajectory sq = polygon_trajectory({{-2, -2}, {2, -2}, {2, 2}, {-2, 2}}, o);
+  EXPECT_GT(sq.waypoints.size(), 50u);
+  for (const auto& w : sq.waypoints) EXPECT_LE(w.X_WA.translation().cwiseAbs().maxCoeff(), 2.0 + 1e-9);
+  const Trajectory eight = eight_trajectory({0, 0}, 3.0, 0.0, o);
+  EXPECT_NEAR(eight.waypoints.front().X_WA.translation().norm(), 0.0, 1e-9);
+  // A lemniscate of Bernoulli with tips at +-a is 2 * 2.62206 a (the lemniscate constant) around.
+  double length = 0;
+  for (std::size_t i = 1; i < eight.waypoints.size(); ++i)
+    length += (eight.waypoints[i].X_WA.translation() - eight.waypoints[i - 1].X_WA.translation()).norm();
+  EXPECT_NEAR(length, 5.24412 * 3.0, 0.05);
+  o.speed = -1;
+  EXPECT_THROW(polygon_trajectory({{0, 0}, {1, 0}}, o), std::invalid_argument);
+}
+
+TEST(Scenario, RobotStartsOnThePathFacingThePerson) {
+  Eigen::Isometry3d behind = Eigen::Isometry3d::Identity();
+  behind.translation() = Eigen::Vector3d(0, 0, 0);
+  Eigen::Isometry3d person = Eigen::Isometry3d::Identity();
+  person.translation() = Eigen::Vector3d(0, 2, 0);
+  const Eigen::Isometry3d X_WR = robot_start_pose(behind, person, RobotStart{});
+  EXPECT_NEAR(X_WR.translation().norm(), 0.0, 1e-12);
+  const Eigen::Vector3d fwd = X_WR.linear().col(0);
+  EXPECT_NEAR(std::atan2(fwd.y(), fwd.x()), M_PI / 2, 1e-12);
+}
+
+}  // namespace
+}  // namespace follow::scenario
