@@ -26,6 +26,7 @@ set(FOLLOW_IDL_FILES
   follow_msgs/msg/NodeStatus.idl
   follow_msgs/msg/Contact.idl
   follow_msgs/msg/Contacts.idl
+  follow_msgs/msg/PersonGait.idl
 )
 
 follow_generate_fastdds(TARGET follow_interfaces

@@ -80,7 +80,13 @@ Trajectory polygon_trajectory(const std::vector<Eigen::Vector2d>& points, const 
     }
   };
   if (o.closed) {
-    for (std::size_t i = 0; i < n; ++i) corner(i);  // begins at point 0's rounded corner
+    // Begin where point 0's rounded corner ends, heading from point 0 to point 1; that
+    // corner closes the loop.
+    for (std::size_t i = 1; i < n; ++i) corner(i);
+    corner(0);
+    const Eigen::Vector2d start = dense.back();
+    dense.insert(dense.begin(), start);
+    dense.pop_back();
   } else {
     dense.push_back(points.front());
     for (std::size_t i = 1; i + 1 < n; ++i) corner(i);

@@ -10,6 +10,7 @@ inline constexpr const char* kClock = "clock";                     // [rosgraph_
 inline constexpr const char* kTf = "tf";                           // [tf2_msgs/TFMessage]
 inline constexpr const char* kContacts = "contacts";               // [follow_msgs/Contacts] every step
 inline constexpr const char* kPersonPose = "person/pose";          // [geometry_msgs/PoseStamped] world frame
+inline constexpr const char* kPersonGait = "person/gait";          // [follow_msgs/PersonGait]
 inline constexpr const char* kEpisodeControl = "episode/control";  // [follow_msgs/EpisodeControl]
 inline constexpr const char* kStepReward = "reward";               // [follow_msgs/StepReward]
 inline constexpr const char* kEpisodeMetrics = "episode/metrics";  // [follow_msgs/EpisodeMetrics]
