@@ -1,0 +1,159 @@
+// actor_driver: plays the scenario's actor script against the simulation clock it
+// receives, publishing the person's pose and gait for every step of every episode.
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+
+#include "actor_driver/script_player.hpp"
+#include "follow_dds/participant.hpp"
+#include "follow_dds/topics.hpp"
+#include "follow_dds/waiter.hpp"
+#include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
+#include "follow_msgs/msg/PersonGaitPubSubTypes.h"
+#include "follow_node/convert.hpp"
+#include "follow_node/shutdown.hpp"
+#include "follow_node/status.hpp"
+#include "follow_scenario/scenario.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "rosgraph_msgs/msg/ClockPubSubTypes.h"
+
+namespace follow::actor {
+namespace {
+
+using dds::QosPreset;
+namespace control = follow_msgs::msg::EpisodeControl_Constants;
+
+class ActorDriverNode {
+ public:
+  ActorDriverNode(dds::Participant& p, const scenario::Scenario& s)
+      : scenario_(s),
+        player_(s.script, s.stride_length),
+        episode_(player_),
+        // The lockstep clock is read reliably: a lost tick would stall the graph.
+        clock_(p.make_reader<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16)),
+        control_(p.make_reader<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl,
+                                                                          QosPreset::kDefault)),
+        pose_(p.make_writer<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 64)),
+        gait_(p.make_writer<follow_msgs::msg::PersonGaitPubSubType>(topics::kPersonGait, QosPreset::kDefault, 64)),
+        status_(p, "actor_driver") {
+    waiter_.add(clock_);
+    waiter_.add(control_);
+    episode_.reset(0.0, {});
+  }
+
+  int spin() {
+    using namespace std::chrono_literals;
+    while (!node::shutdown_requested()) {
+      waiter_.wait(100ms);
+      follow_msgs::msg::EpisodeControl c;
+      while (control_.take(c)) on_control(c);
+      rosgraph_msgs::msg::Clock tick;
+      while (clock_.take(tick)) on_clock(node::to_ns(tick.clock()));
+      status_.report(node::NodeState::kRunning, episode_index_, steps_, rejected_);
+    }
+    status_.report(node::NodeState::kStopping, episode_index_, steps_, rejected_, "shutdown", true);
+    return 0;
+  }
+
+ private:
+  void on_control(const follow_msgs::msg::EpisodeControl& c) {
+    if (c.command() == control::RESET) {
+      episode_index_ = c.episode();
+      variation_ = draw_variation(scenario_.randomize, c.seed(), c.episode());
+      reset_pending_ = true;  // the episode's clock origin is its next tick
+      steps_ = 0;
+    } else if (c.command() == control::START) {
+      start_pending_ = true;
+    } else if (c.command() != control::STOP) {
+      ++rejected_;
+      std::fprintf(stderr, "actor_driver: rejected episode control with unknown command %u\n", c.command());
+    }
+  }
+
+  void on_clock(std::int64_t ns) {
+    if (ns < 0) {
+      ++rejected_;
+      return;
+    }
+    const double t = static_cast<double>(ns) * 1e-9;
+    if (reset_pending_) {
+      episode_.reset(t, variation_);
+      reset_pending_ = false;
+    }
+    if (start_pending_) {
+      episode_.start(t);
+      start_pending_ = false;
+    }
+    const PersonState st = episode_.state_at(t);
+    geometry_msgs::msg::PoseStamped pose;
+    pose.header().stamp(node::to_time(ns));
+    pose.header().frame_id("world");
+    const Eigen::Vector3d p = st.X_WH.translation();
+    pose.pose().position().x(p.x());
+    pose.pose().position().y(p.y());
+    pose.pose().position().z(p.z());
+    const Eigen::Quaterniond q(st.X_WH.linear());
+    pose.pose().orientation().x(q.x());
+    pose.pose().orientation().y(q.y());
+    pose.pose().orientation().z(q.z());
+    pose.pose().orientation().w(q.w());
+    pose_.write(pose);
+    follow_msgs::msg::PersonGait gait;
+    gait.header() = pose.header();
+    gait.phase(st.walk_phase);
+    gait.distance(st.distance);
+    gait.speed(st.speed);
+    gait.walking(st.walking);
+    gait_.write(gait);
+    ++steps_;
+  }
+
+  const scenario::Scenario& scenario_;
+  ScriptPlayer player_;
+  ActorEpisode episode_;
+  EpisodeVariation variation_;
+  bool reset_pending_ = false;
+  bool start_pending_ = false;
+  std::uint32_t episode_index_ = 0;
+  std::uint32_t steps_ = 0;
+  std::uint64_t rejected_ = 0;
+
+  dds::Reader<rosgraph_msgs::msg::ClockPubSubType> clock_;
+  dds::Reader<follow_msgs::msg::EpisodeControlPubSubType> control_;
+  dds::Writer<geometry_msgs::msg::PoseStampedPubSubType> pose_;
+  dds::Writer<follow_msgs::msg::PersonGaitPubSubType> gait_;
+  node::StatusReporter status_;
+  dds::Waiter waiter_;
+};
+
+}  // namespace
+}  // namespace follow::actor
+
+int main(int argc, char** argv) {
+  namespace dds = follow::dds;
+  CLI::App app{"actor_driver: the walking person of a scenario, driven by the simulation clock"};
+  std::string scenario_name;
+  dds::ParticipantOptions participant;
+  participant.name = "actor_driver";
+  std::optional<int> domain;
+  std::string transport = "default";
+  app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
+  app.add_option("--namespace", participant.ros_namespace, "ROS namespace of the environment instance")
+      ->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
+  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
+    participant.domain_id = domain;
+    participant.transport = dds::parse_transport_profile(transport);
+    follow::node::install_shutdown_handlers();
+    dds::Participant p(participant);
+    follow::actor::ActorDriverNode node(p, scenario);
+    return node.spin();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "actor_driver: %s\n", e.what());
+    return 1;
+  }
+}
