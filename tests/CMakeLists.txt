@@ -34,4 +34,13 @@ if(BUILD_TESTING)
     DEPS follow_dds::follow_node
     TIMEOUT 120)
   target_compile_definitions(test_reward_monitor_node PRIVATE REWARD_MONITOR="${REWARD_MONITOR_EXE}")
+
+  find_package(actor_driver REQUIRED)
+  find_program(ACTOR_DRIVER_EXE actor_driver
+    HINTS "${actor_driver_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_add_gtest(test_actor_driver_node
+    SOURCES episode/test_actor_driver_node.cpp
+    DEPS follow_dds::follow_node actor_driver::actor_driver_core
+    DEFINITIONS ACTOR_DRIVER="${ACTOR_DRIVER_EXE}"
+    TIMEOUT 120)
 endif()

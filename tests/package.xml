@@ -10,6 +10,7 @@
   <depend>follow_interfaces</depend>
   <depend>follow_dds</depend>
   <test_depend>reward_monitor</test_depend>
+  <test_depend>actor_driver</test_depend>
   <test_depend>cyclonedds</test_depend>
   <test_depend>gtest</test_depend>
   <export>
