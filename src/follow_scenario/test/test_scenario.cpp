@@ -3,23 +3,16 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "expect_error.hpp"
+
 #include "follow_scenario/scenario.hpp"
 #include "follow_scenario/shapes.hpp"
 
 namespace follow::scenario {
 namespace {
 
-std::string data(const std::string& name) { return std::string(FOLLOW_TEST_DATA) + "/" + name; }
-
 void expect_error(const std::string& file, std::initializer_list<const char*> parts) {
-  try {
-    load_scenario(data(file));
-    ADD_FAILURE() << file << " loaded";
-  } catch (const ScenarioError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
-    for (const char* p : parts) EXPECT_NE(what.find(p), std::string::npos) << "'" << p << "' not in: " << what;
-  }
+  follow::scenario::expect_error(file, parts, [](const std::string& f) { load_scenario(f); });
 }
 
 TEST(Scenario, EveryWorkspaceScenarioLoadsAndValidates) {

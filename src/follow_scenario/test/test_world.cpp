@@ -2,23 +2,15 @@
 
 #include <cstdlib>
 
+#include "expect_error.hpp"
+
 #include "follow_scenario/world.hpp"
 
 namespace follow::scenario {
 namespace {
 
-std::string data(const std::string& name) { return std::string(FOLLOW_TEST_DATA) + "/" + name; }
-
-// Expects load (and validation) of `file` to fail with a message containing every part.
 void expect_error(const std::string& file, std::initializer_list<const char*> parts) {
-  try {
-    validate_world(load_world(data(file)));
-    ADD_FAILURE() << file << " loaded";
-  } catch (const ScenarioError& e) {
-    const std::string what = e.what();
-    EXPECT_EQ(what.find('\n'), std::string::npos) << "not one line: " << what;
-    for (const char* p : parts) EXPECT_NE(what.find(p), std::string::npos) << "'" << p << "' not in: " << what;
-  }
+  follow::scenario::expect_error(file, parts, [](const std::string& f) { validate_world(load_world(f)); });
 }
 
 TEST(World, GazeboStyleActorWorldLoads) {
