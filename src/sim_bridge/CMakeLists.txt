@@ -1,0 +1,46 @@
+cmake_minimum_required(VERSION 3.22)
+project(sim_bridge CXX)
+find_package(follow_cmake REQUIRED)
+find_package(follow_description REQUIRED)
+find_package(follow_scenario REQUIRED)
+find_package(actor_driver REQUIRED)
+find_package(follow_dds REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Bullet REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
+include(CTest)
+
+# The pure core: robot model, physics, renderer; no DDS.
+follow_add_library(sim_bridge_core
+  SOURCES src/robot_model.cpp src/physics.cpp src/renderer.cpp src/osmesa_renderer.cpp
+  PUBLIC_DEPS follow_scenario::follow_scenario
+  PRIVATE_DEPS BulletCollision LinearMath urdfdom::urdfdom_model tinyxml2::tinyxml2 PkgConfig::OSMESA)
+target_include_directories(sim_bridge_core SYSTEM PRIVATE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
+target_compile_definitions(sim_bridge_core PUBLIC
+  FOLLOW_DEFAULT_URDF="${FOLLOW_DESCRIPTION_DIR}/urdf/tiago_base.urdf")
+find_package(follow_scenarios REQUIRED)
+add_compile_definitions(FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
+
+# One environment in one process (node, tools and benchmarks share it).
+follow_add_library(sim_bridge_episode
+  SOURCES src/episode_sim.cpp
+  PUBLIC_DEPS sim_bridge_core actor_driver::actor_driver_core)
+
+follow_add_executable(sim_frames
+  SOURCES src/sim_frames.cpp
+  DEPS sim_bridge_episode actor_driver::actor_driver_map opencv_imgcodecs opencv_imgproc CLI11::CLI11)
+
+follow_add_executable(sim_bridge
+  SOURCES src/sim_bridge_node.cpp
+  DEPS sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
+
+foreach(t robot_model physics renderer)
+  follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS sim_bridge_core
+    DEFINITIONS FOLLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
+endforeach()
+
+follow_export_package(DEPENDENCIES follow_scenario actor_driver)

@@ -1,0 +1,68 @@
+#pragma once
+// One environment in one process, without middleware: the scenario's person, the
+// robot's physics and its camera, stepped together. The DDS node and the in-process
+// benchmarks and tools are built on it.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "actor_driver/script_player.hpp"
+#include "follow_scenario/scenario.hpp"
+#include "sim_bridge/physics.hpp"
+#include "sim_bridge/renderer.hpp"
+#include "sim_bridge/robot_model.hpp"
+
+namespace follow::sim {
+
+/// The paper's Table 1: forward, rotate left, rotate right.
+struct Action {
+  double linear = 0.0;
+  double angular = 0.0;
+};
+inline constexpr Action kPaperActions[3] = {{0.8, 0.0}, {0.05, 0.7}, {0.05, -0.7}};
+
+struct SimStep {
+  double time = 0.0;  ///< s since the episode's reset
+  BasePose robot;
+  actor::PersonState person;
+  std::vector<ContactEvent> contacts;
+  double linear = 0.0, angular = 0.0;  ///< achieved over the step
+};
+
+class EpisodeSim {
+ public:
+  EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, const RenderOptions& render);
+  /// Resets to `episode` of a run seeded with `seed`: the person's variation, the robot's
+  /// start behind it on its path, the episode's appearance. Returns the initial state.
+  const SimStep& reset(std::uint64_t seed, std::uint32_t episode);
+  /// One control period with the commanded twist; the person moves to the new time.
+  const SimStep& step(double linear, double angular);
+  /// The same with the person's state at the new time given from outside (the DDS node
+  /// takes it from actor_driver).
+  const SimStep& step(double linear, double angular, const actor::PersonState& person);
+  /// Renders the camera at the current state.
+  void render(std::vector<std::uint8_t>& rgb);
+
+  const SimStep& state() const { return state_; }
+  const scenario::Scenario& scenario() const { return scenario_; }
+  const RobotModel& robot() const { return robot_; }
+  const actor::ScriptPlayer& player() const { return player_; }
+
+ private:
+  const scenario::Scenario& scenario_;
+  RobotModel robot_;
+  actor::ScriptPlayer player_;
+  actor::ActorEpisode episode_;
+  PhysicsWorld physics_;
+  std::unique_ptr<Renderer> renderer_;
+  Appearance appearance_;
+  SimStep state_;
+};
+
+/// The oracle follower on ground truth: turn toward the person when it is more than
+/// `turn_threshold` rad off the heading, else walk when farther than `distance`, else
+/// turn toward it. An index into kPaperActions.
+int oracle_action(const BasePose& robot, const Eigen::Vector3d& person, double distance = 2.0,
+                  double turn_threshold = 0.25);
+
+}  // namespace follow::sim

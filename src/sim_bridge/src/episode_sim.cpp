@@ -1,0 +1,62 @@
+#include "sim_bridge/episode_sim.hpp"
+
+#include <cmath>
+
+namespace follow::sim {
+
+EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, const RenderOptions& render)
+    : scenario_(scenario),
+      robot_(robot),
+      player_(scenario.script, scenario.stride_length),
+      episode_(player_),
+      physics_(scenario.world, robot),
+      renderer_(make_osmesa_renderer(scenario.world, render)),
+      appearance_(default_appearance(scenario.world)) {}
+
+const SimStep& EpisodeSim::reset(std::uint64_t seed, std::uint32_t episode) {
+  episode_.reset(0.0, actor::draw_variation(scenario_.randomize, seed, episode));
+  appearance_ = draw_appearance(scenario_.world, scenario_.randomize, seed, episode);
+  const Eigen::Isometry3d X_WR = actor::robot_start(player_, episode_, scenario_.robot_start, 0.0);
+  const Eigen::Vector3d f = X_WR.linear().col(0);
+  state_ = SimStep{};
+  state_.robot = {X_WR.translation().x(), X_WR.translation().y(), std::atan2(f.y(), f.x())};
+  state_.person = episode_.state_at(0.0);
+  physics_.reset(state_.robot, state_.person.X_WH.translation().head<2>());
+  return state_;
+}
+
+const SimStep& EpisodeSim::step(double linear, double angular) {
+  return step(linear, angular, episode_.state_at(state_.time + scenario_.control_period));
+}
+
+const SimStep& EpisodeSim::step(double linear, double angular, const actor::PersonState& person) {
+  const double t = state_.time + scenario_.control_period;
+  state_.person = person;
+  physics_.set_person(state_.person.X_WH.translation().head<2>());
+  const StepResult r = physics_.step(linear, angular, scenario_.control_period);
+  state_.time = t;
+  state_.robot = r.pose;
+  state_.contacts = r.contacts;
+  state_.linear = r.linear;
+  state_.angular = r.angular;
+  return state_;
+}
+
+void EpisodeSim::render(std::vector<std::uint8_t>& rgb) {
+  FrameState f;
+  f.X_WC = state_.robot.isometry() * robot_.camera.X_BC;
+  f.X_WH = state_.person.X_WH;
+  f.walk_phase = state_.person.walk_phase;
+  f.appearance = appearance_;
+  renderer_->render(f, rgb);
+}
+
+int oracle_action(const BasePose& robot, const Eigen::Vector3d& person, double distance, double turn_threshold) {
+  const double dx = person.x() - robot.x, dy = person.y() - robot.y;
+  const double bearing = std::remainder(std::atan2(dy, dx) - robot.yaw, 2 * M_PI);
+  if (std::abs(bearing) > turn_threshold) return bearing > 0 ? 1 : 2;
+  if (std::hypot(dx, dy) > distance) return 0;
+  return bearing > 0 ? 1 : 2;
+}
+
+}  // namespace follow::sim

@@ -1,0 +1,64 @@
+#include "sim_bridge/renderer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "follow_scenario/random.hpp"
+
+namespace follow::sim {
+
+Appearance default_appearance(const scenario::World& world) {
+  Appearance a;
+  for (const auto& l : world.lights) {
+    if (!l.directional) continue;
+    if (l.direction.norm() > 1e-9) a.light_direction = l.direction.normalized();
+    break;
+  }
+  return a;
+}
+
+Appearance draw_appearance(const scenario::World& world, const scenario::Randomization& r, std::uint64_t seed,
+                           std::uint32_t episode) {
+  Appearance a = default_appearance(world);
+  auto rng = scenario::component_rng(seed, episode, "sim_bridge.appearance");
+  a.light_scale = scenario::uniform(rng, r.light_intensity.lo, r.light_intensity.hi);
+  const double yaw = scenario::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
+  const double tilt = scenario::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
+  a.light_direction = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                       Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()) * a.light_direction)
+                          .normalized();
+  auto tint = [&](double jitter) {
+    return scenario::Colour{1 + scenario::uniform(rng, -jitter, jitter), 1 + scenario::uniform(rng, -jitter, jitter),
+                            1 + scenario::uniform(rng, -jitter, jitter), 1};
+  };
+  a.wall_tint = tint(r.wall_colour_jitter);
+  a.floor_tint = tint(r.floor_colour_jitter);
+  if (r.clothing_colours) {
+    auto colour = [&]() {
+      return scenario::Colour{scenario::uniform(rng, 0.05, 0.95), scenario::uniform(rng, 0.05, 0.95),
+                              scenario::uniform(rng, 0.05, 0.95), 1};
+    };
+    a.shirt = colour();
+    a.trousers = colour();
+  }
+  return a;
+}
+
+RenderOptions render_options(const CameraModel& camera, int width, int height) {
+  RenderOptions o;
+  o.width = width > 0 ? width : camera.width;
+  o.height = height > 0 ? height : camera.height;
+  o.horizontal_fov = camera.horizontal_fov;
+  o.near_clip = camera.near_clip;
+  o.far_clip = camera.far_clip;
+  return o;
+}
+
+void Renderer::render(const FrameState& state, std::vector<std::uint8_t>& rgb) {
+  if (!state.X_WC.matrix().allFinite() || !state.X_WH.matrix().allFinite() || !std::isfinite(state.walk_phase))
+    throw std::invalid_argument("cannot render a frame with a non-finite camera or person pose");
+  rgb.resize(static_cast<std::size_t>(options_.width) * options_.height * 3);
+  do_render(state, rgb.data());
+}
+
+}  // namespace follow::sim

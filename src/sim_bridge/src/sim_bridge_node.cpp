@@ -1,0 +1,347 @@
+// sim_bridge: the simulator node of one environment instance. In lockstep (the default)
+// each velocity command advances exactly one control period: clock(t), the person's pose
+// at t from actor_driver, the physics step with the person there, the frame rendered
+// after it; then image, odometry, TF and contacts, all stamped t. In real time it steps
+// on its own at the control period divided by the real-time factor, holding the last
+// command.
+#include <CLI/CLI.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+#include <thread>
+
+#include "follow_dds/participant.hpp"
+#include "follow_dds/topics.hpp"
+#include "follow_dds/waiter.hpp"
+#include "follow_msgs/msg/ContactsPubSubTypes.h"
+#include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
+#include "follow_msgs/msg/PersonGaitPubSubTypes.h"
+#include "follow_node/convert.hpp"
+#include "follow_node/shutdown.hpp"
+#include "follow_node/status.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "geometry_msgs/msg/TwistPubSubTypes.h"
+#include "nav_msgs/msg/OdometryPubSubTypes.h"
+#include "rosgraph_msgs/msg/ClockPubSubTypes.h"
+#include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "sim_bridge/episode_sim.hpp"
+#include "tf2_msgs/msg/TFMessagePubSubTypes.h"
+
+namespace follow::sim {
+namespace {
+
+using dds::QosPreset;
+using namespace std::chrono_literals;
+namespace control = follow_msgs::msg::EpisodeControl_Constants;
+
+struct NodeOptions {
+  double realtime_factor = 0.0;  ///< 0: lockstep
+  double person_timeout = 10.0;  ///< s to wait for the person's pose of a step
+};
+
+class SimBridgeNode {
+ public:
+  SimBridgeNode(dds::Participant& p, EpisodeSim& env, const RenderOptions& render, const NodeOptions& options)
+      : render_options_(render),
+        env_(env),
+        options_(options),
+        cmd_(p.make_reader<geometry_msgs::msg::TwistPubSubType>(topics::kCmdVel, QosPreset::kDefault)),
+        person_(p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 16)),
+        gait_(p.make_reader<follow_msgs::msg::PersonGaitPubSubType>(topics::kPersonGait, QosPreset::kDefault, 16)),
+        control_(p.make_reader<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault)),
+        image_(p.make_writer<sensor_msgs::msg::ImagePubSubType>(topics::kCameraImage, QosPreset::kDefault, 4)),
+        odom_(p.make_writer<nav_msgs::msg::OdometryPubSubType>(topics::kOdom, QosPreset::kDefault, 16)),
+        clock_(p.make_writer<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16)),
+        tf_(p.make_writer<tf2_msgs::msg::TFMessagePubSubType>(topics::kTf, QosPreset::kDefault, 16)),
+        contacts_(p.make_writer<follow_msgs::msg::ContactsPubSubType>(topics::kContacts, QosPreset::kDefault, 16)),
+        status_(p, "sim_bridge") {
+    waiter_.add(cmd_);
+    waiter_.add(control_);
+    person_waiter_.add(person_);
+    const auto& cam = env_.robot().camera;
+    image_msg_.header().frame_id(cam.frame);
+    image_msg_.encoding("rgb8");
+    image_msg_.is_bigendian(0);
+  }
+
+  int spin() {
+    if (options_.realtime_factor > 0) return spin_realtime();
+    while (!node::shutdown_requested()) {
+      waiter_.wait(100ms);
+      follow_msgs::msg::EpisodeControl c;
+      while (control_.take(c)) on_control(c);
+      geometry_msgs::msg::Twist cmd;
+      while (cmd_.take(cmd)) on_command(cmd);
+      report();
+    }
+    status_.report(node::NodeState::kStopping, episode_, steps_, rejected_, "shutdown", true);
+    return 0;
+  }
+
+ private:
+  int spin_realtime() {
+    episode_active_ = true;
+    begin_episode(env_.scenario().seed, 0);
+    auto next = std::chrono::steady_clock::now();
+    const auto period = std::chrono::duration<double>(env_.scenario().control_period / options_.realtime_factor);
+    geometry_msgs::msg::Twist held;
+    while (!node::shutdown_requested()) {
+      geometry_msgs::msg::Twist cmd;
+      while (cmd_.take(cmd)) {
+        if (valid(cmd)) held = cmd;
+      }
+      follow_msgs::msg::EpisodeControl c;
+      while (control_.take(c)) on_control(c);
+      if (!advance(held.linear().x(), held.angular().z())) break;
+      report();
+      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+      std::this_thread::sleep_until(next);  // pacing is the loop's, not the simulation's
+    }
+    status_.report(node::NodeState::kStopping, episode_, steps_, rejected_, "shutdown", true);
+    return 0;
+  }
+
+  void report() {
+    status_.report(episode_active_ ? node::NodeState::kRunning : node::NodeState::kReady, episode_, steps_, rejected_,
+                   problem_);
+  }
+
+  void reject(const std::string& why) {
+    ++rejected_;
+    if (why != problem_) std::fprintf(stderr, "sim_bridge: rejected %s\n", why.c_str());
+    problem_ = why;
+  }
+
+  bool valid(const geometry_msgs::msg::Twist& t) {
+    for (double v : {t.linear().x(), t.linear().y(), t.linear().z(), t.angular().x(), t.angular().y(), t.angular().z()})
+      if (!std::isfinite(v)) {
+        reject("a velocity command with a non-finite value on " + cmd_.topic());
+        return false;
+      }
+    return true;
+  }
+
+  void on_control(const follow_msgs::msg::EpisodeControl& c) {
+    if (c.command() == control::RESET) {
+      episode_active_ = true;
+      begin_episode(c.seed(), c.episode());
+    } else if (c.command() == control::STOP) {
+      episode_active_ = false;
+    } else if (c.command() != control::START) {
+      reject("episode control with unknown command " + std::to_string(c.command()));
+    }
+  }
+
+  void on_command(const geometry_msgs::msg::Twist& cmd) {
+    if (!episode_active_) {
+      reject("a velocity command outside an episode (send RESET first)");
+      return;
+    }
+    if (!valid(cmd)) return;
+    advance(cmd.linear().x(), cmd.angular().z());
+  }
+
+  void begin_episode(std::uint64_t seed, std::uint32_t episode) {
+    episode_ = episode;
+    steps_ = 0;
+    env_.reset(seed, episode);
+    // Stale person poses of the last episode must not answer this one's clock.
+    geometry_msgs::msg::PoseStamped old;
+    while (person_.take(old)) {}
+    publish_clock(0);
+    const auto person = wait_person(0);
+    if (!person) return;
+    publish_observation(0);
+  }
+
+  // One control period; false when shutting down.
+  bool advance(double linear, double angular) {
+    const std::int64_t t = now_ns_ + static_cast<std::int64_t>(std::llround(env_.scenario().control_period * 1e9));
+    publish_clock(t);
+    const auto person = wait_person(t);
+    if (!person) return false;
+    env_.step(linear, angular, *person);
+    ++steps_;
+    publish_observation(t);
+    return true;
+  }
+
+  void publish_clock(std::int64_t t) {
+    now_ns_ = t;
+    rosgraph_msgs::msg::Clock c;
+    c.clock(node::to_time(t));
+    clock_.write(c);
+  }
+
+  // The person's pose and gait stamped exactly t; older ones are dropped.
+  std::optional<actor::PersonState> wait_person(std::int64_t t) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.person_timeout);
+    while (!node::shutdown_requested()) {
+      geometry_msgs::msg::PoseStamped p;
+      while (person_.take(p)) {
+        const std::int64_t stamp = node::to_ns(p.header().stamp());
+        if (stamp != t) continue;  // another step's: never paired with this one
+        if (!node::is_valid(p.pose())) {
+          reject("a person pose with a non-finite value on " + person_.topic());
+          continue;
+        }
+        actor::PersonState st;
+        st.X_WH.translation() = Eigen::Vector3d(p.pose().position().x(), p.pose().position().y(), 0.0);
+        st.X_WH.linear() =
+            Eigen::AngleAxisd(node::yaw_of(p.pose().orientation()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+        follow_msgs::msg::PersonGait g;
+        while (gait_.take(g)) {
+          if (node::to_ns(g.header().stamp()) == t) {
+            st.walk_phase = g.phase();
+            st.walking = g.walking();
+            st.distance = g.distance();
+            st.speed = g.speed();
+          }
+        }
+        return st;
+      }
+      if (std::chrono::steady_clock::now() > deadline) {
+        problem_ = "waiting for the person's pose at t=" + std::to_string(static_cast<double>(t) * 1e-9) +
+                   " s on " + person_.topic() + " (is actor_driver running?)";
+        report();
+      }
+      person_waiter_.wait(100ms);
+    }
+    return std::nullopt;
+  }
+
+  void publish_observation(std::int64_t t) {
+    const SimStep& s = env_.state();
+    const auto stamp = node::to_time(t);
+    env_.render(rgb_);
+    const auto& cam = env_.robot().camera;
+    const RenderOptions& ro = render_options_;  // the size the renderer was made with
+    image_msg_.header().stamp(stamp);
+    image_msg_.height(static_cast<std::uint32_t>(ro.height));
+    image_msg_.width(static_cast<std::uint32_t>(ro.width));
+    image_msg_.step(static_cast<std::uint32_t>(ro.width * 3));
+    image_msg_.data(rgb_);
+    image_.write(image_msg_);
+
+    nav_msgs::msg::Odometry o;
+    o.header().stamp(stamp);
+    o.header().frame_id("odom");
+    o.child_frame_id("base_footprint");
+    o.pose().pose().position().x(s.robot.x);
+    o.pose().pose().position().y(s.robot.y);
+    o.pose().pose().orientation() = node::from_yaw(s.robot.yaw);
+    o.twist().twist().linear().x(s.linear);
+    o.twist().twist().angular().z(s.angular);
+    odom_.write(o);
+
+    tf2_msgs::msg::TFMessage tf;
+    auto transform = [&](const char* parent, const std::string& child, const Eigen::Isometry3d& X) {
+      geometry_msgs::msg::TransformStamped ts;
+      ts.header().stamp(stamp);
+      ts.header().frame_id(parent);
+      ts.child_frame_id(child);
+      ts.transform().translation().x(X.translation().x());
+      ts.transform().translation().y(X.translation().y());
+      ts.transform().translation().z(X.translation().z());
+      const Eigen::Quaterniond q(X.linear());
+      ts.transform().rotation().x(q.x());
+      ts.transform().rotation().y(q.y());
+      ts.transform().rotation().z(q.z());
+      ts.transform().rotation().w(q.w());
+      tf.transforms().push_back(ts);
+    };
+    transform("world", "odom", Eigen::Isometry3d::Identity());
+    transform("odom", "base_footprint", s.robot.isometry());
+    transform("base_footprint", cam.frame, cam.X_BC);
+    tf_.write(tf);
+
+    follow_msgs::msg::Contacts contacts;
+    contacts.header().stamp(stamp);
+    contacts.header().frame_id("world");
+    for (const auto& c : s.contacts) {
+      follow_msgs::msg::Contact m;
+      m.other(c.other);
+      m.kind(static_cast<std::uint8_t>(c.kind));
+      m.position().x(c.point.x());
+      m.position().y(c.point.y());
+      m.position().z(c.point.z());
+      m.normal().x(c.normal.x());
+      m.normal().y(c.normal.y());
+      m.normal().z(c.normal.z());
+      m.depth(c.depth);
+      contacts.contacts().push_back(m);
+    }
+    contacts_.write(contacts);
+  }
+
+  RenderOptions render_options_;
+  EpisodeSim& env_;
+  NodeOptions options_;
+  dds::Reader<geometry_msgs::msg::TwistPubSubType> cmd_;
+  dds::Reader<geometry_msgs::msg::PoseStampedPubSubType> person_;
+  dds::Reader<follow_msgs::msg::PersonGaitPubSubType> gait_;
+  dds::Reader<follow_msgs::msg::EpisodeControlPubSubType> control_;
+  dds::Writer<sensor_msgs::msg::ImagePubSubType> image_;
+  dds::Writer<nav_msgs::msg::OdometryPubSubType> odom_;
+  dds::Writer<rosgraph_msgs::msg::ClockPubSubType> clock_;
+  dds::Writer<tf2_msgs::msg::TFMessagePubSubType> tf_;
+  dds::Writer<follow_msgs::msg::ContactsPubSubType> contacts_;
+  node::StatusReporter status_;
+  dds::Waiter waiter_;
+  dds::Waiter person_waiter_;
+  sensor_msgs::msg::Image image_msg_;
+  std::vector<std::uint8_t> rgb_;
+  std::int64_t now_ns_ = 0;
+  std::uint32_t episode_ = 0;
+  std::uint32_t steps_ = 0;
+  std::uint64_t rejected_ = 0;
+  bool episode_active_ = false;
+  std::string problem_;
+};
+
+}  // namespace
+}  // namespace follow::sim
+
+int main(int argc, char** argv) {
+  namespace dds = follow::dds;
+  namespace sim = follow::sim;
+  CLI::App app{"sim_bridge: the TIAGo base in Bullet and its head camera through OSMesa, over DDS"};
+  std::string scenario_name, urdf = FOLLOW_DEFAULT_URDF, transport = "default";
+  dds::ParticipantOptions participant;
+  participant.name = "sim_bridge";
+  std::optional<int> domain;
+  int width = 0, height = 0;
+  sim::NodeOptions options;
+  app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
+  app.add_option("--namespace", participant.ros_namespace, "ROS namespace of the environment instance")
+      ->capture_default_str();
+  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
+  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
+  app.add_option("--urdf", urdf, "robot description")->capture_default_str();
+  app.add_option("--width", width, "camera image width (default: the URDF's)")->check(CLI::Range(1, 640));
+  app.add_option("--height", height, "camera image height (default: the URDF's)")->check(CLI::Range(1, 480));
+  app.add_option("--realtime", options.realtime_factor, "step on a timer at this real-time factor (0: lockstep)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--person-timeout", options.person_timeout, "s before reporting a missing person pose")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
+    const auto robot = sim::load_robot_model(urdf);
+    const auto render = sim::render_options(robot.camera, width, height);
+    sim::EpisodeSim env(scenario, robot, render);
+    participant.domain_id = domain;
+    participant.transport = dds::parse_transport_profile(transport);
+    follow::node::install_shutdown_handlers();
+    dds::Participant p(participant);
+    sim::SimBridgeNode node(p, env, render, options);
+    return node.spin();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim_bridge: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,70 @@
+// sim_frames: plays an episode of a scenario in one process (the oracle follower drives)
+// and writes camera frames and a top-down view of the episode as PNG files.
+//   sim_frames SCENARIO --out DIR [--steps 40] [--every 10] [--episode 0] [--width W --height H]
+#include <CLI/CLI.hpp>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "actor_driver/scenario_map.hpp"
+#include "sim_bridge/episode_sim.hpp"
+
+int main(int argc, char** argv) {
+  namespace sim = follow::sim;
+  CLI::App app{"sim_frames: camera frames and a top-down view of one episode, as PNG"};
+  std::string name, out, urdf = FOLLOW_DEFAULT_URDF;
+  int steps = 40, every = 10, width = 0, height = 0;
+  unsigned episode = 0;
+  app.add_option("scenario", name, "scenario name or file")->required();
+  app.add_option("--out", out, "folder for the PNG files")->required();
+  app.add_option("--steps", steps, "control steps to play")->capture_default_str()->check(CLI::Range(1, 10000));
+  app.add_option("--every", every, "write a frame every N steps")->capture_default_str()->check(CLI::Range(1, 10000));
+  app.add_option("--episode", episode, "episode index (its seeded variation)")->capture_default_str();
+  app.add_option("--width", width, "image width (default: the URDF camera's)")->check(CLI::Range(1, 640));
+  app.add_option("--height", height, "image height (default: the URDF camera's)")->check(CLI::Range(1, 480));
+  app.add_option("--urdf", urdf, "robot description")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+  try {
+    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(name));
+    const auto robot = sim::load_robot_model(urdf);
+    sim::EpisodeSim env(scenario, robot, sim::render_options(robot.camera, width, height));
+    std::filesystem::create_directories(out);
+    env.reset(scenario.seed, episode);
+    cv::Mat map = follow::actor::draw_scenario_map(scenario);
+    const follow::actor::MapOptions mo;
+    std::vector<cv::Point> path;
+    auto to_px = [&](double x, double y) {  // the map's own projection
+      const Eigen::Vector4d e = scenario.world.extent_xy();
+      return cv::Point(static_cast<int>((x - (e[0] - mo.margin)) * mo.pixels_per_metre),
+                       static_cast<int>(((e[3] + mo.margin) - y) * mo.pixels_per_metre) + 40);
+    };
+    std::vector<std::uint8_t> rgb;
+    for (int k = 0; k <= steps; ++k) {
+      if (k > 0) {
+        const int a = sim::oracle_action(env.state().robot, env.state().person.X_WH.translation());
+        env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
+      }
+      path.push_back(to_px(env.state().robot.x, env.state().robot.y));
+      if (k % every == 0) {
+        env.render(rgb);
+        const auto& o = robot.camera;
+        cv::Mat img(height > 0 ? height : o.height, width > 0 ? width : o.width, CV_8UC3, rgb.data());
+        cv::Mat bgr;
+        cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
+        char file[64];
+        std::snprintf(file, sizeof file, "frame_%04d.png", k);
+        cv::imwrite((std::filesystem::path(out) / file).string(), bgr);
+      }
+    }
+    cv::polylines(map, path, false, cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
+    cv::imwrite((std::filesystem::path(out) / "episode_topdown.png").string(), map);
+    std::printf("%s: %d steps, frames every %d, episode_topdown.png\n", out.c_str(), steps, every);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "sim_frames: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,4 @@
+<?xml version="1.0"?>
+<robot name="broken">
+  <link name="base_footprint">
+</robot>
