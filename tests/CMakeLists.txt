@@ -43,4 +43,13 @@ if(BUILD_TESTING)
     DEPS follow_dds::follow_node actor_driver::actor_driver_core
     DEFINITIONS ACTOR_DRIVER="${ACTOR_DRIVER_EXE}"
     TIMEOUT 120)
+
+  find_package(sim_bridge REQUIRED)
+  find_program(SIM_BRIDGE_EXE sim_bridge
+    HINTS "${sim_bridge_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_add_gtest(test_lockstep_graph
+    SOURCES episode/test_lockstep_graph.cpp
+    DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode
+    DEFINITIONS SIM_BRIDGE="${SIM_BRIDGE_EXE}" ACTOR_DRIVER="${ACTOR_DRIVER_EXE}" REWARD_MONITOR="${REWARD_MONITOR_EXE}"
+    TIMEOUT 180)
 endif()

@@ -1,0 +1,128 @@
+// The environment graph in lockstep over real DDS: sim_bridge, actor_driver and
+// reward_monitor as their own processes, this test as the policy (the oracle follower on
+// the odometry and person pose it hears). Every observation answers the command before
+// it, stamped with its step's time, and every step is judged.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <thread>
+
+#include "follow_dds/participant.hpp"
+#include "follow_dds/process.hpp"
+#include "follow_dds/topics.hpp"
+#include "follow_msgs/msg/ContactsPubSubTypes.h"
+#include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
+#include "follow_msgs/msg/EpisodeMetricsPubSubTypes.h"
+#include "follow_msgs/msg/StepRewardPubSubTypes.h"
+#include "follow_node/convert.hpp"
+#include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
+#include "geometry_msgs/msg/TwistPubSubTypes.h"
+#include "nav_msgs/msg/OdometryPubSubTypes.h"
+#include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "sim_bridge/episode_sim.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using follow::dds::QosPreset;
+namespace topics = follow::topics;
+namespace C = follow_msgs::msg::EpisodeControl_Constants;
+
+template <class R, class M>
+bool take_within(R& reader, M& msg, std::chrono::duration<double> timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (reader.take(msg)) return true;
+    reader.wait_for_data(50ms);
+  }
+  return false;
+}
+
+TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
+  const int domain = 140 + static_cast<int>(getpid() % 80);
+  const std::vector<std::string> common = {"--namespace", "/env0", "--domain", std::to_string(domain)};
+  const follow::proc::SpawnOptions env{{"ROS_LOCALHOST_ONLY=1", "LP_NUM_THREADS=0"}, false};
+  auto argv = [&](std::vector<std::string> a) {
+    a.insert(a.end(), common.begin(), common.end());
+    return a;
+  };
+  follow::proc::Child sim(argv({SIM_BRIDGE, "train_base_square"}), env);
+  follow::proc::Child actor(argv({ACTOR_DRIVER, "train_base_square"}), env);
+  follow::proc::Child judge(argv({REWARD_MONITOR, "--max-steps", "30"}), env);
+
+  follow::dds::ParticipantOptions o;
+  o.name = "test_policy";
+  o.domain_id = domain;
+  o.ros_namespace = "/env0";
+  o.localhost_only = true;
+  follow::dds::Participant p(o);
+  auto control = p.make_writer<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault);
+  auto cmd = p.make_writer<geometry_msgs::msg::TwistPubSubType>(topics::kCmdVel, QosPreset::kDefault);
+  auto image = p.make_reader<sensor_msgs::msg::ImagePubSubType>(topics::kCameraImage, QosPreset::kDefault, 4);
+  auto odom = p.make_reader<nav_msgs::msg::OdometryPubSubType>(topics::kOdom, QosPreset::kDefault, 16);
+  auto person = p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 16);
+  auto reward = p.make_reader<follow_msgs::msg::StepRewardPubSubType>(topics::kStepReward, QosPreset::kDefault, 64);
+  auto metrics = p.make_reader<follow_msgs::msg::EpisodeMetricsPubSubType>(topics::kEpisodeMetrics, QosPreset::kDefault);
+  control.wait_for_matched(3, 30s);  // the three nodes
+  cmd.wait_for_matched(1, 30s);
+  image.wait_for_matched(1, 30s);
+  reward.wait_for_matched(1, 30s);
+  std::this_thread::sleep_for(300ms);  // the nodes' own readers match each other too
+
+  follow_msgs::msg::EpisodeControl reset;
+  reset.command(C::RESET);
+  reset.episode(0);
+  reset.seed(77);
+  reset.scenario("train_base_square");
+  control.write(reset);
+
+  sensor_msgs::msg::Image img;
+  nav_msgs::msg::Odometry od;
+  geometry_msgs::msg::PoseStamped pp;
+  int judged = 0;
+  bool finished = false;
+  for (int k = 0; k <= 30 && !finished; ++k) {
+    const std::int64_t t = k * 500'000'000LL;
+    ASSERT_TRUE(take_within(image, img, 20s)) << "no image for step " << k;
+    ASSERT_EQ(follow::node::to_ns(img.header().stamp()), t) << "stale or early frame at step " << k;
+    EXPECT_EQ(img.width(), 128u);
+    EXPECT_EQ(img.encoding(), "rgb8");
+    ASSERT_EQ(img.data().size(), 128u * 128u * 3u);
+    ASSERT_TRUE(take_within(odom, od, 10s));
+    ASSERT_EQ(follow::node::to_ns(od.header().stamp()), t);
+    do {
+      ASSERT_TRUE(take_within(person, pp, 10s));
+    } while (follow::node::to_ns(pp.header().stamp()) < t);
+    ASSERT_EQ(follow::node::to_ns(pp.header().stamp()), t);
+    if (k > 0) {
+      follow_msgs::msg::StepReward r;
+      ASSERT_TRUE(take_within(reward, r, 10s)) << "step " << k << " was not judged";
+      EXPECT_EQ(r.step(), static_cast<std::uint32_t>(k));
+      EXPECT_EQ(follow::node::to_ns(r.header().stamp()), t);
+      ++judged;
+      finished = r.status() != follow_msgs::msg::StepReward_Constants::RUNNING;
+      if (finished) break;
+    }
+    follow::sim::BasePose robot{od.pose().pose().position().x(), od.pose().pose().position().y(),
+                                follow::node::yaw_of(od.pose().pose().orientation())};
+    const int a = follow::sim::oracle_action(
+        robot, Eigen::Vector3d(pp.pose().position().x(), pp.pose().position().y(), 0));
+    geometry_msgs::msg::Twist tw;
+    tw.linear().x(follow::sim::kPaperActions[a].linear);
+    tw.angular().z(follow::sim::kPaperActions[a].angular);
+    cmd.write(tw);
+  }
+  EXPECT_EQ(judged, 30);
+  follow_msgs::msg::EpisodeMetrics m;
+  ASSERT_TRUE(take_within(metrics, m, 10s));
+  EXPECT_FALSE(m.failed()) << "the oracle failed: cause " << static_cast<int>(m.cause());
+  EXPECT_EQ(m.length(), 30u);
+  EXPECT_GT(m.accumulated_reward(), 0.0);
+  for (auto* c : {&sim, &actor, &judge}) {
+    const auto s = c->stop();
+    EXPECT_TRUE(s.ok()) << s.describe();
+  }
+}
+
+}  // namespace
