@@ -38,6 +38,10 @@ follow_add_executable(sim_bridge
   SOURCES src/sim_bridge_node.cpp
   DEPS sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
 
+follow_add_executable(sim_bench
+  SOURCES bench/sim_bench.cpp
+  DEPS sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
+
 foreach(t robot_model physics renderer)
   follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS sim_bridge_core
     DEFINITIONS FOLLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")

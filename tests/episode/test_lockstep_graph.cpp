@@ -125,4 +125,50 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
   }
 }
 
+TEST(LockstepGraph, RealTimeModeStepsOnItsOwnAndBadCommandsAreRejected) {
+  const int domain = 60 + static_cast<int>(getpid() % 40);
+  const std::vector<std::string> common = {"--namespace", "/rt", "--domain", std::to_string(domain)};
+  const follow::proc::SpawnOptions env{{"ROS_LOCALHOST_ONLY=1", "LP_NUM_THREADS=0"}, false};
+  auto argv = [&](std::vector<std::string> a) {
+    a.insert(a.end(), common.begin(), common.end());
+    return a;
+  };
+  // Twenty times faster than real time: a 0.5 s step every 25 ms, holding the last command.
+  follow::proc::Child sim(argv({SIM_BRIDGE, "train_base_square", "--realtime", "20"}), env);
+  follow::proc::Child actor(argv({ACTOR_DRIVER, "train_base_square"}), env);
+  follow::dds::ParticipantOptions o;
+  o.name = "test_viewer";
+  o.domain_id = domain;
+  o.ros_namespace = "/rt";
+  o.localhost_only = true;
+  follow::dds::Participant p(o);
+  auto cmd = p.make_writer<geometry_msgs::msg::TwistPubSubType>(topics::kCmdVel, QosPreset::kDefault);
+  auto odom = p.make_reader<nav_msgs::msg::OdometryPubSubType>(topics::kOdom, QosPreset::kDefault, 64);
+  cmd.wait_for_matched(1, 30s);
+  odom.wait_for_matched(1, 30s);
+  geometry_msgs::msg::Twist bad;
+  bad.linear().x(std::nan(""));
+  cmd.write(bad);  // rejected: the base holds its last (zero) command
+  geometry_msgs::msg::Twist forward;
+  forward.linear().x(0.8);
+  cmd.write(forward);
+  nav_msgs::msg::Odometry od;
+  std::int64_t last = -1;
+  int seen = 0;
+  double fastest = 0.0;
+  for (int i = 0; i < 40; ++i) {
+    ASSERT_TRUE(take_within(odom, od, 10s)) << "real-time mode stopped publishing";
+    const std::int64_t t = follow::node::to_ns(od.header().stamp());
+    EXPECT_GT(t, last);
+    last = t;
+    fastest = std::max(fastest, od.twist().twist().linear().x());
+    ++seen;
+  }
+  EXPECT_EQ(seen, 40);
+  EXPECT_TRUE(std::isfinite(od.pose().pose().position().x()));
+  EXPECT_NEAR(fastest, 0.8, 1e-6);  // it took the valid command (until a wall stopped it)
+  EXPECT_FALSE(sim.poll().has_value());  // still running after the NaN
+  for (auto* c : {&sim, &actor}) EXPECT_TRUE(c->stop().ok());
+}
+
 }  // namespace

@@ -82,6 +82,13 @@ class SimBridgeNode {
 
  private:
   int spin_realtime() {
+    // Nobody starts the episode here: wait until actor_driver hears the clock.
+    while (!node::shutdown_requested() && (clock_.matched() < 1 || person_.matched() < 1)) {
+      problem_ = "waiting for actor_driver on " + clock_.topic();
+      report();
+      std::this_thread::sleep_for(20ms);
+    }
+    problem_.clear();
     episode_active_ = true;
     begin_episode(env_.scenario().seed, 0);
     auto next = std::chrono::steady_clock::now();
@@ -178,6 +185,7 @@ class SimBridgeNode {
   // The person's pose and gait stamped exactly t; older ones are dropped.
   std::optional<actor::PersonState> wait_person(std::int64_t t) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.person_timeout);
+    auto resend = std::chrono::steady_clock::now() + 1s;
     while (!node::shutdown_requested()) {
       geometry_msgs::msg::PoseStamped p;
       while (person_.take(p)) {
@@ -201,6 +209,12 @@ class SimBridgeNode {
           }
         }
         return st;
+      }
+      if (std::chrono::steady_clock::now() > resend) {
+        // A tick the actor never heard (it matched late): say it again; actor_driver
+        // answers every tick, and a repeat of the same time changes nothing.
+        publish_clock(t);
+        resend = std::chrono::steady_clock::now() + 1s;
       }
       if (std::chrono::steady_clock::now() > deadline) {
         problem_ = "waiting for the person's pose at t=" + std::to_string(static_cast<double>(t) * 1e-9) +

@@ -109,5 +109,26 @@ TEST_F(Render, LegsSwingWithTheWalkPhase) {
   EXPECT_EQ(a, c);  // one full cycle later: the same figure
 }
 
+TEST(Appearance, SeededPerEpisodeWithinTheScenarioRanges) {
+  const auto world = scenario::load_world(FOLLOW_SCENARIOS_WORLDS "/training_room.world");
+  scenario::Randomization r;
+  r.light_intensity = {0.6, 1.3};
+  r.light_direction_jitter = 0.4;
+  r.wall_colour_jitter = 0.15;
+  r.clothing_colours = true;
+  const Appearance a = draw_appearance(world, r, 9, 2), b = draw_appearance(world, r, 9, 2),
+                   c = draw_appearance(world, r, 9, 3);
+  EXPECT_EQ(a.light_scale, b.light_scale);
+  EXPECT_EQ(a.shirt.r, b.shirt.r);
+  EXPECT_NE(a.light_scale, c.light_scale);
+  EXPECT_GE(a.light_scale, 0.6);
+  EXPECT_LE(a.light_scale, 1.3);
+  EXPECT_NEAR(a.light_direction.norm(), 1.0, 1e-12);
+  EXPECT_LE(std::abs(a.wall_tint.r - 1.0), 0.15);
+  const Appearance plain = draw_appearance(world, {}, 9, 2);  // nothing randomised
+  EXPECT_EQ(plain.light_scale, 1.0);
+  EXPECT_EQ(plain.wall_tint.g, 1.0);
+}
+
 }  // namespace
 }  // namespace follow::sim
