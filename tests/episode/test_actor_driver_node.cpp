@@ -13,6 +13,7 @@
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
 #include "follow_msgs/msg/PersonGaitPubSubTypes.h"
 #include "follow_node/convert.hpp"
+#include "node_test_util.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "rosgraph_msgs/msg/ClockPubSubTypes.h"
@@ -26,18 +27,12 @@ namespace C = follow_msgs::msg::EpisodeControl_Constants;
 
 TEST(ActorDriverProcess, PublishesThePoseOfEveryTickAtItsTime) {
   const int domain = 20 + static_cast<int>(getpid() % 80);
-  follow::dds::ParticipantOptions o;
-  o.name = "test_clock";
-  o.domain_id = domain;
-  o.ros_namespace = "/env1";
-  o.localhost_only = true;
-  follow::dds::Participant p(o);
+  follow::dds::Participant p(follow::testing::participant_options("test_clock", domain, "/env1"));
   auto clock = p.make_writer<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16);
   auto control = p.make_writer<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault);
   auto pose = p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 64);
   auto gait = p.make_reader<follow_msgs::msg::PersonGaitPubSubType>(topics::kPersonGait, QosPreset::kDefault, 64);
-  follow::proc::Child node({ACTOR_DRIVER, "test_base_square", "--namespace", "/env1", "--domain", std::to_string(domain)},
-                           follow::proc::SpawnOptions{{"ROS_LOCALHOST_ONLY=1"}, false});
+  auto node = follow::testing::spawn_node({ACTOR_DRIVER, "test_base_square"}, "/env1", domain);
   clock.wait_for_matched(1, 20s);
   control.wait_for_matched(1, 20s);
   pose.wait_for_matched(1, 20s);

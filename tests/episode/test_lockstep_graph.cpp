@@ -16,6 +16,7 @@
 #include "follow_msgs/msg/EpisodeMetricsPubSubTypes.h"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "follow_node/convert.hpp"
+#include "node_test_util.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/TwistPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
@@ -29,34 +30,16 @@ using follow::dds::QosPreset;
 namespace topics = follow::topics;
 namespace C = follow_msgs::msg::EpisodeControl_Constants;
 
-template <class R, class M>
-bool take_within(R& reader, M& msg, std::chrono::duration<double> timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (reader.take(msg)) return true;
-    reader.wait_for_data(50ms);
-  }
-  return false;
-}
+using follow::testing::participant_options;
+using follow::testing::spawn_node;
+using follow::testing::take_within;
 
 TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
   const int domain = 140 + static_cast<int>(getpid() % 80);
-  const std::vector<std::string> common = {"--namespace", "/env0", "--domain", std::to_string(domain)};
-  const follow::proc::SpawnOptions env{{"ROS_LOCALHOST_ONLY=1", "LP_NUM_THREADS=0"}, false};
-  auto argv = [&](std::vector<std::string> a) {
-    a.insert(a.end(), common.begin(), common.end());
-    return a;
-  };
-  follow::proc::Child sim(argv({SIM_BRIDGE, "train_base_square"}), env);
-  follow::proc::Child actor(argv({ACTOR_DRIVER, "train_base_square"}), env);
-  follow::proc::Child judge(argv({REWARD_MONITOR, "--max-steps", "30"}), env);
-
-  follow::dds::ParticipantOptions o;
-  o.name = "test_policy";
-  o.domain_id = domain;
-  o.ros_namespace = "/env0";
-  o.localhost_only = true;
-  follow::dds::Participant p(o);
+  auto sim = spawn_node({SIM_BRIDGE, "train_base_square"}, "/env0", domain);
+  auto actor = spawn_node({ACTOR_DRIVER, "train_base_square"}, "/env0", domain);
+  auto judge = spawn_node({REWARD_MONITOR, "--max-steps", "30"}, "/env0", domain);
+  follow::dds::Participant p(participant_options("test_policy", domain, "/env0"));
   auto control = p.make_writer<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault);
   auto cmd = p.make_writer<geometry_msgs::msg::TwistPubSubType>(topics::kCmdVel, QosPreset::kDefault);
   auto image = p.make_reader<sensor_msgs::msg::ImagePubSubType>(topics::kCameraImage, QosPreset::kDefault, 4);
@@ -127,21 +110,10 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
 
 TEST(LockstepGraph, RealTimeModeStepsOnItsOwnAndBadCommandsAreRejected) {
   const int domain = 60 + static_cast<int>(getpid() % 40);
-  const std::vector<std::string> common = {"--namespace", "/rt", "--domain", std::to_string(domain)};
-  const follow::proc::SpawnOptions env{{"ROS_LOCALHOST_ONLY=1", "LP_NUM_THREADS=0"}, false};
-  auto argv = [&](std::vector<std::string> a) {
-    a.insert(a.end(), common.begin(), common.end());
-    return a;
-  };
   // Twenty times faster than real time: a 0.5 s step every 25 ms, holding the last command.
-  follow::proc::Child sim(argv({SIM_BRIDGE, "train_base_square", "--realtime", "20"}), env);
-  follow::proc::Child actor(argv({ACTOR_DRIVER, "train_base_square"}), env);
-  follow::dds::ParticipantOptions o;
-  o.name = "test_viewer";
-  o.domain_id = domain;
-  o.ros_namespace = "/rt";
-  o.localhost_only = true;
-  follow::dds::Participant p(o);
+  auto sim = spawn_node({SIM_BRIDGE, "train_base_square", "--realtime", "20"}, "/rt", domain);
+  auto actor = spawn_node({ACTOR_DRIVER, "train_base_square"}, "/rt", domain);
+  follow::dds::Participant p(participant_options("test_viewer", domain, "/rt"));
   auto cmd = p.make_writer<geometry_msgs::msg::TwistPubSubType>(topics::kCmdVel, QosPreset::kDefault);
   auto odom = p.make_reader<nav_msgs::msg::OdometryPubSubType>(topics::kOdom, QosPreset::kDefault, 64);
   cmd.wait_for_matched(1, 30s);

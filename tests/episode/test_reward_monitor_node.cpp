@@ -17,6 +17,7 @@
 #include "follow_msgs/msg/NodeStatusPubSubTypes.h"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "follow_node/convert.hpp"
+#include "node_test_util.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
 
@@ -37,12 +38,8 @@ class RewardMonitorProcess : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     csv_ = (dir_ / "episodes.csv").string();
-    follow::dds::ParticipantOptions o;
-    o.name = "test_driver";
-    o.domain_id = domain_;
-    o.ros_namespace = "/env0";
-    o.localhost_only = true;
-    participant_ = std::make_unique<follow::dds::Participant>(o);
+    participant_ = std::make_unique<follow::dds::Participant>(
+        follow::testing::participant_options("test_driver", domain_, "/env0"));
     auto& p = *participant_;
     control_.emplace(p.make_writer<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault));
     odom_.emplace(p.make_writer<nav_msgs::msg::OdometryPubSubType>(topics::kOdom, QosPreset::kDefault, 64));
@@ -51,9 +48,7 @@ class RewardMonitorProcess : public ::testing::Test {
     reward_.emplace(p.make_reader<follow_msgs::msg::StepRewardPubSubType>(topics::kStepReward, QosPreset::kDefault, 64));
     metrics_.emplace(p.make_reader<follow_msgs::msg::EpisodeMetricsPubSubType>(topics::kEpisodeMetrics, QosPreset::kDefault, 64));
     status_.emplace(p.make_reader<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus, QosPreset::kDefault));
-    node_.emplace(std::vector<std::string>{REWARD_MONITOR, "--namespace", "/env0", "--domain",
-                                           std::to_string(domain_), "--csv", csv_, "--max-steps", "4"},
-                  follow::proc::SpawnOptions{{"ROS_LOCALHOST_ONLY=1"}, false});
+    node_.emplace(follow::testing::spawn_node({REWARD_MONITOR, "--csv", csv_, "--max-steps", "4"}, "/env0", domain_));
     control_->wait_for_matched(1, 20s);
     odom_->wait_for_matched(1, 20s);
     person_->wait_for_matched(1, 20s);
@@ -102,12 +97,7 @@ class RewardMonitorProcess : public ::testing::Test {
   }
   follow_msgs::msg::StepReward next_reward() {
     follow_msgs::msg::StepReward r;
-    const auto deadline = std::chrono::steady_clock::now() + 10s;
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (reward_->take(r)) return r;
-      reward_->wait_for_data(100ms);
-    }
-    ADD_FAILURE() << "no step reward within 10 s";
+    if (!follow::testing::take_within(*reward_, r, 10s)) ADD_FAILURE() << "no step reward within 10 s";
     return r;
   }
 

@@ -1,0 +1,38 @@
+#pragma once
+// What the tests that run nodes as processes share: a loopback participant in the test's
+// own domain and namespace, a node spawned into the same, and taking with a timeout.
+#include <chrono>
+#include <string>
+#include <vector>
+
+#include "follow_dds/participant.hpp"
+#include "follow_dds/process.hpp"
+
+namespace follow::testing {
+
+inline dds::ParticipantOptions participant_options(const std::string& name, int domain, const std::string& ns) {
+  dds::ParticipantOptions o;
+  o.name = name;
+  o.domain_id = domain;
+  o.ros_namespace = ns;
+  o.localhost_only = true;
+  return o;
+}
+
+/// Spawns `argv` with --namespace and --domain appended, on loopback, one llvmpipe thread.
+inline proc::Child spawn_node(std::vector<std::string> argv, const std::string& ns, int domain) {
+  argv.insert(argv.end(), {"--namespace", ns, "--domain", std::to_string(domain)});
+  return proc::Child(argv, proc::SpawnOptions{{"ROS_LOCALHOST_ONLY=1", "LP_NUM_THREADS=0"}, false});
+}
+
+template <class Reader, class Message>
+bool take_within(Reader& reader, Message& msg, std::chrono::duration<double> timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (reader.take(msg)) return true;
+    reader.wait_for_data(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+}  // namespace follow::testing
