@@ -66,126 +66,118 @@ void wait_until_matched(const std::function<int()>& count, int want, Duration ti
                         const std::string& topic, const std::string& type, const char* peer);
 }  // namespace detail
 
-/// A typed writer on one ROS topic. Move-only; must not outlive its Participant.
-template <class PubSubType>
-class Writer {
+namespace detail {
+/// What a writer and a reader share: the entity, the publisher or subscriber that owns it
+/// (and deletes it), and the names. Move-only.
+template <class Owner, class Entity>
+class Endpoint {
  public:
-  using Message = typename PubSubType::type;
-
-  Writer(Writer&& other) noexcept { *this = std::move(other); }
-  Writer& operator=(Writer&& other) noexcept {
-    std::swap(publisher_, other.publisher_);
-    std::swap(writer_, other.writer_);
-    std::swap(topic_, other.topic_);
-    std::swap(type_, other.type_);
+  Endpoint(Endpoint&& other) noexcept { swap(other); }
+  Endpoint& operator=(Endpoint&& other) noexcept {
+    swap(other);
     return *this;
   }
-  Writer(const Writer&) = delete;
-  Writer& operator=(const Writer&) = delete;
-  ~Writer() {
-    if (writer_ != nullptr) publisher_->delete_datawriter(writer_);
-  }
-
-  /// Publishes one sample; false if the middleware refused it (e.g. history full).
-  bool write(const Message& message) {
-    return writer_->write(const_cast<Message*>(&message));
-  }
-  /// Number of readers matched now.
-  int matched() const {
-    eprosima::fastdds::dds::PublicationMatchedStatus status;
-    writer_->get_publication_matched_status(status);
-    return status.current_count;
-  }
-  /// Waits until at least `count` readers match; throws TimeoutError naming the topic.
-  void wait_for_matched(int count, Duration timeout) const {
-    detail::wait_until_matched([this] { return matched(); }, count, timeout, topic_, type_,
-                               "subscriber");
-  }
-  /// Waits until every matched reliable reader acknowledged what was written.
-  bool wait_for_acknowledgments(Duration timeout) {
-    return writer_->wait_for_acknowledgments(to_dds(timeout)) == ReturnCode::RETCODE_OK;
+  Endpoint(const Endpoint&) = delete;
+  Endpoint& operator=(const Endpoint&) = delete;
+  ~Endpoint() {
+    if (entity_ != nullptr) destroy(owner_, entity_);
   }
   const std::string& topic() const { return topic_; }
   const std::string& type_name() const { return type_; }
 
- private:
-  friend class Participant;
+ protected:
   using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
-  static eprosima::fastrtps::Duration_t to_dds(Duration d) { return {d.count()}; }
-  Writer(eprosima::fastdds::dds::Publisher* publisher, eprosima::fastdds::dds::DataWriter* writer,
-         std::string topic, std::string type)
-      : publisher_(publisher), writer_(writer), topic_(std::move(topic)), type_(std::move(type)) {}
+  Endpoint(Owner* owner, Entity* entity, std::string topic, std::string type)
+      : owner_(owner), entity_(entity), topic_(std::move(topic)), type_(std::move(type)) {}
+  Owner* owner_ = nullptr;
+  Entity* entity_ = nullptr;
 
-  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
-  eprosima::fastdds::dds::DataWriter* writer_ = nullptr;
+ private:
+  static void destroy(eprosima::fastdds::dds::Publisher* p, eprosima::fastdds::dds::DataWriter* w) {
+    p->delete_datawriter(w);
+  }
+  static void destroy(eprosima::fastdds::dds::Subscriber* s, eprosima::fastdds::dds::DataReader* r) {
+    s->delete_datareader(r);
+  }
+  void swap(Endpoint& other) noexcept {
+    std::swap(owner_, other.owner_);
+    std::swap(entity_, other.entity_);
+    std::swap(topic_, other.topic_);
+    std::swap(type_, other.type_);
+  }
   std::string topic_;
   std::string type_;
+};
+}  // namespace detail
+
+/// A typed writer on one ROS topic. Move-only; must not outlive its Participant.
+template <class PubSubType>
+class Writer : public detail::Endpoint<eprosima::fastdds::dds::Publisher, eprosima::fastdds::dds::DataWriter> {
+ public:
+  using Message = typename PubSubType::type;
+
+  /// Publishes one sample; false if the middleware refused it (e.g. history full).
+  bool write(const Message& message) { return entity_->write(const_cast<Message*>(&message)); }
+  /// Number of readers matched now.
+  int matched() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    entity_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  /// Waits until at least `count` readers match; throws TimeoutError naming the topic.
+  void wait_for_matched(int count, Duration timeout) const {
+    detail::wait_until_matched([this] { return matched(); }, count, timeout, topic(), type_name(), "subscriber");
+  }
+  /// Waits until every matched reliable reader acknowledged what was written.
+  bool wait_for_acknowledgments(Duration timeout) {
+    return entity_->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(timeout.count())) ==
+           ReturnCode::RETCODE_OK;
+  }
+
+ private:
+  friend class Participant;
+  using Endpoint::Endpoint;
 };
 
 /// A typed reader on one ROS topic. Move-only; must not outlive its Participant.
 template <class PubSubType>
-class Reader {
+class Reader : public detail::Endpoint<eprosima::fastdds::dds::Subscriber, eprosima::fastdds::dds::DataReader> {
  public:
   using Message = typename PubSubType::type;
-
-  Reader(Reader&& other) noexcept { *this = std::move(other); }
-  Reader& operator=(Reader&& other) noexcept {
-    std::swap(subscriber_, other.subscriber_);
-    std::swap(reader_, other.reader_);
-    std::swap(topic_, other.topic_);
-    std::swap(type_, other.type_);
-    return *this;
-  }
-  Reader(const Reader&) = delete;
-  Reader& operator=(const Reader&) = delete;
-  ~Reader() {
-    if (reader_ != nullptr) subscriber_->delete_datareader(reader_);
-  }
 
   /// Takes the oldest unread sample into `out`; false when none is waiting.
   /// Samples that carry no data (a writer went away) are skipped.
   bool take(Message& out) {
     eprosima::fastdds::dds::SampleInfo info;
-    while (reader_->take_next_sample(&out, &info) == ReturnCode::RETCODE_OK) {
+    while (entity_->take_next_sample(&out, &info) == ReturnCode::RETCODE_OK) {
       if (info.valid_data) return true;
     }
     return false;
   }
   /// Waits up to `timeout` for an unread sample; true when one is there.
   bool wait_for_data(Duration timeout) {
-    return reader_->wait_for_unread_message(eprosima::fastrtps::Duration_t(timeout.count()));
+    return entity_->wait_for_unread_message(eprosima::fastrtps::Duration_t(timeout.count()));
   }
   /// Number of writers matched now.
   int matched() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus status;
-    reader_->get_subscription_matched_status(status);
+    entity_->get_subscription_matched_status(status);
     return status.current_count;
   }
   /// Waits until at least `count` writers match; throws TimeoutError naming the topic.
   void wait_for_matched(int count, Duration timeout) const {
-    detail::wait_until_matched([this] { return matched(); }, count, timeout, topic_, type_,
-                               "publisher");
+    detail::wait_until_matched([this] { return matched(); }, count, timeout, topic(), type_name(), "publisher");
   }
-  const std::string& topic() const { return topic_; }
-  const std::string& type_name() const { return type_; }
   /// Triggers when data is available, for a Waiter.
   eprosima::fastdds::dds::StatusCondition& data_condition() {
-    auto& condition = reader_->get_statuscondition();
+    auto& condition = entity_->get_statuscondition();
     condition.set_enabled_statuses(eprosima::fastdds::dds::StatusMask::data_available());
     return condition;
   }
 
  private:
   friend class Participant;
-  using ReturnCode = eprosima::fastrtps::types::ReturnCode_t;
-  Reader(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader,
-         std::string topic, std::string type)
-      : subscriber_(subscriber), reader_(reader), topic_(std::move(topic)), type_(std::move(type)) {}
-
-  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
-  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  std::string topic_;
-  std::string type_;
+  using Endpoint::Endpoint;
 };
 
 /// One DDS domain participant with a publisher and a subscriber. Entity creation
