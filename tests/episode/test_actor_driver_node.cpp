@@ -32,6 +32,7 @@ TEST(ActorDriverProcess, PublishesThePoseOfEveryTickAtItsTime) {
   auto control = p.make_writer<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault);
   auto pose = p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 64);
   auto gait = p.make_reader<follow_msgs::msg::PersonGaitPubSubType>(topics::kPersonGait, QosPreset::kDefault, 64);
+  auto node_status = p.make_reader<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus, QosPreset::kDefault, 64);
   auto node = follow::testing::spawn_node({ACTOR_DRIVER, "test_base_square"}, "/env1", domain);
   clock.wait_for_matched(1, 20s);
   control.wait_for_matched(1, 20s);
@@ -42,7 +43,7 @@ TEST(ActorDriverProcess, PublishesThePoseOfEveryTickAtItsTime) {
   reset.episode(3);
   reset.seed(1001);
   control.write(reset);
-  std::this_thread::sleep_for(300ms);
+  ASSERT_TRUE(follow::testing::wait_for_resets(node_status, {"actor_driver"}, 1, 20s));
 
   // What the core says, for the same scenario, seed and episode.
   const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario("test_base_square"));

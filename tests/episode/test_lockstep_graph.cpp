@@ -47,6 +47,7 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
   auto person = p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 16);
   auto reward = p.make_reader<follow_msgs::msg::StepRewardPubSubType>(topics::kStepReward, QosPreset::kDefault, 64);
   auto metrics = p.make_reader<follow_msgs::msg::EpisodeMetricsPubSubType>(topics::kEpisodeMetrics, QosPreset::kDefault);
+  auto status = p.make_reader<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus, QosPreset::kDefault, 64);
   control.wait_for_matched(3, 30s);  // the three nodes
   cmd.wait_for_matched(1, 30s);
   image.wait_for_matched(1, 30s);
@@ -59,6 +60,10 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
   reset.seed(77);
   reset.scenario("train_base_square");
   control.write(reset);
+  ASSERT_TRUE(follow::testing::wait_for_resets(status, {"sim_bridge", "actor_driver", "reward_monitor"}, 1, 20s));
+  follow_msgs::msg::EpisodeControl start = reset;
+  start.command(C::START);
+  control.write(start);
 
   sensor_msgs::msg::Image img;
   nav_msgs::msg::Odometry od;

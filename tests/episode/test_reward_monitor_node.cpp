@@ -29,6 +29,7 @@ using follow::dds::QosPreset;
 namespace topics = follow::topics;
 
 constexpr std::int64_t kStep = 500'000'000;
+namespace C = follow_msgs::msg::EpisodeControl_Constants;
 
 class RewardMonitorProcess : public ::testing::Test {
  protected:
@@ -71,6 +72,9 @@ class RewardMonitorProcess : public ::testing::Test {
     c.seed(1000 + episode);
     c.scenario("unit_square");
     control_->write(c);
+    if (command == C::RESET) {
+      ASSERT_TRUE(follow::testing::wait_for_resets(*status_, {"reward_monitor"}, ++resets_, 20s));
+    }
   }
   // One step's parts: robot at the origin facing +x, person at (px, py).
   void step(std::int64_t t, double px, double py, std::uint8_t contact_kind = 0, double robot_x = 0.0) {
@@ -102,6 +106,7 @@ class RewardMonitorProcess : public ::testing::Test {
   }
 
   int domain_ = 0;
+  std::uint32_t resets_ = 0;
   fs::path dir_;
   std::string csv_;
   std::unique_ptr<follow::dds::Participant> participant_;
@@ -115,12 +120,10 @@ class RewardMonitorProcess : public ::testing::Test {
   std::optional<follow::proc::Child> node_;
 };
 
-namespace C = follow_msgs::msg::EpisodeControl_Constants;
 namespace S = follow_msgs::msg::StepReward_Constants;
 
 TEST_F(RewardMonitorProcess, JudgesAnEpisodeAndWritesItsMetrics) {
   control(C::RESET, 0);
-  std::this_thread::sleep_for(200ms);
   step(0, 2.0, 0.0);  // initial state: not judged
   step(kStep, 3.0, 0.0);
   const auto r1 = next_reward();
@@ -160,7 +163,6 @@ TEST_F(RewardMonitorProcess, JudgesAnEpisodeAndWritesItsMetrics) {
 
 TEST_F(RewardMonitorProcess, CollisionFailsAndMalformedInputIsRejectedNotFatal) {
   control(C::RESET, 5);
-  std::this_thread::sleep_for(200ms);
   step(0, 2.0, 0.0);
   // A robot pose with NaN: rejected, so step 1 waits for a valid robot pose.
   step(kStep, 2.0, 0.0, 0, std::nan(""));

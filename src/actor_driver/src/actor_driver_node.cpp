@@ -50,9 +50,9 @@ class ActorDriverNode {
       while (control_.take(c)) on_control(c);
       rosgraph_msgs::msg::Clock tick;
       while (clock_.take(tick)) on_clock(node::to_ns(tick.clock()));
-      status_.report(node::NodeState::kRunning, episode_index_, steps_, rejected_);
+      status_.report(node::NodeState::kRunning, {episode_index_, steps_, resets_, rejected_});
     }
-    status_.report(node::NodeState::kStopping, episode_index_, steps_, rejected_, "shutdown", true);
+    status_.report(node::NodeState::kStopping, {episode_index_, steps_, resets_, rejected_}, "shutdown", true);
     return 0;
   }
 
@@ -63,6 +63,7 @@ class ActorDriverNode {
       variation_ = draw_variation(scenario_.randomize, c.seed(), c.episode());
       reset_pending_ = true;  // the episode's clock origin is its next tick
       steps_ = 0;
+      ++resets_;
     } else if (c.command() == control::START) {
       start_pending_ = true;
     } else if (c.command() != control::STOP) {
@@ -117,6 +118,7 @@ class ActorDriverNode {
   bool start_pending_ = false;
   std::uint32_t episode_index_ = 0;
   std::uint32_t steps_ = 0;
+  std::uint32_t resets_ = 0;
   std::uint64_t rejected_ = 0;
 
   dds::Reader<rosgraph_msgs::msg::ClockPubSubType> clock_;

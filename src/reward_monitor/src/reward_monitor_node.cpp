@@ -58,6 +58,7 @@ void RewardMonitorNode::on_control(const EpisodeControl& c) {
   switch (c.command()) {
     case control::RESET:
       monitor_.reset({c.episode(), c.attempt(), c.seed(), c.scenario()});
+      ++resets_;
       break;
     case control::START:
       break;  // judging begins with the initial state the simulator publishes on reset
@@ -163,11 +164,12 @@ int RewardMonitorNode::spin() {
     const auto& counts = monitor_.parts().counts();
     const std::uint64_t unpaired = counts.incomplete_dropped + counts.stale + counts.repeated + counts.overflow;
     const auto state = monitor_.state() == MonitorState::kRunning ? node::NodeState::kRunning : node::NodeState::kReady;
-    status_.report(state, monitor_.episode().episode, static_cast<std::uint32_t>(monitor_.steps()),
-                   rejected_ + unpaired);
+    status_.report(state, {monitor_.episode().episode, static_cast<std::uint32_t>(monitor_.steps()), resets_,
+                           rejected_ + unpaired});
   }
-  status_.report(node::NodeState::kStopping, monitor_.episode().episode,
-                 static_cast<std::uint32_t>(monitor_.steps()), rejected_, "shutdown", true);
+  status_.report(node::NodeState::kStopping,
+                 {monitor_.episode().episode, static_cast<std::uint32_t>(monitor_.steps()), resets_, rejected_},
+                 "shutdown", true);
   return 0;
 }
 

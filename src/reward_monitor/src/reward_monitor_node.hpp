@@ -47,6 +47,7 @@ class RewardMonitorNode {
   EpisodeMonitor monitor_;
   std::unique_ptr<EpisodeCsv> csv_;
   std::uint64_t rejected_ = 0;
+  std::uint32_t resets_ = 0;
   std::string last_problem_;
 };
 

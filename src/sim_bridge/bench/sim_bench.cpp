@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -20,6 +21,7 @@
 #include "follow_dds/process.hpp"
 #include "follow_dds/topics.hpp"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
+#include "follow_msgs/msg/NodeStatusPubSubTypes.h"
 #include "follow_node/convert.hpp"
 #include "geometry_msgs/msg/TwistPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
@@ -105,6 +107,8 @@ int main(int argc, char** argv) {
     auto cmd = p.make_writer<geometry_msgs::msg::TwistPubSubType>(follow::topics::kCmdVel, follow::dds::QosPreset::kDefault);
     auto image = p.make_reader<sensor_msgs::msg::ImagePubSubType>(follow::topics::kCameraImage,
                                                                  follow::dds::QosPreset::kDefault, 4);
+    auto status = p.make_reader<follow_msgs::msg::NodeStatusPubSubType>(follow::topics::kNodeStatus,
+                                                                       follow::dds::QosPreset::kDefault, 64);
     control.wait_for_matched(2, 30s);
     cmd.wait_for_matched(1, 30s);
     image.wait_for_matched(1, 30s);
@@ -113,6 +117,17 @@ int main(int argc, char** argv) {
     reset.command(follow_msgs::msg::EpisodeControl_Constants::RESET);
     reset.seed(scenario.seed);
     control.write(reset);
+    // START once both nodes have handled the RESET.
+    std::map<std::string, std::uint32_t> resets;
+    for (auto t0 = Clock::now(); resets["sim_bridge"] < 1 || resets["actor_driver"] < 1;) {
+      if (Clock::now() - t0 > 20s) throw std::runtime_error("the nodes did not acknowledge the RESET");
+      follow_msgs::msg::NodeStatus st;
+      while (status.take(st)) resets[st.node()] = std::max(resets[st.node()], st.resets_handled());
+      status.wait_for_data(50ms);
+    }
+    follow_msgs::msg::EpisodeControl start = reset;
+    start.command(follow_msgs::msg::EpisodeControl_Constants::START);
+    control.write(start);
     sensor_msgs::msg::Image img;
     if (!image.wait_for_data(20s) || !image.take(img)) throw std::runtime_error("sim_bridge sent no first frame");
     std::vector<double> lockstep_ms;

@@ -1,4 +1,5 @@
 // sim_bridge: the simulator node of one environment instance. In lockstep (the default)
+// RESET prepares an episode and START publishes its initial observation at t = 0; then
 // each velocity command advances exactly one control period: clock(t), the person's pose
 // at t from actor_driver, the physics step with the person there, the frame rendered
 // after it; then image, odometry, TF and contacts, all stamped t. In real time it steps
@@ -76,11 +77,13 @@ class SimBridgeNode {
       while (cmd_.take(cmd)) on_command(cmd);
       report();
     }
-    status_.report(node::NodeState::kStopping, episode_, steps_, rejected_, "shutdown", true);
+    status_.report(node::NodeState::kStopping, progress(), "shutdown", true);
     return 0;
   }
 
  private:
+  node::Progress progress() const { return {episode_, steps_, resets_, rejected_}; }
+
   int spin_realtime() {
     // Nobody starts the episode here: wait until actor_driver hears the clock.
     while (!node::shutdown_requested() && (clock_.matched() < 1 || person_.matched() < 1)) {
@@ -89,8 +92,8 @@ class SimBridgeNode {
       std::this_thread::sleep_for(20ms);
     }
     problem_.clear();
-    episode_active_ = true;
-    begin_episode(env_.scenario().seed, 0);
+    prepare_episode(env_.scenario().seed, 0);
+    start_episode();
     auto next = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration<double>(env_.scenario().control_period / options_.realtime_factor);
     geometry_msgs::msg::Twist held;
@@ -106,13 +109,12 @@ class SimBridgeNode {
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
       std::this_thread::sleep_until(next);  // pacing is the loop's, not the simulation's
     }
-    status_.report(node::NodeState::kStopping, episode_, steps_, rejected_, "shutdown", true);
+    status_.report(node::NodeState::kStopping, progress(), "shutdown", true);
     return 0;
   }
 
   void report() {
-    status_.report(episode_active_ ? node::NodeState::kRunning : node::NodeState::kReady, episode_, steps_, rejected_,
-                   problem_);
+    status_.report(episode_active_ ? node::NodeState::kRunning : node::NodeState::kReady, progress(), problem_);
   }
 
   void reject(const std::string& why) {
@@ -132,28 +134,40 @@ class SimBridgeNode {
 
   void on_control(const follow_msgs::msg::EpisodeControl& c) {
     if (c.command() == control::RESET) {
-      episode_active_ = true;
-      begin_episode(c.seed(), c.episode());
+      prepare_episode(c.seed(), c.episode());
+      if (options_.realtime_factor > 0) start_episode();  // nobody steps it: it runs at once
+    } else if (c.command() == control::START) {
+      if (!prepared_) reject("START without a RESET before it");
+      else start_episode();
     } else if (c.command() == control::STOP) {
       episode_active_ = false;
-    } else if (c.command() != control::START) {
+      prepared_ = false;
+    } else {
       reject("episode control with unknown command " + std::to_string(c.command()));
     }
   }
 
   void on_command(const geometry_msgs::msg::Twist& cmd) {
     if (!episode_active_) {
-      reject("a velocity command outside an episode (send RESET first)");
+      reject("a velocity command outside an episode (send RESET, then START)");
       return;
     }
     if (!valid(cmd)) return;
     advance(cmd.linear().x(), cmd.angular().z());
   }
 
-  void begin_episode(std::uint64_t seed, std::uint32_t episode) {
+  void prepare_episode(std::uint64_t seed, std::uint32_t episode) {
     episode_ = episode;
     steps_ = 0;
+    episode_active_ = false;
     env_.reset(seed, episode);
+    prepared_ = true;
+    ++resets_;
+  }
+
+  void start_episode() {
+    prepared_ = false;
+    episode_active_ = true;
     // Stale person poses of the last episode must not answer this one's clock.
     geometry_msgs::msg::PoseStamped old;
     while (person_.take(old)) {}
@@ -311,6 +325,8 @@ class SimBridgeNode {
   std::uint32_t episode_ = 0;
   std::uint32_t steps_ = 0;
   std::uint64_t rejected_ = 0;
+  std::uint32_t resets_ = 0;
+  bool prepared_ = false;
   bool episode_active_ = false;
   std::string problem_;
 };

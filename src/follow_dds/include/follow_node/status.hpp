@@ -13,13 +13,20 @@ namespace follow::node {
 
 enum class NodeState : std::uint8_t { kStarting = 0, kReady = 1, kRunning = 2, kError = 3, kStopping = 4 };
 
+struct Progress {
+  std::uint32_t episode = 0;
+  std::uint32_t step = 0;
+  std::uint32_t resets_handled = 0;
+  std::uint64_t rejected = 0;
+};
+
 class StatusReporter {
  public:
   StatusReporter(dds::Participant& participant, std::string node_name,
                  std::chrono::milliseconds period = std::chrono::milliseconds(250));
-  /// Publishes when the period has passed or the state changed (or `force`).
-  void report(NodeState state, std::uint32_t episode, std::uint32_t step, std::uint64_t rejected,
-              const std::string& message = {}, bool force = false);
+  /// Publishes when the period has passed, or at once when the state, the message, the
+  /// episode or the resets handled changed (or `force`).
+  void report(NodeState state, const Progress& progress, const std::string& message = {}, bool force = false);
 
  private:
   dds::Writer<follow_msgs::msg::NodeStatusPubSubType> writer_;

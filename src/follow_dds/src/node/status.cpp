@@ -15,18 +15,19 @@ StatusReporter::StatusReporter(dds::Participant& participant, std::string node_n
   msg_.pid(static_cast<std::uint32_t>(getpid()));
 }
 
-void StatusReporter::report(NodeState state, std::uint32_t episode, std::uint32_t step,
-                            std::uint64_t rejected, const std::string& message, bool force) {
+void StatusReporter::report(NodeState state, const Progress& progress, const std::string& message, bool force) {
   const auto now = std::chrono::steady_clock::now();
-  const bool changed = first_ || msg_.state() != static_cast<std::uint8_t>(state) || msg_.message() != message;
+  const bool changed = first_ || msg_.state() != static_cast<std::uint8_t>(state) || msg_.message() != message ||
+                       msg_.episode() != progress.episode || msg_.resets_handled() != progress.resets_handled;
   if (!force && !changed && now - last_ < period_) return;
   first_ = false;
   last_ = now;
   msg_.state(static_cast<std::uint8_t>(state));
   msg_.heartbeat(msg_.heartbeat() + 1);
-  msg_.episode(episode);
-  msg_.step(step);
-  msg_.rejected_messages(rejected);
+  msg_.episode(progress.episode);
+  msg_.step(progress.step);
+  msg_.resets_handled(progress.resets_handled);
+  msg_.rejected_messages(progress.rejected);
   msg_.message(message);
   writer_.write(msg_);
 }
