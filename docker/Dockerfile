@@ -9,4 +9,4 @@ RUN colcon build --event-handlers console_cohesion-
 ENV LP_NUM_THREADS=0
 # Results of a run go to /results; mount a host folder there to keep them.
 VOLUME ["/results"]
-CMD ["bash", "-c", ". install/setup.bash && follow_dds_bench --json /results/dds_bench.json"]
+CMD ["bash", "-c", ". install/setup.bash && orchestrator eval --out /results/test_base_square-oracle"]

@@ -52,4 +52,13 @@ if(BUILD_TESTING)
     DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode
     DEFINITIONS SIM_BRIDGE="${SIM_BRIDGE_EXE}" ACTOR_DRIVER="${ACTOR_DRIVER_EXE}" REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 180)
+
+  find_package(orchestrator REQUIRED)
+  find_program(ORCHESTRATOR_EXE orchestrator
+    HINTS "${orchestrator_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_add_gtest(test_orchestrator
+    SOURCES episode/test_orchestrator.cpp
+    DEPS follow_dds::follow_dds reward_monitor::reward_monitor_core
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
+    TIMEOUT 240)
 endif()

@@ -25,7 +25,9 @@ inline dds::ParticipantOptions participant_options(const std::string& name, int 
 /// Spawns `argv` with --namespace and --domain appended, on loopback, one llvmpipe thread.
 inline proc::Child spawn_node(std::vector<std::string> argv, const std::string& ns, int domain) {
   argv.insert(argv.end(), {"--namespace", ns, "--domain", std::to_string(domain)});
-  return proc::Child(argv, proc::SpawnOptions{{"ROS_LOCALHOST_ONLY=1", "LP_NUM_THREADS=0"}, false});
+  proc::SpawnOptions options;
+  options.env = {"ROS_LOCALHOST_ONLY=1", "LP_NUM_THREADS=0"};
+  return proc::Child(argv, options);
 }
 
 template <class Reader, class Message>
@@ -50,6 +52,23 @@ inline bool wait_for_resets(dds::Reader<follow_msgs::msg::NodeStatusPubSubType>&
     while (status.take(s)) seen[s.node()] = std::max(seen[s.node()], s.resets_handled());
     bool all = true;
     for (const auto& n : nodes) all = all && seen[n] >= resets;
+    if (all) return true;
+    status.wait_for_data(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
+/// Waits until every node in `nodes` says its readers have all matched a writer (DDS
+/// drops what is written before a reader matches). False on timeout.
+inline bool wait_for_connected(dds::Reader<follow_msgs::msg::NodeStatusPubSubType>& status,
+                               const std::set<std::string>& nodes, std::chrono::duration<double> timeout) {
+  std::map<std::string, bool> connected;
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  follow_msgs::msg::NodeStatus s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    while (status.take(s)) connected[s.node()] = s.connected();
+    bool all = true;
+    for (const auto& n : nodes) all = all && connected[n];
     if (all) return true;
     status.wait_for_data(std::chrono::milliseconds(50));
   }

@@ -76,7 +76,7 @@ TEST(ActorDriverProcess, PublishesThePoseOfEveryTickAtItsTime) {
 }
 
 TEST(ActorDriverProcess, UnknownScenarioIsOneLineAndNonZeroExit) {
-  follow::proc::Child c({ACTOR_DRIVER, "no_such_scenario"}, follow::proc::SpawnOptions{{}, false});
+  follow::proc::Child c({ACTOR_DRIVER, "no_such_scenario"});
   const auto s = c.wait_for(20s);
   ASSERT_TRUE(s.has_value());
   EXPECT_EQ(s->code, 1);

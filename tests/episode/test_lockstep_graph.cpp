@@ -52,7 +52,7 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
   cmd.wait_for_matched(1, 30s);
   image.wait_for_matched(1, 30s);
   reward.wait_for_matched(1, 30s);
-  std::this_thread::sleep_for(300ms);  // the nodes' own readers match each other too
+  ASSERT_TRUE(follow::testing::wait_for_connected(status, {"sim_bridge", "actor_driver", "reward_monitor"}, 30s));
 
   follow_msgs::msg::EpisodeControl reset;
   reset.command(C::RESET);
@@ -83,14 +83,16 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
       ASSERT_TRUE(take_within(person, pp, 10s));
     } while (follow::node::to_ns(pp.header().stamp()) < t);
     ASSERT_EQ(follow::node::to_ns(pp.header().stamp()), t);
+    follow_msgs::msg::StepReward r;  // step 0 is the initial state, answered but not judged
+    ASSERT_TRUE(take_within(reward, r, 10s)) << "step " << k << " got no answer";
+    EXPECT_EQ(r.step(), static_cast<std::uint32_t>(k));
+    EXPECT_EQ(follow::node::to_ns(r.header().stamp()), t);
     if (k > 0) {
-      follow_msgs::msg::StepReward r;
-      ASSERT_TRUE(take_within(reward, r, 10s)) << "step " << k << " was not judged";
-      EXPECT_EQ(r.step(), static_cast<std::uint32_t>(k));
-      EXPECT_EQ(follow::node::to_ns(r.header().stamp()), t);
       ++judged;
       finished = r.status() != follow_msgs::msg::StepReward_Constants::RUNNING;
       if (finished) break;
+    } else {
+      EXPECT_DOUBLE_EQ(r.reward(), 0.0);
     }
     follow::sim::BasePose robot{od.pose().pose().position().x(), od.pose().pose().position().y(),
                                 follow::node::yaw_of(od.pose().pose().orientation())};

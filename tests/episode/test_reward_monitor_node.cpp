@@ -124,7 +124,11 @@ namespace S = follow_msgs::msg::StepReward_Constants;
 
 TEST_F(RewardMonitorProcess, JudgesAnEpisodeAndWritesItsMetrics) {
   control(C::RESET, 0);
-  step(0, 2.0, 0.0);  // initial state: not judged
+  step(0, 2.0, 0.0);  // initial state: answered as step 0, not judged
+  const auto r0 = next_reward();
+  EXPECT_EQ(r0.step(), 0u);
+  EXPECT_DOUBLE_EQ(r0.reward(), 0.0);
+  EXPECT_DOUBLE_EQ(r0.distance(), 2.0);
   step(kStep, 3.0, 0.0);
   const auto r1 = next_reward();
   EXPECT_EQ(r1.step(), 1u);
@@ -164,6 +168,7 @@ TEST_F(RewardMonitorProcess, JudgesAnEpisodeAndWritesItsMetrics) {
 TEST_F(RewardMonitorProcess, CollisionFailsAndMalformedInputIsRejectedNotFatal) {
   control(C::RESET, 5);
   step(0, 2.0, 0.0);
+  EXPECT_EQ(next_reward().step(), 0u);  // the initial state
   // A robot pose with NaN: rejected, so step 1 waits for a valid robot pose.
   step(kStep, 2.0, 0.0, 0, std::nan(""));
   // Parts of step 2 carry different times: the person's is at 2.5 steps, never paired.
@@ -178,7 +183,7 @@ TEST_F(RewardMonitorProcess, CollisionFailsAndMalformedInputIsRejectedNotFatal) 
   person_->write(p);
   std::this_thread::sleep_for(300ms);
   follow_msgs::msg::StepReward none;
-  EXPECT_FALSE(reward_->take(none)) << "a step was judged from unpaired or rejected parts";
+  EXPECT_FALSE(reward_->take(none)) << "a step was answered from unpaired or rejected parts";
 
   step(3 * kStep, 2.0, 0.0, 1 /* WALL */);
   const auto r = next_reward();

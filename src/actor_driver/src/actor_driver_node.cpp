@@ -34,8 +34,8 @@ class ActorDriverNode {
         clock_(p.make_reader<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16)),
         control_(p.make_reader<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl,
                                                                           QosPreset::kDefault)),
-        pose_(p.make_writer<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 64)),
-        gait_(p.make_writer<follow_msgs::msg::PersonGaitPubSubType>(topics::kPersonGait, QosPreset::kDefault, 64)),
+        pose_(p.make_writer<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 16)),
+        gait_(p.make_writer<follow_msgs::msg::PersonGaitPubSubType>(topics::kPersonGait, QosPreset::kDefault, 16)),
         status_(p, "actor_driver") {
     waiter_.add(clock_);
     waiter_.add(control_);
@@ -50,16 +50,19 @@ class ActorDriverNode {
       while (control_.take(c)) on_control(c);
       rosgraph_msgs::msg::Clock tick;
       while (clock_.take(tick)) on_clock(node::to_ns(tick.clock()));
-      status_.report(node::NodeState::kRunning, {episode_index_, steps_, resets_, rejected_});
+      status_.report(node::NodeState::kRunning, {episode_index_, attempt_, steps_, resets_, rejected_,
+                                                 clock_.matched() > 0 && control_.matched() > 0});
     }
-    status_.report(node::NodeState::kStopping, {episode_index_, steps_, resets_, rejected_}, "shutdown", true);
+    status_.report(node::NodeState::kStopping, {episode_index_, attempt_, steps_, resets_, rejected_}, "shutdown", true);
     return 0;
   }
 
  private:
   void on_control(const follow_msgs::msg::EpisodeControl& c) {
     if (c.command() == control::RESET) {
+      if (resets_ > 0 && episode_index_ == c.episode() && attempt_ == c.attempt()) return;  // a repeat
       episode_index_ = c.episode();
+      attempt_ = c.attempt();
       variation_ = draw_variation(scenario_.randomize, c.seed(), c.episode());
       reset_pending_ = true;  // the episode's clock origin is its next tick
       steps_ = 0;
@@ -117,6 +120,7 @@ class ActorDriverNode {
   bool reset_pending_ = false;
   bool start_pending_ = false;
   std::uint32_t episode_index_ = 0;
+  std::uint32_t attempt_ = 0;
   std::uint32_t steps_ = 0;
   std::uint32_t resets_ = 0;
   std::uint64_t rejected_ = 0;

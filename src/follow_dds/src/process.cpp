@@ -70,6 +70,10 @@ Child::Child(const std::vector<std::string>& argv, const SpawnOptions& options) 
     if (pipe2(pipe_fds, O_CLOEXEC) != 0)
       throw std::runtime_error("cannot make a pipe for " + program_ + ": " + std::strerror(errno));
     posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
+  } else if (!options.log_file.empty()) {
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, options.log_file.c_str(),
+                                     O_WRONLY | O_CREAT | O_APPEND, 0644);
+    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   }
   const int rc = program_.find('/') == std::string::npos
                      ? posix_spawnp(&pid_, program_.c_str(), &actions, nullptr, argp.data(), envp.data())

@@ -32,7 +32,16 @@ std::vector<StepOutcome> EpisodeMonitor::poll() {
   std::vector<StepOutcome> out;
   while (auto step = assembler_.pop()) {
     if (state_ == MonitorState::kWaitingInitial) {
-      state_ = MonitorState::kRunning;  // the initial state: the clock's origin, not a step
+      state_ = MonitorState::kRunning;  // the initial state: reported, never judged
+      StepOutcome o;
+      o.time = step->time;
+      o.initial = true;
+      const RewardTerms geometry = compute_reward(params_.reward, step->X_WR, step->X_WH);
+      o.terms.distance = geometry.distance;
+      o.terms.bearing = geometry.bearing;
+      o.terms.alpha = geometry.alpha;
+      o.verdict.person_in_view = judge_.in_view(geometry);
+      out.push_back(o);
       continue;
     }
     if (state_ != MonitorState::kRunning) continue;  // idle or finished: nothing to judge

@@ -57,6 +57,10 @@ void RewardMonitorNode::reject(const std::string& why) {
 void RewardMonitorNode::on_control(const EpisodeControl& c) {
   switch (c.command()) {
     case control::RESET:
+      // A repeat of the RESET just handled (the sender says it again until every node has
+      // it) must not throw away the episode's first parts.
+      if (resets_ > 0 && monitor_.episode().episode == c.episode() && monitor_.episode().attempt == c.attempt())
+        break;
       monitor_.reset({c.episode(), c.attempt(), c.seed(), c.scenario()});
       ++resets_;
       break;
@@ -164,11 +168,12 @@ int RewardMonitorNode::spin() {
     const auto& counts = monitor_.parts().counts();
     const std::uint64_t unpaired = counts.incomplete_dropped + counts.stale + counts.repeated + counts.overflow;
     const auto state = monitor_.state() == MonitorState::kRunning ? node::NodeState::kRunning : node::NodeState::kReady;
-    status_.report(state, {monitor_.episode().episode, static_cast<std::uint32_t>(monitor_.steps()), resets_,
-                           rejected_ + unpaired});
+    const bool connected = odom_.matched() > 0 && person_.matched() > 0 && contacts_.matched() > 0 && control_.matched() > 0;
+    status_.report(state, {monitor_.episode().episode, monitor_.episode().attempt, static_cast<std::uint32_t>(monitor_.steps()), resets_,
+                           rejected_ + unpaired, connected});
   }
   status_.report(node::NodeState::kStopping,
-                 {monitor_.episode().episode, static_cast<std::uint32_t>(monitor_.steps()), resets_, rejected_},
+                 {monitor_.episode().episode, monitor_.episode().attempt, static_cast<std::uint32_t>(monitor_.steps()), resets_, rejected_},
                  "shutdown", true);
   return 0;
 }

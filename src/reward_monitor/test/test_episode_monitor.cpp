@@ -19,7 +19,12 @@ TEST(EpisodeMonitor, InitialStateIsNotJudgedThenEveryStepIs) {
   EpisodeMonitor m(p);
   m.reset({7, 0, 99, "base_square"});
   feed(m, 0, {0, 0, 0}, {2, 0, 0});
-  EXPECT_TRUE(m.poll().empty());
+  const auto initial = m.poll();
+  ASSERT_EQ(initial.size(), 1u);  // reported as step 0, not judged
+  EXPECT_TRUE(initial[0].initial);
+  EXPECT_EQ(initial[0].verdict.step, 0);
+  EXPECT_DOUBLE_EQ(initial[0].terms.reward, 0.0);
+  EXPECT_DOUBLE_EQ(initial[0].terms.distance, 2.0);
   EXPECT_EQ(m.state(), MonitorState::kRunning);
   feed(m, kStep, {0, 0, 0}, {3, 0, 0});
   feed(m, 2 * kStep, {0, 0, 0}, {2, 0, 0});
@@ -47,15 +52,15 @@ TEST(EpisodeMonitor, ResetForgetsTheLastEpisode) {
   feed(m, 0, {}, {2, 0, 0});
   feed(m, kStep, {}, {2, 0, 0}, Contact::kPerson);
   auto out = m.poll();
-  ASSERT_EQ(out.size(), 1u);
-  EXPECT_EQ(out[0].verdict.cause, Cause::kCollisionPerson);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[1].verdict.cause, Cause::kCollisionPerson);
   m.reset({1, 0, 2, "s"});
   feed(m, 0, {}, {2, 0, 0});
   feed(m, kStep, {}, {2, 0, 0});
   out = m.poll();
-  ASSERT_EQ(out.size(), 1u);
-  EXPECT_EQ(out[0].verdict.step, 1);
-  EXPECT_EQ(out[0].verdict.status, Status::kRunning);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[1].verdict.step, 1);
+  EXPECT_EQ(out[1].verdict.status, Status::kRunning);
 }
 
 TEST(EpisodeMonitor, NothingIsJudgedBeforeAReset) {

@@ -86,7 +86,8 @@ int main(int argc, char** argv) {
     // Lockstep through DDS: sim_bridge and actor_driver as processes, this one the policy.
     const int domain = 200 + static_cast<int>(getpid() % 30);
     const std::string bin = follow::proc::executable_dir();
-    const follow::proc::SpawnOptions spawn{{"LP_NUM_THREADS=0"}, false};
+    follow::proc::SpawnOptions spawn;
+    spawn.env = {"LP_NUM_THREADS=0"};
     const std::vector<std::string> common = {scenario_name, "--namespace", "/bench", "--domain", std::to_string(domain)};
     auto with = [&](const std::string& exe) {
       std::vector<std::string> a = {exe};

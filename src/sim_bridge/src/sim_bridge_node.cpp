@@ -1,5 +1,5 @@
 // sim_bridge: the simulator node of one environment instance. In lockstep (the default)
-// RESET prepares an episode and START publishes its initial observation at t = 0; then
+// RESET prepares an episode and START publishes its initial observation; then
 // each velocity command advances exactly one control period: clock(t), the person's pose
 // at t from actor_driver, the physics step with the person there, the frame rendered
 // after it; then image, odometry, TF and contacts, all stamped t. In real time it steps
@@ -82,7 +82,13 @@ class SimBridgeNode {
   }
 
  private:
-  node::Progress progress() const { return {episode_, steps_, resets_, rejected_}; }
+  node::Progress progress() const {
+    const bool connected = cmd_.matched() > 0 && person_.matched() > 0 && gait_.matched() > 0 && control_.matched() > 0;
+    return {episode_, attempt_, steps_, resets_, rejected_, connected};
+  }
+  std::int64_t period_ns() const {
+    return static_cast<std::int64_t>(std::llround(env_.scenario().control_period * 1e9));
+  }
 
   int spin_realtime() {
     // Nobody starts the episode here: wait until actor_driver hears the clock.
@@ -134,6 +140,8 @@ class SimBridgeNode {
 
   void on_control(const follow_msgs::msg::EpisodeControl& c) {
     if (c.command() == control::RESET) {
+      if (resets_ > 0 && episode_ == c.episode() && attempt_ == c.attempt()) return;  // a repeat
+      attempt_ = c.attempt();
       prepare_episode(c.seed(), c.episode());
       if (options_.realtime_factor > 0) start_episode();  // nobody steps it: it runs at once
     } else if (c.command() == control::START) {
@@ -168,18 +176,19 @@ class SimBridgeNode {
   void start_episode() {
     prepared_ = false;
     episode_active_ = true;
-    // Stale person poses of the last episode must not answer this one's clock.
-    geometry_msgs::msg::PoseStamped old;
-    while (person_.take(old)) {}
-    publish_clock(0);
-    const auto person = wait_person(0);
+    // The clock runs on across episodes: a new episode starts one period after the last
+    // step, so a late message of the last episode can never pair with one of this.
+    const std::int64_t t0 = started_once_ ? now_ns_ + period_ns() : 0;
+    started_once_ = true;
+    publish_clock(t0);
+    const auto person = wait_person(t0);
     if (!person) return;
-    publish_observation(0);
+    publish_observation(t0);
   }
 
   // One control period; false when shutting down.
   bool advance(double linear, double angular) {
-    const std::int64_t t = now_ns_ + static_cast<std::int64_t>(std::llround(env_.scenario().control_period * 1e9));
+    const std::int64_t t = now_ns_ + period_ns();
     publish_clock(t);
     const auto person = wait_person(t);
     if (!person) return false;
@@ -326,7 +335,9 @@ class SimBridgeNode {
   std::uint32_t steps_ = 0;
   std::uint64_t rejected_ = 0;
   std::uint32_t resets_ = 0;
+  std::uint32_t attempt_ = 0;
   bool prepared_ = false;
+  bool started_once_ = false;
   bool episode_active_ = false;
   std::string problem_;
 };

@@ -15,6 +15,8 @@ struct SpawnOptions {
   std::vector<std::string> env;
   /// Capture the child's stdout into a pipe, read with read_output().
   bool capture_stdout = false;
+  /// Append the child's stdout and stderr to this file (when not capturing stdout).
+  std::string log_file;
 };
 
 /// How a child ended.

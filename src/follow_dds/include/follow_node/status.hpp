@@ -15,9 +15,11 @@ enum class NodeState : std::uint8_t { kStarting = 0, kReady = 1, kRunning = 2, k
 
 struct Progress {
   std::uint32_t episode = 0;
+  std::uint32_t attempt = 0;
   std::uint32_t step = 0;
   std::uint32_t resets_handled = 0;
   std::uint64_t rejected = 0;
+  bool connected = true;
 };
 
 class StatusReporter {

@@ -1,6 +1,11 @@
 #include "follow_node/shutdown.hpp"
 
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <csignal>
+#include <cstdlib>
+#include <string>
 
 namespace follow::node {
 namespace {
@@ -14,6 +19,11 @@ void install_shutdown_handlers() {
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  if (const char* parent = std::getenv("FOLLOW_PARENT_PID")) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    // The parent may have died before the request: then we are someone else's child now.
+    if (std::to_string(getppid()) != parent) g_signal = SIGTERM;
+  }
 }
 
 bool shutdown_requested() { return g_signal != 0; }

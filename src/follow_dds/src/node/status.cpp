@@ -18,16 +18,19 @@ StatusReporter::StatusReporter(dds::Participant& participant, std::string node_n
 void StatusReporter::report(NodeState state, const Progress& progress, const std::string& message, bool force) {
   const auto now = std::chrono::steady_clock::now();
   const bool changed = first_ || msg_.state() != static_cast<std::uint8_t>(state) || msg_.message() != message ||
-                       msg_.episode() != progress.episode || msg_.resets_handled() != progress.resets_handled;
+                       msg_.episode() != progress.episode || msg_.attempt() != progress.attempt ||
+                       msg_.resets_handled() != progress.resets_handled || msg_.connected() != progress.connected;
   if (!force && !changed && now - last_ < period_) return;
   first_ = false;
   last_ = now;
   msg_.state(static_cast<std::uint8_t>(state));
   msg_.heartbeat(msg_.heartbeat() + 1);
   msg_.episode(progress.episode);
+  msg_.attempt(progress.attempt);
   msg_.step(progress.step);
   msg_.resets_handled(progress.resets_handled);
   msg_.rejected_messages(progress.rejected);
+  msg_.connected(progress.connected);
   msg_.message(message);
   writer_.write(msg_);
 }

@@ -3,7 +3,8 @@
 // parts of each step by time, Eq. 1, termination and metrics.
 //
 // Protocol: after reset(), the first complete step is the episode's initial state (what
-// the simulator publishes on reset, the policy's first observation); it is not judged.
+// the simulator publishes on START, the policy's first observation). It is reported as
+// step 0, not judged and not accumulated, so that every observation gets an answer.
 // Each later complete step is one control step, judged in time order.
 #include <optional>
 #include <vector>
@@ -26,6 +27,7 @@ const char* to_string(MonitorState state);
 
 struct StepOutcome {
   SimTime time = 0;
+  bool initial = false;  ///< the initial state: geometry only, reward terms zero
   RewardTerms terms;
   Verdict verdict;
   /// Set on the step that ended the episode.

@@ -1,0 +1,40 @@
+#pragma once
+// What a run reports: the paper's Table 5/6 figures from the episodes it finished.
+#include <map>
+#include <string>
+#include <vector>
+
+#include "reward_monitor/metrics.hpp"
+
+namespace follow::orchestrator {
+
+/// Wilson score interval of a binomial proportion: {low, high}.
+struct Interval {
+  double low = 0.0;
+  double high = 0.0;
+};
+Interval wilson_interval(int successes, int trials, double z = 1.959964);
+
+struct RunSummary {
+  std::string scenario;
+  std::string policy;
+  int episodes = 0;
+  int failures = 0;
+  double failure_rate = 0.0;
+  Interval failure_rate_95;
+  double mean_accumulated_reward = 0.0;
+  double mean_length = 0.0;
+  double mean_distance_error = 0.0;
+  double mean_in_view = 0.0;
+  std::map<std::string, int> causes;  ///< failure causes and their counts
+  int retried = 0;                    ///< episodes run again after a node failed
+};
+
+RunSummary summarise(const std::string& scenario, const std::string& policy,
+                     const std::vector<reward::EpisodeMetrics>& episodes, int retried);
+
+std::string to_json(const RunSummary& s);
+/// A Markdown report in the layout of the paper's Tables 5 and 6.
+std::string to_markdown(const RunSummary& s, const std::string& config_note);
+
+}  // namespace follow::orchestrator

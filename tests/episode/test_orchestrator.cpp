@@ -1,0 +1,128 @@
+// The orchestrator end to end: it spawns the four node processes, runs episodes of a
+// scenario with the oracle, and leaves a complete run directory; a sim_bridge killed with
+// SIGKILL mid-run is restarted and its episode run again, none lost or counted twice; bad
+// input fails at once, before anything is spawned.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "follow_dds/process.hpp"
+#include "reward_monitor/episode_csv.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Children of `parent` whose command name is `comm`.
+std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string pid, cmd, state;
+    pid_t ppid = 0;
+    if (!(stat >> pid >> cmd >> state >> ppid)) continue;
+    if (ppid == parent && cmd == "(" + comm + ")") out.push_back(std::stoi(pid));
+  }
+  return out;
+}
+
+class Orchestrator : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("orchestrator_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  follow::proc::Child start(std::vector<std::string> args) {
+    args.insert(args.begin(), ORCHESTRATOR);
+    follow::proc::SpawnOptions o;
+    o.env = {"ROS_LOCALHOST_ONLY=1"};
+    return follow::proc::Child(args, o);
+  }
+  fs::path dir_;
+};
+
+TEST_F(Orchestrator, OracleEpisodesLeaveACompleteRunDirectory) {
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "3", "--out", dir_.string()});
+  const auto status = run.wait_for(120s);
+  ASSERT_TRUE(status.has_value()) << "the run did not finish";
+  ASSERT_TRUE(status->ok()) << status->describe();
+  for (const char* f : {"config.json", "episodes.csv", "summary.json", "report.md", "run_log.jsonl"})
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
+  EXPECT_TRUE(csv.problems.empty());
+  ASSERT_EQ(csv.episodes.size(), 3u);
+  for (const auto& e : csv.episodes) {
+    EXPECT_FALSE(e.failed) << "the oracle failed episode " << e.id.episode;
+    EXPECT_EQ(e.length, 150);
+  }
+  EXPECT_NE(slurp(dir_ / "summary.json").find("\"failures\":0"), std::string::npos);
+  EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | 3 | 0.00 |"), std::string::npos);
+  EXPECT_NE(slurp(dir_ / "config.json").find("\"git_revision\""), std::string::npos);
+}
+
+TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--out", dir_.string()});
+  // Once the first episode is on disk, kill sim_bridge: the run is in a later episode.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  bool killed = false;
+  while (!killed && std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(dir_ / "episodes.csv") &&
+        follow::reward::read_episode_csv((dir_ / "episodes.csv").string()).episodes.size() >= 1) {
+      for (pid_t p : children_named(run.pid(), "sim_bridge")) killed = ::kill(p, SIGKILL) == 0;
+    }
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(killed) << "never found sim_bridge to kill";
+  const auto status = run.wait_for(120s);
+  ASSERT_TRUE(status.has_value() && status->ok()) << (status ? status->describe() : "did not finish");
+  // Every episode is there once as a finished attempt (an abandoned attempt can also be
+  // on disk if it ended as the node died; the report keeps the latest attempt).
+  const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
+  std::map<std::uint32_t, std::set<std::uint32_t>> attempts;
+  for (const auto& e : csv.episodes) attempts[e.id.episode].insert(e.id.attempt);
+  ASSERT_EQ(attempts.size(), 4u);
+  for (std::uint32_t e = 0; e < 4; ++e) ASSERT_TRUE(attempts.count(e)) << "episode " << e << " lost";
+  EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | 4 |"), std::string::npos) << slurp(dir_ / "report.md");
+  const std::string log = slurp(dir_ / "run_log.jsonl");
+  EXPECT_NE(log.find("\"event\":\"retry\""), std::string::npos) << log;
+  EXPECT_NE(log.find("\"node\":\"sim_bridge\""), std::string::npos) << log;
+  bool retried_attempt = false;
+  for (const auto& [e, a] : attempts) retried_attempt = retried_attempt || a.count(1) > 0;
+  EXPECT_TRUE(retried_attempt) << "the interrupted episode should be recorded as attempt 1";
+  for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
+  EXPECT_NE(slurp(dir_ / "summary.json").find("\"retried\":1"), std::string::npos);
+}
+
+TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"eval", "no_such_scenario", "--out", dir_.string()},
+        std::vector<std::string>{"eval", "test_base_square", "--episodes", "0", "--out", dir_.string()},
+        std::vector<std::string>{"eval", "test_base_square", "--policy", "clairvoyant", "--out", dir_.string()}}) {
+    auto run = start(args);
+    const auto status = run.wait_for(20s);
+    ASSERT_TRUE(status.has_value());
+    EXPECT_NE(status->code, 0) << args[1];
+    EXPECT_TRUE(children_named(run.pid(), "sim_bridge").empty());
+    EXPECT_FALSE(fs::exists(dir_)) << "a run directory was made for bad input";
+  }
+}
+
+}  // namespace
