@@ -5,6 +5,13 @@ find_package(follow_interfaces REQUIRED)
 find_package(follow_dds REQUIRED)
 include(CTest)
 
+# follow_find_node(VAR package): the package, and in VAR its installed executable of the
+# same name, which the process tests spawn.
+function(follow_find_node var package)
+  find_package(${package} REQUIRED)
+  find_program(${var} ${package} HINTS "${${package}_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+endfunction()
+
 if(BUILD_TESTING)
   # The Cyclone DDS peer is built from the very IDL files our types come from, with
   # Cyclone's own compiler: a peer nobody here wrote the wire code of.
@@ -26,36 +33,28 @@ if(BUILD_TESTING)
   add_dependencies(test_cyclone_interop cyclone_peer)
 
   # Nodes as their own processes over DDS.
-  find_package(reward_monitor REQUIRED)
-  find_program(REWARD_MONITOR_EXE reward_monitor
-    HINTS "${reward_monitor_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_find_node(REWARD_MONITOR_EXE reward_monitor)
   follow_add_gtest(test_reward_monitor_node
     SOURCES episode/test_reward_monitor_node.cpp
     DEPS follow_dds::follow_node
+    DEFINITIONS REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 120)
-  target_compile_definitions(test_reward_monitor_node PRIVATE REWARD_MONITOR="${REWARD_MONITOR_EXE}")
 
-  find_package(actor_driver REQUIRED)
-  find_program(ACTOR_DRIVER_EXE actor_driver
-    HINTS "${actor_driver_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_find_node(ACTOR_DRIVER_EXE actor_driver)
   follow_add_gtest(test_actor_driver_node
     SOURCES episode/test_actor_driver_node.cpp
     DEPS follow_dds::follow_node actor_driver::actor_driver_core
     DEFINITIONS ACTOR_DRIVER="${ACTOR_DRIVER_EXE}"
     TIMEOUT 120)
 
-  find_package(sim_bridge REQUIRED)
-  find_program(SIM_BRIDGE_EXE sim_bridge
-    HINTS "${sim_bridge_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_find_node(SIM_BRIDGE_EXE sim_bridge)
   follow_add_gtest(test_lockstep_graph
     SOURCES episode/test_lockstep_graph.cpp
     DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode
     DEFINITIONS SIM_BRIDGE="${SIM_BRIDGE_EXE}" ACTOR_DRIVER="${ACTOR_DRIVER_EXE}" REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 180)
 
-  find_package(orchestrator REQUIRED)
-  find_program(ORCHESTRATOR_EXE orchestrator
-    HINTS "${orchestrator_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  follow_find_node(ORCHESTRATOR_EXE orchestrator)
   follow_add_gtest(test_orchestrator
     SOURCES episode/test_orchestrator.cpp
     DEPS follow_dds::follow_dds reward_monitor::reward_monitor_core
