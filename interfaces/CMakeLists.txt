@@ -23,6 +23,7 @@ set(FOLLOW_IDL_FILES
   follow_msgs/msg/EpisodeControl.idl
   follow_msgs/msg/StepReward.idl
   follow_msgs/msg/EpisodeMetrics.idl
+  follow_msgs/msg/EndpointStatus.idl
   follow_msgs/msg/NodeStatus.idl
   follow_msgs/msg/Contact.idl
   follow_msgs/msg/Contacts.idl

@@ -12,6 +12,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/EpisodeControl.idl"
   "msg/StepReward.idl"
   "msg/EpisodeMetrics.idl"
+  "msg/EndpointStatus.idl"
   "msg/NodeStatus.idl"
   "msg/Contact.idl"
   "msg/Contacts.idl"

@@ -129,6 +129,30 @@ fdds::Topic* Participant::topic_for(std::string_view ros_name, fdds::TypeSupport
   return topic;
 }
 
+std::vector<EndpointMatch> Participant::endpoints() const {
+  std::vector<EndpointMatch> out;
+  auto describe = [](const fdds::TopicDescription* t) {
+    return std::make_pair(dds_to_ros_topic(t->get_name()).value_or(t->get_name()), t->get_type_name());
+  };
+  std::vector<fdds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  for (const fdds::DataWriter* w : writers) {
+    fdds::PublicationMatchedStatus st;
+    const_cast<fdds::DataWriter*>(w)->get_publication_matched_status(st);
+    auto [topic, type] = describe(w->get_topic());
+    out.push_back({topic, type, true, st.current_count});
+  }
+  std::vector<fdds::DataReader*> readers;
+  subscriber_->get_datareaders(readers);
+  for (const fdds::DataReader* r : readers) {
+    fdds::SubscriptionMatchedStatus st;
+    const_cast<fdds::DataReader*>(r)->get_subscription_matched_status(st);
+    auto [topic, type] = describe(r->get_topicdescription());
+    out.push_back({topic, type, false, st.current_count});
+  }
+  return out;
+}
+
 std::string Participant::creation_failure(const char* what, const fdds::Topic* topic,
                                           const char* qos_label) {
   return std::string("could not create ") + what + " on '" + topic->get_name() + "' [" +

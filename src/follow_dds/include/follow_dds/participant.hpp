@@ -180,6 +180,14 @@ class Reader : public detail::Endpoint<eprosima::fastdds::dds::Subscriber, epros
   using Endpoint::Endpoint;
 };
 
+/// One reader or writer of a participant and its matched peers now.
+struct EndpointMatch {
+  std::string topic;  ///< ROS name, e.g. /env0/odom
+  std::string type;   ///< DDS type name
+  bool writer = false;
+  int matched = 0;
+};
+
 /// One DDS domain participant with a publisher and a subscriber. Entity creation
 /// failures throw DdsError (or ConfigError / InvalidName for bad settings and names).
 class Participant {
@@ -192,6 +200,8 @@ class Participant {
   int domain_id() const { return domain_id_; }
   const std::string& ros_namespace() const { return namespace_; }
   eprosima::fastdds::dds::DomainParticipant* native() { return participant_; }
+  /// Every reader and writer made through this participant, with its matched count now.
+  std::vector<EndpointMatch> endpoints() const;
 
   /// A writer on ROS topic `name` (relative names go under the participant's namespace).
   template <class PubSubType>

@@ -31,6 +31,7 @@ class StatusReporter {
   void report(NodeState state, const Progress& progress, const std::string& message = {}, bool force = false);
 
  private:
+  dds::Participant& participant_;
   dds::Writer<follow_msgs::msg::NodeStatusPubSubType> writer_;
   follow_msgs::msg::NodeStatus msg_;
   std::chrono::steady_clock::time_point last_{};

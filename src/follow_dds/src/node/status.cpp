@@ -8,7 +8,8 @@ namespace follow::node {
 
 StatusReporter::StatusReporter(dds::Participant& participant, std::string node_name,
                                std::chrono::milliseconds period)
-    : writer_(participant.make_writer<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus,
+    : participant_(participant),
+      writer_(participant.make_writer<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus,
                                                                                dds::QosPreset::kDefault)),
       period_(period) {
   msg_.node(std::move(node_name));
@@ -32,6 +33,15 @@ void StatusReporter::report(NodeState state, const Progress& progress, const std
   msg_.rejected_messages(progress.rejected);
   msg_.connected(progress.connected);
   msg_.message(message);
+  msg_.endpoints().clear();
+  for (const auto& e : participant_.endpoints()) {
+    follow_msgs::msg::EndpointStatus s;
+    s.topic(e.topic);
+    s.type(e.type);
+    s.writer(e.writer);
+    s.matched(static_cast<std::uint32_t>(e.matched));
+    msg_.endpoints().push_back(std::move(s));
+  }
   writer_.write(msg_);
 }
 
