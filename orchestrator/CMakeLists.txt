@@ -9,7 +9,7 @@ find_package(CLI11 REQUIRED)
 include(CTest)
 
 follow_add_library(orchestrator_core
-  SOURCES src/report.cpp
+  SOURCES src/report.cpp src/graph.cpp
   PUBLIC_DEPS reward_monitor::reward_monitor_core)
 
 follow_add_executable(orchestrator
@@ -22,5 +22,6 @@ follow_add_executable(baseline_policy
   DEPS sim_bridge::sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
 
 follow_add_gtest(test_report SOURCES test/test_report.cpp DEPS orchestrator_core)
+follow_add_gtest(test_graph SOURCES test/test_graph.cpp DEPS orchestrator_core)
 
 follow_export_package()

@@ -34,6 +34,7 @@
 #include "follow_msgs/msg/NodeStatusPubSubTypes.h"
 #include "follow_node/shutdown.hpp"
 #include "follow_scenario/scenario.hpp"
+#include "orchestrator/graph.hpp"
 #include "orchestrator/report.hpp"
 #include "reward_monitor/episode_csv.hpp"
 #include "sim_bridge/robot_model.hpp"
@@ -100,6 +101,7 @@ struct Node {
   bool reset_done = false;         // it handled a RESET (resets_handled > 0)...
   std::uint32_t episode = 0;       // ...for this episode and attempt
   std::uint32_t attempt = 0;
+  std::vector<follow::orchestrator::Endpoint> endpoints;  // as last reported
   Clock::time_point last_heartbeat = Clock::now();
   int restarts = 0;
 };
@@ -202,6 +204,7 @@ class Run {
     o.log_file = (dir_ / "logs" / (n.name + ".log")).string();
     n.child = std::make_unique<follow::proc::Child>(n.argv, o);
     n.heard = n.reset_done = false;
+    n.endpoints.clear();
     n.last_heartbeat = Clock::now();
   }
 
@@ -215,25 +218,33 @@ class Run {
         n.reset_done = s.resets_handled() > 0;
         n.episode = s.episode();
         n.attempt = s.attempt();
+        n.endpoints.clear();
+        for (const auto& e : s.endpoints())
+          n.endpoints.push_back({e.topic(), e.writer(), static_cast<int>(e.matched())});
       }
     }
   }
 
+  // Every node up, its own readers connected, and every reader/writer pair of the graph
+  // matched from both sides (a first observation written before that would be lost).
   void wait_for_nodes() {
     const auto deadline = Clock::now() + 60s;
-    std::set<std::string> up;
-    while (up.size() < nodes_.size()) {
+    for (;;) {
       drain_status();
+      std::vector<std::string> missing;
+      std::vector<follow::orchestrator::NodeEndpoints> graph;
       for (auto& n : nodes_) {
         if (auto st = n.child->poll()) die(n.name + " " + st->describe() + " at start; see " +
                                            (dir_ / "logs" / (n.name + ".log")).string());
-        if (n.heard) up.insert(n.name);
+        if (!n.heard) missing.push_back(n.name + " (no heartbeat, or its readers not connected)");
+        graph.push_back({n.name, n.endpoints});
       }
+      if (missing.empty()) missing = follow::orchestrator::unmatched_endpoints(graph);
+      if (missing.empty()) break;
       if (Clock::now() > deadline) {
-        std::string missing;
-        for (auto& n : nodes_)
-          if (!up.count(n.name)) missing += (missing.empty() ? "" : ", ") + n.name;
-        die("no heartbeat, or not connected to its peers, within 60 s: " + missing);
+        std::string what;
+        for (const auto& m : missing) what += (what.empty() ? "" : "; ") + m;
+        die("the graph did not connect within 60 s: " + what);
       }
       if (follow::node::shutdown_requested()) return;
       status_->wait_for_data(50ms);
@@ -241,7 +252,10 @@ class Run {
     control_->wait_for_matched(static_cast<int>(nodes_.size()), 30s);
   }
 
-  // A node that died or went silent: restart it; the episode in progress is lost.
+  // A node that died or went silent: the episode in progress is lost, and the whole
+  // environment is started afresh. Restarting only that node is not enough: the others
+  // still count the dead process's readers and writers as matched until its DDS lease
+  // runs out, so nobody could tell when the new one is really connected.
   bool check_nodes(std::uint32_t episode, std::uint32_t attempt) {
     for (auto& n : nodes_) {
       std::string why;
@@ -252,13 +266,14 @@ class Run {
         n.child->wait_for(5s);
       }
       if (why.empty()) continue;
-      std::fprintf(stderr, "\norchestrator: %s %s during episode %u (attempt %u): restarting it, the episode runs again\n",
+      std::fprintf(stderr, "\norchestrator: %s %s during episode %u (attempt %u): restarting the environment, the episode runs again\n",
                    n.name.c_str(), why.c_str(), episode, attempt);
       log_ << "{\"event\":\"retry\",\"episode\":" << episode << ",\"attempt\":" << attempt << ",\"node\":\""
            << n.name << "\",\"reason\":\"" << why << "\"}\n"
            << std::flush;
       if (++n.restarts > 5) die(n.name + " failed more than 5 times; see its log in " + (dir_ / "logs").string());
-      spawn(n);
+      for (auto& other : nodes_) other.child->stop(3s);
+      for (auto& other : nodes_) spawn(other);
       wait_for_nodes();
       return false;
     }

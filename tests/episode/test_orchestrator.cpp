@@ -1,7 +1,7 @@
 // The orchestrator end to end: it spawns the four node processes, runs episodes of a
 // scenario with the oracle, and leaves a complete run directory; a sim_bridge killed with
-// SIGKILL mid-run is restarted and its episode run again, none lost or counted twice; bad
-// input fails at once, before anything is spawned.
+// SIGKILL mid-run has its environment restarted and its episode run again, none lost or
+// counted twice; bad input fails at once, before anything is spawned.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
