@@ -10,7 +10,7 @@ follow_add_library(follow_dds
   PUBLIC_DEPS fastrtps)
 # What every node shares on top of the transport: conversions, heartbeat, shutdown.
 follow_add_library(follow_node
-  SOURCES src/node/convert.cpp src/node/status.cpp src/node/shutdown.cpp
+  SOURCES src/node/convert.cpp src/node/status.cpp src/node/shutdown.cpp src/node/env_link.cpp
   PUBLIC_DEPS follow_dds follow_interfaces::follow_interfaces)
 
 follow_generate_fastdds(TARGET follow_bench_types NO_EXPORT

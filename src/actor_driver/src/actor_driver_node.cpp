@@ -80,11 +80,18 @@ class ActorDriverNode {
       ++rejected_;
       return;
     }
-    const double t = static_cast<double>(ns) * 1e-9;
     if (reset_pending_) {
-      episode_.reset(t, variation_);
+      // Time within the episode, from integer nanoseconds: an episode plays the same
+      // whatever the absolute clock (which runs on across episodes) says.
+      origin_ns_ = ns;
+      episode_.reset(0.0, variation_);
       reset_pending_ = false;
     }
+    if (ns < origin_ns_) {  // a late tick from before this episode
+      ++rejected_;
+      return;
+    }
+    const double t = static_cast<double>(ns - origin_ns_) * 1e-9;
     if (start_pending_) {
       episode_.start(t);
       start_pending_ = false;
@@ -120,6 +127,7 @@ class ActorDriverNode {
   bool reset_pending_ = false;
   bool start_pending_ = false;
   std::uint32_t episode_index_ = 0;
+  std::int64_t origin_ns_ = 0;
   std::uint32_t attempt_ = 0;
   std::uint32_t steps_ = 0;
   std::uint32_t resets_ = 0;

@@ -54,6 +54,11 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(options.name);
+  // A killed peer is forgotten after its lease: 5 s, not Fast DDS's 20, so a supervisor
+  // that restarts a node waits no longer than that for the survivors to drop the dead one.
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.leaseDuration = eprosima::fastrtps::Duration_t(options.lease_seconds);
+  discovery.leaseDuration_announcementperiod = eprosima::fastrtps::Duration_t(options.lease_seconds / 5.0);
   if (options.transport == TransportProfile::kXml) {
     if (std::getenv("FASTRTPS_DEFAULT_PROFILES_FILE") == nullptr)
       throw ConfigError("transport 'xml' needs FASTRTPS_DEFAULT_PROFILES_FILE to name a profile file");

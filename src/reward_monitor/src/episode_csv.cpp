@@ -1,6 +1,7 @@
 #include "reward_monitor/episode_csv.hpp"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -20,6 +21,22 @@ namespace {
 }
 
 std::string errno_text() { return std::strerror(errno); }
+
+// Holds an exclusive flock on the file: several reward monitors (one per environment)
+// append to one run's CSV.
+class FileLock {
+ public:
+  FileLock(int fd, const std::string& path) : fd_(fd) {
+    while (::flock(fd_, LOCK_EX) != 0)
+      if (errno != EINTR) fail(path, "cannot lock: " + errno_text());
+  }
+  ~FileLock() { ::flock(fd_, LOCK_UN); }
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_;
+};
 
 std::string number(double v) {
   char buffer[64];
@@ -73,6 +90,7 @@ std::string to_csv_line(const EpisodeMetrics& m) {
 EpisodeCsv::EpisodeCsv(std::string path) : path_(std::move(path)) {
   fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) fail(path_, "cannot open for appending: " + errno_text());
+  FileLock lock(fd_, path_);
   const std::string content = slurp(path_);
   if (content.empty()) {
     const std::string header = episode_csv_header() + "\n";
@@ -100,6 +118,20 @@ EpisodeCsv::~EpisodeCsv() {
 
 void EpisodeCsv::append(const EpisodeMetrics& m) {
   const std::string line = to_csv_line(m) + "\n";
+  FileLock lock(fd_, path_);
+  // Another writer of this file may have been killed mid-line since: drop its unfinished
+  // line first, or it would swallow this one.
+  const off_t end = ::lseek(fd_, 0, SEEK_END);
+  if (end < 0) fail(path_, "cannot seek: " + errno_text());
+  char last = '\n';
+  if (end > 0 && ::pread(fd_, &last, 1, end - 1) != 1) fail(path_, "cannot read: " + errno_text());
+  if (last != '\n') {
+    const std::string content = slurp(path_);
+    const std::size_t keep = content.rfind('\n') + 1;  // the header always ends in one
+    repaired_bytes_ += content.size() - keep;
+    if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
+      fail(path_, "cannot remove an unfinished last line: " + errno_text());
+  }
   const ssize_t n = ::write(fd_, line.data(), line.size());
   if (n != static_cast<ssize_t>(line.size()))
     fail(path_, "cannot append episode " + std::to_string(m.id.episode) + ": " + errno_text());

@@ -82,6 +82,24 @@ TEST_F(EpisodeCsvTest, HalfWrittenLineFromAKilledProcessIsRepairedBeforeAppendin
   EXPECT_EQ(to_csv_line(after.episodes[2]), to_csv_line(episode(2)));
 }
 
+TEST_F(EpisodeCsvTest, WritersSharingAFileSurviveOneKilledMidLine) {
+  EpisodeCsv a(path_);  // two environments' monitors, one run's file
+  EpisodeCsv b(path_);
+  a.append(episode(0));
+  b.append(episode(1));
+  {  // a third writer of the same file is killed in the middle of a line
+    std::ofstream out(path_, std::ios::app);
+    out << to_csv_line(episode(9)).substr(0, 17);
+  }
+  a.append(episode(2));  // drops the unfinished line before appending
+  b.append(episode(3));
+  EXPECT_EQ(a.repaired_bytes(), 17u);
+  const auto r = read_episode_csv(path_);
+  EXPECT_TRUE(r.problems.empty()) << r.problems.front();
+  ASSERT_EQ(r.episodes.size(), 4u);
+  for (std::uint32_t i = 0; i < 4; ++i) EXPECT_EQ(to_csv_line(r.episodes[i]), to_csv_line(episode(i)));
+}
+
 TEST_F(EpisodeCsvTest, ForeignFileIsRefusedNamingIt) {
   std::ofstream(path_) << "time,value\n1,2\n";
   try {

@@ -52,6 +52,9 @@ struct ParticipantOptions {
   std::uint32_t shm_segment_bytes = 8u * 1024u * 1024u;
   /// Participant ids probed on this host for unicast discovery (Fast DDS default is 4).
   std::uint32_t max_local_participants = 64;
+  /// Discovery lease: peers forget this participant this long after it died; it announces
+  /// itself five times a lease.
+  double lease_seconds = 5.0;
 };
 
 /// The transport profile named `text` ("default", "udp", "xml"); throws ConfigError.

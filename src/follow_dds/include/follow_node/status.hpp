@@ -24,7 +24,10 @@ struct Progress {
 
 class StatusReporter {
  public:
-  StatusReporter(dds::Participant& participant, std::string node_name,
+  /// Publishes on `ros_namespace`/status (the participant's namespace when empty) and
+  /// lists the endpoints under that namespace: a process that serves several environments
+  /// (a batched policy) has one reporter for each.
+  StatusReporter(dds::Participant& participant, std::string node_name, std::string ros_namespace = {},
                  std::chrono::milliseconds period = std::chrono::milliseconds(250));
   /// Publishes when the period has passed, or at once when the state, the message, the
   /// episode or the resets handled changed (or `force`).
@@ -32,6 +35,7 @@ class StatusReporter {
 
  private:
   dds::Participant& participant_;
+  std::string prefix_;  ///< endpoints reported: those whose topic starts with it
   dds::Writer<follow_msgs::msg::NodeStatusPubSubType> writer_;
   follow_msgs::msg::NodeStatus msg_;
   std::chrono::steady_clock::time_point last_{};

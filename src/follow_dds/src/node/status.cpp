@@ -2,16 +2,21 @@
 
 #include <unistd.h>
 
+#include "follow_dds/names.hpp"
 #include "follow_dds/topics.hpp"
 
 namespace follow::node {
 
-StatusReporter::StatusReporter(dds::Participant& participant, std::string node_name,
+StatusReporter::StatusReporter(dds::Participant& participant, std::string node_name, std::string ros_namespace,
                                std::chrono::milliseconds period)
     : participant_(participant),
-      writer_(participant.make_writer<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus,
-                                                                               dds::QosPreset::kDefault)),
+      prefix_(dds::qualify_ros_name(ros_namespace.empty() ? participant.ros_namespace() : ros_namespace, "x")),
+      writer_(participant.make_writer<follow_msgs::msg::NodeStatusPubSubType>(
+          dds::qualify_ros_name(ros_namespace.empty() ? participant.ros_namespace() : ros_namespace,
+                                topics::kNodeStatus),
+          dds::QosPreset::kDefault)),
       period_(period) {
+  prefix_.pop_back();  // "/env0/x" -> "/env0/"
   msg_.node(std::move(node_name));
   msg_.pid(static_cast<std::uint32_t>(getpid()));
 }
@@ -35,6 +40,7 @@ void StatusReporter::report(NodeState state, const Progress& progress, const std
   msg_.message(message);
   msg_.endpoints().clear();
   for (const auto& e : participant_.endpoints()) {
+    if (e.topic.compare(0, prefix_.size(), prefix_) != 0) continue;
     follow_msgs::msg::EndpointStatus s;
     s.topic(e.topic);
     s.type(e.type);

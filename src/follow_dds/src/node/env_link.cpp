@@ -1,0 +1,133 @@
+#include "follow_node/env_link.hpp"
+
+#include "follow_dds/names.hpp"
+#include "follow_dds/topics.hpp"
+#include "follow_node/convert.hpp"
+
+namespace follow::node {
+
+namespace {
+using dds::QosPreset;
+namespace control = follow_msgs::msg::EpisodeControl_Constants;
+namespace reward = follow_msgs::msg::StepReward_Constants;
+
+std::string in(const std::string& ns, const char* topic) { return dds::qualify_ros_name(ns, topic); }
+}  // namespace
+
+EnvLink::EnvLink(dds::Participant& p, std::string ros_namespace, EnvLinkOptions options)
+    : namespace_(ros_namespace.empty() ? p.ros_namespace() : std::move(ros_namespace)),
+      options_(std::move(options)),
+      image_(p.make_reader<sensor_msgs::msg::ImagePubSubType>(in(namespace_, topics::kCameraImage),
+                                                              QosPreset::kDefault, 4)),
+      reward_(p.make_reader<follow_msgs::msg::StepRewardPubSubType>(in(namespace_, topics::kStepReward),
+                                                                    QosPreset::kDefault, 16)),
+      control_(p.make_reader<follow_msgs::msg::EpisodeControlPubSubType>(in(namespace_, topics::kEpisodeControl),
+                                                                         QosPreset::kDefault)),
+      cmd_(p.make_writer<geometry_msgs::msg::TwistPubSubType>(in(namespace_, topics::kCmdVel), QosPreset::kDefault)),
+      status_(p, options_.node_name, namespace_) {
+  if (options_.ground_truth) {
+    odom_.emplace(p.make_reader<nav_msgs::msg::OdometryPubSubType>(in(namespace_, topics::kOdom),
+                                                                   QosPreset::kDefault, 16));
+    person_.emplace(p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(in(namespace_, topics::kPersonPose),
+                                                                            QosPreset::kDefault, 16));
+  }
+}
+
+void EnvLink::add_to(dds::Waiter& waiter) {
+  waiter.add(image_);
+  waiter.add(reward_);
+  waiter.add(control_);
+  if (odom_) waiter.add(*odom_);
+  if (person_) waiter.add(*person_);
+}
+
+bool EnvLink::connected() const {
+  bool ok = image_.matched() > 0 && reward_.matched() > 0 && control_.matched() > 0 && cmd_.matched() > 0;
+  if (odom_) ok = ok && odom_->matched() > 0 && person_->matched() > 0;
+  return ok;
+}
+
+bool EnvLink::complete(const Slot& s) const {
+  return s.image && s.reward && (!options_.ground_truth || (s.robot && s.person));
+}
+
+std::vector<PolicyStep> EnvLink::poll() {
+  follow_msgs::msg::EpisodeControl c;
+  while (control_.take(c)) {
+    if (c.command() != control::RESET) continue;
+    if (resets_ > 0 && episode_ == c.episode() && attempt_ == c.attempt()) continue;  // a repeat
+    pending_.clear();
+    episode_ = c.episode();
+    attempt_ = c.attempt();
+    seed_ = c.seed();
+    steps_ = 0;
+    ++resets_;
+  }
+  sensor_msgs::msg::Image img;
+  while (image_.take(img)) {
+    const std::size_t want = static_cast<std::size_t>(img.step()) * img.height();
+    if (img.encoding() != "rgb8" || img.step() != img.width() * 3 || img.data().size() != want) {
+      ++rejected_;
+      continue;
+    }
+    const std::int64_t t = to_ns(img.header().stamp());
+    pending_[t].image = std::move(img);
+  }
+  follow_msgs::msg::StepReward r;
+  while (reward_.take(r)) {
+    if (resets_ == 0 || r.episode() != episode_ || r.attempt() != attempt_) continue;  // another episode's
+    pending_[to_ns(r.header().stamp())].reward = r;
+  }
+  if (odom_) {
+    nav_msgs::msg::Odometry o;
+    while (odom_->take(o))
+      pending_[to_ns(o.header().stamp())].robot = PlanarPose{
+          o.pose().pose().position().x(), o.pose().pose().position().y(), yaw_of(o.pose().pose().orientation())};
+    geometry_msgs::msg::PoseStamped p;
+    while (person_->take(p))
+      pending_[to_ns(p.header().stamp())].person =
+          PlanarPose{p.pose().position().x(), p.pose().position().y(), yaw_of(p.pose().orientation())};
+  }
+  std::vector<PolicyStep> out;
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (!complete(it->second)) {
+      ++it;
+      continue;
+    }
+    Slot& s = it->second;
+    PolicyStep step;
+    step.time_ns = it->first;
+    step.episode = episode_;
+    step.attempt = attempt_;
+    step.seed = seed_;
+    step.step = s.reward->step();
+    step.reward = s.reward->reward();
+    step.status = s.reward->status();
+    step.cause = s.reward->cause();
+    step.running = s.reward->status() == reward::RUNNING;
+    step.image = std::move(*s.image);
+    step.robot = s.robot;
+    step.person = s.person;
+    out.push_back(std::move(step));
+    it = pending_.erase(pending_.begin(), std::next(it));  // older partial steps are stale
+  }
+  return out;
+}
+
+void EnvLink::act(double linear, double angular) {
+  geometry_msgs::msg::Twist tw;
+  tw.linear().x(linear);
+  tw.angular().z(angular);
+  cmd_.write(tw);
+  ++steps_;
+}
+
+void EnvLink::report(const std::string& message) {
+  status_.report(NodeState::kRunning, {episode_, attempt_, steps_, resets_, rejected_, connected()}, message);
+}
+
+void EnvLink::report_stopping() {
+  status_.report(NodeState::kStopping, {episode_, attempt_, steps_, resets_, rejected_, connected()}, "shutdown", true);
+}
+
+}  // namespace follow::node
