@@ -4,7 +4,7 @@
 // runs the interrupted episode again, and leaves a run directory behind.
 //
 //   orchestrator scenarios
-//   orchestrator eval [SCENARIO] [--policy oracle|random] [--episodes N] [--seed S] [--out DIR]
+//   orchestrator eval [SCENARIO] [--policy oracle|random] [--episodes N] [--envs N] [--seed S] [--out DIR]
 //   orchestrator report RUN_DIR
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
@@ -29,6 +29,7 @@
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
 #include "follow_dds/topics.hpp"
+#include "follow_dds/waiter.hpp"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
 #include "follow_msgs/msg/EpisodeMetricsPubSubTypes.h"
 #include "follow_msgs/msg/NodeStatusPubSubTypes.h"
@@ -93,73 +94,85 @@ std::string git_revision() {
   }
 }
 
-struct Node {
-  std::string name;   // as it reports itself in NodeStatus
+// A node process: an environment's own (sim_bridge, actor_driver, reward_monitor) or the
+// policy, which serves every environment.
+struct Proc {
+  std::string name;  // as it reports itself in NodeStatus
+  std::string log;   // its log file, in the run directory's logs/
   std::vector<std::string> argv;
   std::unique_ptr<follow::proc::Child> child;
-  bool heard = false;              // a heartbeat from this process (this pid)
+  int restarts = 0;
+};
+
+// What one environment hears of one node: its heartbeats on that environment's status topic.
+struct View {
+  Proc* proc = nullptr;
+  bool heard = false;              // a heartbeat from this process (this pid), its readers connected
   bool reset_done = false;         // it handled a RESET (resets_handled > 0)...
   std::uint32_t episode = 0;       // ...for this episode and attempt
   std::uint32_t attempt = 0;
   std::vector<follow::orchestrator::Endpoint> endpoints;  // as last reported
   Clock::time_point last_heartbeat = Clock::now();
-  int restarts = 0;
+  explicit View(Proc* p) : proc(p) {}
+};
+
+enum class Phase { kIdle, kResetting, kRunning };
+
+struct Env {
+  int index = 0;
+  std::string ns;
+  std::vector<View> views;
+  std::optional<dds::Writer<follow_msgs::msg::EpisodeControlPubSubType>> control;
+  std::optional<dds::Reader<follow_msgs::msg::NodeStatusPubSubType>> status;
+  std::optional<dds::Reader<follow_msgs::msg::EpisodeMetricsPubSubType>> metrics;
+  Phase phase = Phase::kIdle;
+  std::uint32_t episode = 0;
+  std::uint32_t attempt = 0;
+  Clock::time_point resend{};
+};
+
+struct Settings {
+  std::string policy;
+  int episodes = 1;
+  int envs = 1;
+  std::uint64_t seed = 0;
+  fs::path dir;
+  int domain = 0;
+  double heartbeat_timeout = 10.0;
 };
 
 class Run {
  public:
-  Run(const follow::scenario::Scenario& scenario, std::string policy, int episodes, std::uint64_t seed, fs::path dir,
-      int domain, double heartbeat_timeout)
-      : scenario_(scenario),
-        policy_(std::move(policy)),
-        episodes_(episodes),
-        seed_(seed),
-        dir_(std::move(dir)),
-        domain_(domain),
-        heartbeat_timeout_(heartbeat_timeout) {}
+  Run(const follow::scenario::Scenario& scenario, Settings settings)
+      : scenario_(scenario), settings_(std::move(settings)), dir_(settings_.dir), policy_(settings_.policy) {}
 
   int execute() {
     fs::create_directories(dir_ / "logs");
     write_config();
     log_.open(dir_ / "run_log.jsonl", std::ios::app);
-    define_nodes();
     dds::ParticipantOptions o;
     o.name = "orchestrator";
-    o.domain_id = domain_;
-    o.ros_namespace = "/env0";
+    o.domain_id = settings_.domain;
     participant_ = std::make_unique<dds::Participant>(o);
-    control_.emplace(participant_->make_writer<follow_msgs::msg::EpisodeControlPubSubType>(
-        follow::topics::kEpisodeControl, dds::QosPreset::kDefault));
-    status_.emplace(participant_->make_reader<follow_msgs::msg::NodeStatusPubSubType>(
-        follow::topics::kNodeStatus, dds::QosPreset::kDefault, 256));
-    metrics_.emplace(participant_->make_reader<follow_msgs::msg::EpisodeMetricsPubSubType>(
-        follow::topics::kEpisodeMetrics, dds::QosPreset::kDefault, 64));
-    for (auto& n : nodes_) spawn(n);
+    define_nodes();
+    for (auto& p : procs_) spawn(*p);
     wait_for_nodes();
 
-    const auto t0 = Clock::now();
-    long steps = 0;
-    std::vector<follow::reward::EpisodeMetrics> done;
-    for (int e = 0; e < episodes_ && !follow::node::shutdown_requested(); ++e) {
-      for (std::uint32_t attempt = 0;; ++attempt) {
-        const auto m = run_episode(static_cast<std::uint32_t>(e), attempt);
-        if (m) {
-          steps += m->length();
-          follow::reward::EpisodeMetrics em;
-          em.failed = m->failed();
-          em.accumulated_reward = m->accumulated_reward();
-          em.length = static_cast<int>(m->length());
-          done.push_back(em);
-          log_ << "{\"event\":\"episode\",\"episode\":" << e << ",\"attempt\":" << attempt
-               << ",\"length\":" << m->length() << ",\"failed\":" << (m->failed() ? "true" : "false")
-               << ",\"accumulated_reward\":" << m->accumulated_reward() << "}\n"
-               << std::flush;
-          break;
+    t0_ = Clock::now();
+    int next = 0;
+    while (static_cast<int>(done_.size()) < settings_.episodes && !follow::node::shutdown_requested()) {
+      for (auto& env : envs_) drain_status(env);
+      check_nodes();
+      for (auto& env : envs_) {
+        if (env.phase == Phase::kIdle && next < settings_.episodes) {
+          env.episode = static_cast<std::uint32_t>(next++);
+          env.attempt = 0;
+          begin_reset(env);
         }
-        if (follow::node::shutdown_requested()) break;
-        ++retried_;
+        if (env.phase == Phase::kResetting) advance_reset(env);
+        if (env.phase == Phase::kRunning) collect_metrics(env);
       }
-      progress(static_cast<int>(done.size()), done, steps, t0);
+      waiter_.wait(20ms);
     }
     std::fprintf(stderr, "\n");
     stop_all();
@@ -170,59 +183,97 @@ class Run {
 
  private:
   void define_nodes() {
-    const std::string ns = "/env0";
-    const std::vector<std::string> common = {"--namespace", ns, "--domain", std::to_string(domain_)};
     const auto robot = follow::sim::load_robot_model(FOLLOW_DEFAULT_URDF);
     const auto& r = scenario_.reward;
     const auto& t = scenario_.termination;
-    auto node = [&](const std::string& name, std::vector<std::string> argv) {
-      argv.insert(argv.end(), common.begin(), common.end());
-      Node n;
-      n.name = name;
-      n.argv = argv;
-      nodes_.push_back(std::move(n));
+    const std::vector<std::string> domain = {"--domain", std::to_string(settings_.domain)};
+    auto add = [&](const std::string& name, const std::string& log, std::vector<std::string> argv) {
+      argv.insert(argv.end(), domain.begin(), domain.end());
+      auto p = std::make_unique<Proc>();
+      p->name = name;
+      p->log = (dir_ / "logs" / (log + ".log")).string();
+      p->argv = std::move(argv);
+      procs_.push_back(std::move(p));
+      return procs_.back().get();
     };
-    node("sim_bridge", {find_executable("sim_bridge", "sim_bridge"), scenario_.file});
-    node("actor_driver", {find_executable("actor_driver", "actor_driver"), scenario_.file});
-    std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
-                                      "--csv", (dir_ / "episodes.csv").string(),
-                                      "--A", std::to_string(r.A), "--B", std::to_string(r.B), "--C", std::to_string(r.C),
-                                      "--d", std::to_string(r.d), "--alpha", r.alpha,
-                                      "--lost-distance", std::to_string(t.lost_distance),
-                                      "--lost-steps", std::to_string(t.lost_steps),
-                                      "--max-steps", std::to_string(t.max_steps),
-                                      // the field of view the URDF gives the camera
-                                      "--hfov-deg", std::to_string(robot.camera.horizontal_fov * 180.0 / M_PI)};
-    if (!t.collisions) judge.push_back("--no-collision-failure");
-    node("reward_monitor", judge);
-    node("policy", {find_executable("orchestrator", "baseline_policy"), "--kind", policy_});
+    std::string all_namespaces;
+    for (int k = 0; k < settings_.envs; ++k) {
+      const std::string ns = "/env" + std::to_string(k);
+      const std::string tag = settings_.envs == 1 ? "" : "_env" + std::to_string(k);
+      all_namespaces += (k ? "," : "") + ns;
+      Env env;
+      env.index = k;
+      env.ns = ns;
+      std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
+                                        "--namespace", ns,
+                                        "--csv", (dir_ / "episodes.csv").string(),
+                                        "--A", std::to_string(r.A), "--B", std::to_string(r.B),
+                                        "--C", std::to_string(r.C), "--d", std::to_string(r.d),
+                                        "--alpha", r.alpha,
+                                        "--lost-distance", std::to_string(t.lost_distance),
+                                        "--lost-steps", std::to_string(t.lost_steps),
+                                        "--max-steps", std::to_string(t.max_steps),
+                                        // the field of view the URDF gives the camera
+                                        "--hfov-deg", std::to_string(robot.camera.horizontal_fov * 180.0 / M_PI)};
+      if (!t.collisions) judge.push_back("--no-collision-failure");
+      for (Proc* p : {add("sim_bridge", "sim_bridge" + tag,
+                          {find_executable("sim_bridge", "sim_bridge"), scenario_.file, "--namespace", ns}),
+                      add("actor_driver", "actor_driver" + tag,
+                          {find_executable("actor_driver", "actor_driver"), scenario_.file, "--namespace", ns}),
+                      add("reward_monitor", "reward_monitor" + tag, judge)}) {
+        env.views.push_back(View(p));
+      }
+      env.control.emplace(participant_->make_writer<follow_msgs::msg::EpisodeControlPubSubType>(
+          ns + "/" + follow::topics::kEpisodeControl, dds::QosPreset::kDefault));
+      env.status.emplace(participant_->make_reader<follow_msgs::msg::NodeStatusPubSubType>(
+          ns + "/" + follow::topics::kNodeStatus, dds::QosPreset::kDefault, 256));
+      env.metrics.emplace(participant_->make_reader<follow_msgs::msg::EpisodeMetricsPubSubType>(
+          ns + "/" + follow::topics::kEpisodeMetrics, dds::QosPreset::kDefault, 64));
+      envs_.push_back(std::move(env));
+    }
+    Proc* policy = add("policy", "policy",
+                       {find_executable("orchestrator", "baseline_policy"), "--kind", policy_, "--namespace",
+                        all_namespaces});
+    for (auto& env : envs_) {
+      env.views.push_back(View(policy));
+      waiter_.add(*env.status);
+      waiter_.add(*env.metrics);
+    }
   }
 
-  void spawn(Node& n) {
+  void spawn(Proc& p) {
     follow::proc::SpawnOptions o;
     o.env = {"LP_NUM_THREADS=0", "FOLLOW_PARENT_PID=" + std::to_string(getpid())};
-    o.log_file = (dir_ / "logs" / (n.name + ".log")).string();
-    n.child = std::make_unique<follow::proc::Child>(n.argv, o);
-    n.heard = n.reset_done = false;
-    n.endpoints.clear();
-    n.last_heartbeat = Clock::now();
+    o.log_file = p.log;
+    p.child = std::make_unique<follow::proc::Child>(p.argv, o);
+    for (auto& env : envs_)
+      for (auto& v : env.views)
+        if (v.proc == &p) v = View(&p);
   }
 
-  void drain_status() {
+  void drain_status(Env& env) {
     follow_msgs::msg::NodeStatus s;
-    while (status_->take(s)) {
-      for (auto& n : nodes_) {
-        if (n.name != s.node() || !n.child || static_cast<pid_t>(s.pid()) != n.child->pid()) continue;
-        n.last_heartbeat = Clock::now();
-        n.heard = s.connected();
-        n.reset_done = s.resets_handled() > 0;
-        n.episode = s.episode();
-        n.attempt = s.attempt();
-        n.endpoints.clear();
+    while (env.status->take(s)) {
+      for (auto& v : env.views) {
+        if (v.proc->name != s.node() || !v.proc->child || static_cast<pid_t>(s.pid()) != v.proc->child->pid())
+          continue;
+        v.last_heartbeat = Clock::now();
+        v.heard = s.connected();
+        v.reset_done = s.resets_handled() > 0;
+        v.episode = s.episode();
+        v.attempt = s.attempt();
+        v.endpoints.clear();
         for (const auto& e : s.endpoints())
-          n.endpoints.push_back({e.topic(), e.writer(), static_cast<int>(e.matched())});
+          v.endpoints.push_back({e.topic(), e.writer(), static_cast<int>(e.matched())});
       }
     }
+  }
+
+  std::vector<follow::orchestrator::NodeEndpoints> graph() const {
+    std::vector<follow::orchestrator::NodeEndpoints> g;
+    for (const auto& env : envs_)
+      for (const auto& v : env.views) g.push_back({v.proc->name, v.endpoints});
+    return g;
   }
 
   // Every node up, its own readers connected, and every reader/writer pair of the graph
@@ -230,16 +281,16 @@ class Run {
   void wait_for_nodes() {
     const auto deadline = Clock::now() + 60s;
     for (;;) {
-      drain_status();
       std::vector<std::string> missing;
-      std::vector<follow::orchestrator::NodeEndpoints> graph;
-      for (auto& n : nodes_) {
-        if (auto st = n.child->poll()) die(n.name + " " + st->describe() + " at start; see " +
-                                           (dir_ / "logs" / (n.name + ".log")).string());
-        if (!n.heard) missing.push_back(n.name + " (no heartbeat, or its readers not connected)");
-        graph.push_back({n.name, n.endpoints});
+      for (auto& env : envs_) {
+        drain_status(env);
+        for (auto& v : env.views) {
+          if (auto st = v.proc->child->poll())
+            die(v.proc->name + " " + st->describe() + " at start; see " + v.proc->log);
+          if (!v.heard) missing.push_back(v.proc->name + " in " + env.ns + " (no heartbeat, or its readers not connected)");
+        }
       }
-      if (missing.empty()) missing = follow::orchestrator::unmatched_endpoints(graph);
+      if (missing.empty()) missing = follow::orchestrator::unmatched_endpoints(graph());
       if (missing.empty()) break;
       if (Clock::now() > deadline) {
         std::string what;
@@ -247,101 +298,168 @@ class Run {
         die("the graph did not connect within 60 s: " + what);
       }
       if (follow::node::shutdown_requested()) return;
-      status_->wait_for_data(50ms);
+      waiter_.wait(50ms);
     }
-    control_->wait_for_matched(static_cast<int>(nodes_.size()), 30s);
+    for (auto& env : envs_) env.control->wait_for_matched(static_cast<int>(env.views.size()), 30s);
   }
 
-  // A node that died or went silent: the episode in progress is lost, and the whole
-  // environment is started afresh. Restarting only that node is not enough: the others
-  // still count the dead process's readers and writers as matched until its DDS lease
-  // runs out, so nobody could tell when the new one is really connected.
-  bool check_nodes(std::uint32_t episode, std::uint32_t attempt) {
-    for (auto& n : nodes_) {
+  // A node that died or went silent. The episodes it was part of are lost and run again as
+  // their next attempt; the node alone is restarted, once every survivor has dropped the
+  // dead process's endpoints (its DDS lease): until then the survivors would count the dead
+  // endpoints as matched and the graph would look connected before it is.
+  void check_nodes() {
+    for (auto& p : procs_) {
       std::string why;
-      if (auto st = n.child->poll()) why = st->describe();
-      else if (Clock::now() - n.last_heartbeat > std::chrono::duration<double>(heartbeat_timeout_)) {
-        why = "no heartbeat for " + std::to_string(heartbeat_timeout_) + " s";
-        n.child->signal(SIGKILL);
-        n.child->wait_for(5s);
+      if (auto st = p->child->poll()) {
+        why = st->describe();
+      } else {
+        Clock::time_point last = Clock::time_point::min();
+        for (const auto& env : envs_)
+          for (const auto& v : env.views)
+            if (v.proc == p.get()) last = std::max(last, v.last_heartbeat);
+        if (Clock::now() - last > std::chrono::duration<double>(settings_.heartbeat_timeout)) {
+          why = "no heartbeat for " + std::to_string(settings_.heartbeat_timeout) + " s";
+          p->child->signal(SIGKILL);
+          p->child->wait_for(5s);
+        }
       }
-      if (why.empty()) continue;
-      std::fprintf(stderr, "\norchestrator: %s %s during episode %u (attempt %u): restarting the environment, the episode runs again\n",
-                   n.name.c_str(), why.c_str(), episode, attempt);
-      log_ << "{\"event\":\"retry\",\"episode\":" << episode << ",\"attempt\":" << attempt << ",\"node\":\""
-           << n.name << "\",\"reason\":\"" << why << "\"}\n"
+      if (!why.empty()) restart(*p, why);
+    }
+  }
+
+  void restart(Proc& p, const std::string& why) {
+    for (auto& env : envs_) {
+      if (env.phase == Phase::kIdle) continue;
+      bool involved = false;
+      for (const auto& v : env.views) involved = involved || v.proc == &p;
+      if (!involved) continue;
+      std::fprintf(stderr, "\norchestrator: %s %s during episode %u (attempt %u) in %s: restarting it, the episode runs again\n",
+                   p.name.c_str(), why.c_str(), env.episode, env.attempt, env.ns.c_str());
+      log_ << "{\"event\":\"retry\",\"env\":\"" << env.ns << "\",\"episode\":" << env.episode
+           << ",\"attempt\":" << env.attempt << ",\"node\":\"" << p.name << "\",\"reason\":\"" << why << "\"}\n"
            << std::flush;
-      if (++n.restarts > 5) die(n.name + " failed more than 5 times; see its log in " + (dir_ / "logs").string());
-      for (auto& other : nodes_) other.child->stop(3s);
-      for (auto& other : nodes_) spawn(other);
-      wait_for_nodes();
-      return false;
+      ++retried_;
+      ++env.attempt;
+      env.phase = Phase::kResetting;
+      env.resend = Clock::now();
     }
-    return true;
+    if (++p.restarts > 5) die(p.name + " failed more than 5 times; see " + p.log);
+    forget_dead(p);
+    spawn(p);
+    wait_for_nodes();
   }
 
-  std::optional<follow_msgs::msg::EpisodeMetrics> run_episode(std::uint32_t episode, std::uint32_t attempt) {
-    follow_msgs::msg::EpisodeControl c;
-    c.episode(episode);
-    c.attempt(attempt);
-    c.seed(seed_);
-    c.scenario(scenario_.name);
-    c.command(C::RESET);
-    // Every node must have handled this RESET before START. A node that joined late (a
-    // restart) may have missed it: it is said again each second, and a repeat before
-    // START changes nothing.
-    auto resend = Clock::now();
-    for (;;) {
-      if (Clock::now() >= resend) {
-        control_->write(c);
-        resend = Clock::now() + 1s;
+  // Waits until no survivor counts an endpoint of `dead` as matched (or 3 leases passed).
+  void forget_dead(const Proc& dead) {
+    std::map<std::pair<std::string, bool>, int> dead_endpoints;  // (topic, writer) -> count
+    std::vector<std::pair<View*, std::vector<follow::orchestrator::Endpoint>>> before;
+    for (auto& env : envs_)
+      for (auto& v : env.views) {
+        if (v.proc == &dead) {
+          for (const auto& e : v.endpoints) ++dead_endpoints[{e.topic, e.writer}];
+        }
       }
-      drain_status();
-      bool all = true;
-      for (auto& n : nodes_) all = all && n.reset_done && n.episode == episode && n.attempt == attempt;
-      if (all) break;
-      if (!check_nodes(episode, attempt) || follow::node::shutdown_requested()) return std::nullopt;
-      status_->wait_for_data(20ms);
-    }
-    c.command(C::START);
-    control_->write(c);
-    follow_msgs::msg::EpisodeMetrics m;
+    for (auto& env : envs_)
+      for (auto& v : env.views)
+        if (v.proc != &dead) before.emplace_back(&v, v.endpoints);
+    const auto deadline = Clock::now() + 3 * std::chrono::duration<double>(dds::ParticipantOptions{}.lease_seconds);
     for (;;) {
-      while (metrics_->take(m))
-        if (m.episode() == episode && m.attempt() == attempt) return m;
-      drain_status();
-      if (!check_nodes(episode, attempt) || follow::node::shutdown_requested()) return std::nullopt;
-      metrics_->wait_for_data(50ms);
+      for (auto& env : envs_) drain_status(env);
+      bool gone = true;
+      for (const auto& [view, endpoints] : before)
+        for (const auto& e : endpoints) {
+          const auto it = dead_endpoints.find({e.topic, !e.writer});
+          if (it == dead_endpoints.end()) continue;
+          int now = e.matched;
+          for (const auto& n : view->endpoints)
+            if (n.topic == e.topic && n.writer == e.writer) now = n.matched;
+          gone = gone && now <= e.matched - it->second;
+        }
+      if (gone || Clock::now() > deadline || follow::node::shutdown_requested()) return;
+      waiter_.wait(50ms);
     }
   }
 
-  void progress(int done, const std::vector<follow::reward::EpisodeMetrics>& eps, long steps, Clock::time_point t0) {
-    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  void begin_reset(Env& env) {
+    env.phase = Phase::kResetting;
+    env.resend = Clock::now();
+  }
+
+  // RESET until every node of the environment has handled this episode and attempt (a
+  // node that joined late may have missed it: a repeat before START changes nothing), then
+  // START.
+  void advance_reset(Env& env) {
+    follow_msgs::msg::EpisodeControl c;
+    c.episode(env.episode);
+    c.attempt(env.attempt);
+    c.seed(settings_.seed);
+    c.scenario(scenario_.name);
+    bool all = true;
+    for (const auto& v : env.views) all = all && v.reset_done && v.episode == env.episode && v.attempt == env.attempt;
+    if (all) {
+      c.command(C::START);
+      env.control->write(c);
+      env.phase = Phase::kRunning;
+      return;
+    }
+    if (Clock::now() >= env.resend) {
+      c.command(C::RESET);
+      env.control->write(c);
+      env.resend = Clock::now() + 1s;
+    }
+  }
+
+  void collect_metrics(Env& env) {
+    follow_msgs::msg::EpisodeMetrics m;
+    while (env.metrics->take(m)) {
+      if (m.episode() != env.episode || m.attempt() != env.attempt) continue;  // an abandoned attempt's
+      steps_ += m.length();
+      follow::reward::EpisodeMetrics em;
+      em.failed = m.failed();
+      em.accumulated_reward = m.accumulated_reward();
+      em.length = static_cast<int>(m.length());
+      done_.push_back(em);
+      log_ << "{\"event\":\"episode\",\"env\":\"" << env.ns << "\",\"episode\":" << env.episode
+           << ",\"attempt\":" << env.attempt << ",\"length\":" << m.length()
+           << ",\"failed\":" << (m.failed() ? "true" : "false") << ",\"accumulated_reward\":" << m.accumulated_reward()
+           << "}\n"
+           << std::flush;
+      env.phase = Phase::kIdle;
+      progress();
+      return;
+    }
+  }
+
+  void progress() {
+    const double s = std::chrono::duration<double>(Clock::now() - t0_).count();
     double reward = 0;
     int failed = 0;
-    for (const auto& e : eps) {
+    for (const auto& e : done_) {
       reward += e.accumulated_reward;
       failed += e.failed ? 1 : 0;
     }
-    const double eta = done > 0 ? s / done * (episodes_ - done) : 0;
+    const int done = static_cast<int>(done_.size());
+    const double eta = done > 0 ? s / done * (settings_.episodes - done) : 0;
     std::fprintf(stderr, "\r%s %s: episode %d/%d, mean reward %.1f, failure rate %.2f, %.0f steps/s, %d retried, %.0f s left   ",
-                 scenario_.name.c_str(), policy_.c_str(), done, episodes_, done ? reward / done : 0.0,
-                 done ? static_cast<double>(failed) / done : 0.0, s > 0 ? steps / s : 0.0, retried_, eta);
+                 scenario_.name.c_str(), policy_.c_str(), done, settings_.episodes, done ? reward / done : 0.0,
+                 done ? static_cast<double>(failed) / done : 0.0, s > 0 ? static_cast<double>(steps_) / s : 0.0,
+                 retried_, eta);
   }
 
   void stop_all() {
     follow_msgs::msg::EpisodeControl c;
     c.command(C::STOP);
-    if (control_) control_->write(c);
-    for (auto& n : nodes_)
-      if (n.child) n.child->stop(3s);
+    for (auto& env : envs_) env.control->write(c);
+    for (auto& p : procs_)
+      if (p->child) p->child->stop(3s);
   }
 
   void write_config() {
     std::ofstream o(dir_ / "config.json");
     o << "{\"scenario\":\"" << scenario_.name << "\",\"scenario_file\":\"" << scenario_.file << "\",\"world\":\""
-      << scenario_.world.file << "\",\"policy\":\"" << policy_ << "\",\"episodes\":" << episodes_
-      << ",\"seed\":" << seed_ << ",\"control_period\":" << scenario_.control_period << ",\"domain\":" << domain_
+      << scenario_.world.file << "\",\"policy\":\"" << policy_ << "\",\"episodes\":" << settings_.episodes
+      << ",\"envs\":" << settings_.envs << ",\"seed\":" << settings_.seed
+      << ",\"control_period\":" << scenario_.control_period << ",\"domain\":" << settings_.domain
       << ",\"reward\":{\"A\":" << scenario_.reward.A << ",\"B\":" << scenario_.reward.B << ",\"C\":"
       << scenario_.reward.C << ",\"d\":" << scenario_.reward.d << ",\"alpha\":\"" << scenario_.reward.alpha
       << "\"},\"termination\":{\"lost_distance\":" << scenario_.termination.lost_distance
@@ -373,19 +491,20 @@ class Run {
 
  private:
   const follow::scenario::Scenario& scenario_;
-  std::string policy_;
-  int episodes_;
-  std::uint64_t seed_;
+  Settings settings_;
   fs::path dir_;
-  int domain_;
-  double heartbeat_timeout_;
+  std::string policy_;
   int retried_ = 0;
-  std::vector<Node> nodes_;
+  long steps_ = 0;
+  Clock::time_point t0_;
+  std::vector<follow::reward::EpisodeMetrics> done_;
+  std::vector<std::unique_ptr<Proc>> procs_;
   std::ofstream log_;
+  // Destroyed in reverse: the waiter lets go of the readers' conditions, then the readers
+  // and writers go, then their participant.
   std::unique_ptr<dds::Participant> participant_;
-  std::optional<dds::Writer<follow_msgs::msg::EpisodeControlPubSubType>> control_;
-  std::optional<dds::Reader<follow_msgs::msg::NodeStatusPubSubType>> status_;
-  std::optional<dds::Reader<follow_msgs::msg::EpisodeMetricsPubSubType>> metrics_;
+  std::vector<Env> envs_;
+  dds::Waiter waiter_;
 };
 
 int count_retries(const fs::path& log) {
@@ -407,11 +526,15 @@ int main(int argc, char** argv) {
   int episodes = 0;
   std::optional<std::uint64_t> seed;
   double heartbeat_timeout = 10.0;
+  int envs = 1;
   eval->add_option("scenario", scenario_name, "scenario name or file")->capture_default_str();
   eval->add_option("--policy", policy, "oracle | random")->capture_default_str()->check(CLI::IsMember({"oracle", "random"}));
   eval->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
   eval->add_option("--seed", seed, "run seed (default: the scenario's)");
   eval->add_option("--out", out, "run directory (default: runs/SCENARIO-POLICY-seedS)");
+  eval->add_option("--envs", envs, "environment instances run side by side, under /env0 ... /envN-1")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 64));
   eval->add_option("--heartbeat-timeout", heartbeat_timeout, "s of silence before a node is restarted")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 3600.0));
@@ -452,9 +575,9 @@ int main(int argc, char** argv) {
       die((dir / "episodes.csv").string() + " exists: choose a new --out (a run directory holds one run)");
     const int domain = claim_domain();
     follow::node::install_shutdown_handlers();
-    std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, seed %llu, DDS domain %d, run directory %s\n",
-                 scenario.name.c_str(), policy.c_str(), n, static_cast<unsigned long long>(s), domain, dir.c_str());
-    Run run(scenario, policy, n, s, dir, domain, heartbeat_timeout);
+    std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
+                 scenario.name.c_str(), policy.c_str(), n, envs, static_cast<unsigned long long>(s), domain, dir.c_str());
+    Run run(scenario, Settings{policy, n, envs, s, dir, domain, heartbeat_timeout});
     return run.execute();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());

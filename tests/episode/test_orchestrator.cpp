@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -109,6 +110,42 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   EXPECT_TRUE(retried_attempt) << "the interrupted episode should be recorded as attempt 1";
   for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
   EXPECT_NE(slurp(dir_ / "summary.json").find("\"retried\":1"), std::string::npos);
+}
+
+// The episodes of a run, as sorted CSV lines: what a run's results are, whatever the order
+// its environments finished them in.
+std::vector<std::string> sorted_episode_lines(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::vector<std::string> lines;
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) lines.push_back(line);
+  std::sort(lines.begin(), lines.end());
+  return lines;
+}
+
+TEST_F(Orchestrator, TwoRunsAtOnceAndTwoEnvironmentsGiveTheResultsOfOneRunAlone) {
+  const auto alone = dir_ / "alone", envs = dir_ / "two_envs", beside = dir_ / "beside";
+  auto a = start({"eval", "test_base_square", "--episodes", "4", "--out", alone.string()});
+  const auto sa = a.wait_for(120s);
+  ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish");
+  // Two runs at once, one of them with two environment instances: each claims its own DDS
+  // domain, so neither hears the other.
+  auto b = start({"eval", "test_base_square", "--episodes", "4", "--envs", "2", "--out", envs.string()});
+  auto c = start({"eval", "test_base_square", "--episodes", "4", "--out", beside.string()});
+  const auto sb = b.wait_for(180s);
+  const auto sc = c.wait_for(180s);
+  ASSERT_TRUE(sb && sb->ok()) << (sb ? sb->describe() : "did not finish");
+  ASSERT_TRUE(sc && sc->ok()) << (sc ? sc->describe() : "did not finish");
+  const auto expected = sorted_episode_lines(alone / "episodes.csv");
+  ASSERT_EQ(expected.size(), 4u);
+  EXPECT_EQ(sorted_episode_lines(envs / "episodes.csv"), expected);
+  EXPECT_EQ(sorted_episode_lines(beside / "episodes.csv"), expected);
+  EXPECT_NE(slurp(envs / "config.json").find("\"envs\":2"), std::string::npos);
+  EXPECT_NE(slurp(alone / "config.json").find("\"domain\":"), std::string::npos);
+  EXPECT_NE(slurp(envs / "config.json").substr(slurp(envs / "config.json").find("\"domain\":"), 14),
+            slurp(beside / "config.json").substr(slurp(beside / "config.json").find("\"domain\":"), 14))
+      << "two runs at once shared a DDS domain";
 }
 
 TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
