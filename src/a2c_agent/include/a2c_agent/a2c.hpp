@@ -1,0 +1,96 @@
+#pragma once
+// Synchronous batched A2C (the paper's Eq. 2 and 3): rollouts of T steps over N
+// environments, n-step returns bootstrapped from the critic, advantage = return - value,
+// policy-gradient loss with an entropy bonus, value loss, Adam, gradient-norm clipping,
+// truncated back-propagation through the rollout with the LSTM state reset where an
+// episode starts. Every number configurable; Table 3's values are the defaults.
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "a2c_agent/model.hpp"
+
+namespace follow::a2c {
+
+struct A2CConfig {
+  double learning_rate = 1e-4;
+  float gamma = 0.99f;
+  float entropy_coef = 0.01f;
+  float value_coef = 0.5f;
+  double max_grad_norm = 40.0;
+  std::int64_t rollout = 20;   ///< T: steps per environment between updates
+  float reward_scale = 0.1f;   ///< rewards are multiplied by this for learning only
+};
+
+struct Losses {
+  torch::Tensor policy;   ///< -mean(A * log pi(a|s)), A detached
+  torch::Tensor value;    ///< mean((R - V)^2)
+  torch::Tensor entropy;  ///< mean entropy of pi
+  torch::Tensor total;    ///< policy + value_coef * value - entropy_coef * entropy
+};
+
+/// The three loss terms from logits [M, A], values [M], actions [M] (int64), returns [M].
+Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, const torch::Tensor& actions,
+                  const torch::Tensor& returns, const A2CConfig& config);
+
+/// One rollout: T steps x N environments of frames, actions, rewards and ends.
+struct Rollout {
+  Rollout(std::int64_t steps, std::int64_t envs, std::int64_t height, std::int64_t width);
+  std::int64_t steps, envs;
+  torch::Tensor frames;   ///< [T, N, H, W, 3] uint8, as received
+  torch::Tensor starts;   ///< [T, N] bool: an episode starts at this step (LSTM state reset)
+  torch::Tensor actions;  ///< [T, N] int64
+  std::vector<float> rewards;  ///< T x N, time-major, already scaled
+  std::vector<float> dones;    ///< T x N: the episode ended with this step's transition
+  LstmState initial;           ///< the LSTM state before step 0, detached
+};
+
+struct UpdateStats {
+  double policy_loss = 0, value_loss = 0, entropy = 0, grad_norm = 0, mean_return = 0;
+};
+
+class Learner {
+ public:
+  Learner(A2CNet net, const A2CConfig& config);
+  /// One A2C update from `rollout` and the critic's values of the states after its last
+  /// step (`bootstrap`, [N]).
+  UpdateStats update(const Rollout& rollout, const std::vector<float>& bootstrap);
+  A2CNet& net() { return net_; }
+  torch::optim::Adam& optimizer() { return optimizer_; }
+  const A2CConfig& config() const { return config_; }
+
+ private:
+  A2CNet net_;
+  A2CConfig config_;
+  torch::optim::Adam optimizer_;
+};
+
+/// An action from logits [A]: the arg max when greedy, else a draw from the softmax.
+int choose_action(const torch::Tensor& logits, bool greedy, std::mt19937_64& rng);
+
+/// What a checkpoint holds beside the weights.
+struct TrainingState {
+  std::uint64_t episodes = 0;   ///< episodes finished
+  std::uint64_t env_steps = 0;  ///< actions taken, over all environments
+  std::uint64_t updates = 0;
+  double best_score = -1e300;   ///< best mean accumulated reward of recent episodes
+  std::string rng;              ///< the action-sampling generator, as text
+};
+
+/// Policy file: the network's configuration and weights only (what `eval` loads).
+void save_policy(A2CNet& net, const std::string& path);
+/// Loads a policy file into a new network; throws std::runtime_error with one line naming
+/// the file and what does not match (not a policy file, other shapes).
+A2CNet load_policy(const std::string& path);
+
+/// Checkpoint: weights, optimizer state and training state, written to a temporary file
+/// and renamed into place, so a killed writer never leaves half a checkpoint.
+void save_checkpoint(Learner& learner, const TrainingState& state, const std::string& path);
+/// Restores what save_checkpoint wrote into `learner` (same network shape); throws
+/// std::runtime_error with one line naming the file on any mismatch.
+TrainingState load_checkpoint(Learner& learner, const std::string& path);
+
+}  // namespace follow::a2c

@@ -1,0 +1,62 @@
+#pragma once
+// The paper's network (Table 2): four 3x3 convolutions of 32 channels with stride 2 over
+// the normalised 128x128x3 frame, an LSTM of 256, an actor head of 3 logits and a critic
+// head of 1. One step at a time, batched over environments, with the LSTM state handed in
+// and out so that callers reset it per environment at episode start.
+#include <torch/torch.h>
+
+#include <cstdint>
+#include <string>
+
+namespace follow::a2c {
+
+struct NetConfig {
+  std::int64_t height = 128;
+  std::int64_t width = 128;
+  std::int64_t conv_channels = 32;
+  std::int64_t conv_layers = 4;
+  std::int64_t hidden = 256;
+  std::int64_t actions = 3;
+};
+
+struct LstmState {
+  torch::Tensor h;  ///< [N, hidden]
+  torch::Tensor c;
+};
+
+struct StepOutput {
+  torch::Tensor logits;  ///< [N, actions]
+  torch::Tensor value;   ///< [N]
+  LstmState state;
+};
+
+class A2CNetImpl : public torch::nn::Module {
+ public:
+  explicit A2CNetImpl(const NetConfig& config = {});
+  /// obs: [N, 3, H, W] floats in [0, 1].
+  StepOutput step(const torch::Tensor& obs, const LstmState& state);
+  /// The observation encoder alone: [M, 3, H, W] -> [M, features] (batch a whole rollout).
+  torch::Tensor encode(const torch::Tensor& obs);
+  /// The LSTM and both heads on encoded features.
+  StepOutput recur(const torch::Tensor& features, const LstmState& state);
+  LstmState initial_state(std::int64_t batch) const;
+  const NetConfig& config() const { return config_; }
+  /// "conv 4 x 3x3/2 x 32, LSTM 256, 3 actions: 2,394,820 parameters" or the like.
+  std::string describe();
+
+ private:
+  NetConfig config_;
+  torch::nn::Sequential encoder_{nullptr};
+  torch::nn::LSTMCell lstm_{nullptr};
+  torch::nn::Linear actor_{nullptr};
+  torch::nn::Linear critic_{nullptr};
+};
+TORCH_MODULE(A2CNet);
+
+/// rgb8 bytes of N frames, HWC each, into [N, 3, H, W] floats in [0, 1].
+torch::Tensor frames_to_tensor(const std::uint8_t* rgb, std::int64_t n, std::int64_t height, std::int64_t width);
+
+/// Zeroes the LSTM state rows where `reset` ([N] bool) is true (an episode starts there).
+LstmState mask_state(const LstmState& s, const torch::Tensor& reset);
+
+}  // namespace follow::a2c

@@ -1,0 +1,232 @@
+#include "a2c_agent/a2c.hpp"
+
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+
+#include "a2c_agent/returns.hpp"
+
+namespace follow::a2c {
+
+namespace {
+constexpr std::int64_t kPolicyFormat = 1;
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw std::runtime_error(path + ": " + what);
+}
+
+std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+
+torch::Tensor config_tensor(const NetConfig& c) {
+  return torch::tensor({c.height, c.width, c.conv_channels, c.conv_layers, c.hidden, c.actions}, torch::kInt64);
+}
+
+NetConfig config_from(const torch::Tensor& t, const std::string& path) {
+  if (t.dim() != 1 || t.numel() != 6 || t.scalar_type() != torch::kInt64)
+    fail(path, "the network configuration is not 6 integers");
+  const auto* v = t.data_ptr<std::int64_t>();
+  for (int i = 0; i < 6; ++i)
+    if (v[i] <= 0 || v[i] > 100000) fail(path, "the network configuration holds " + std::to_string(v[i]));
+  return NetConfig{v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
+// Reads the net's weights from `archive`, refusing any parameter whose shape differs
+// from the one the configuration gives (Module::load would resize it silently).
+void load_net(A2CNet& net, torch::serialize::InputArchive& archive, const std::string& path) {
+  std::vector<std::pair<std::string, std::vector<std::int64_t>>> shapes;
+  for (const auto& p : net->named_parameters()) shapes.emplace_back(p.key(), p.value().sizes().vec());
+  net->load(archive);
+  const auto after = net->named_parameters();
+  for (const auto& [name, shape] : shapes) {
+    const auto& now = after[name].sizes().vec();
+    if (now != shape) {
+      std::ostringstream s;
+      s << "parameter " << name << " has shape " << after[name].sizes() << ", the network needs "
+        << c10::IntArrayRef(shape);
+      fail(path, s.str());
+    }
+  }
+}
+
+void write_atomically(torch::serialize::OutputArchive& archive, const std::string& path) {
+  const std::string tmp = path + ".tmp";
+  archive.save_to(tmp);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) fail(path, "cannot rename " + tmp + " into place: " + ec.message());
+}
+
+torch::serialize::InputArchive open_archive(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) fail(path, "no such file");
+  torch::serialize::InputArchive archive;
+  try {
+    archive.load_from(path);
+  } catch (const c10::Error& e) {
+    fail(path, "not a policy or checkpoint file (" + first_line(e.what_without_backtrace()) + ")");
+  }
+  return archive;
+}
+
+torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path) {
+  torch::Tensor t;
+  if (!archive.try_read(key, t)) fail(path, "no '" + key + "' in it (not a policy file of this version?)");
+  return t;
+}
+}  // namespace
+
+Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, const torch::Tensor& actions,
+                  const torch::Tensor& returns, const A2CConfig& config) {
+  const torch::Tensor log_probs = torch::log_softmax(logits, -1);
+  const torch::Tensor probs = log_probs.exp();
+  const torch::Tensor chosen = log_probs.gather(1, actions.unsqueeze(1)).squeeze(1);
+  const torch::Tensor advantage = returns - values;
+  Losses l;
+  l.policy = -(advantage.detach() * chosen).mean();
+  l.value = advantage.pow(2).mean();
+  l.entropy = -(probs * log_probs).sum(-1).mean();
+  l.total = l.policy + config.value_coef * l.value - config.entropy_coef * l.entropy;
+  return l;
+}
+
+Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, std::int64_t width)
+    : steps(steps_),
+      envs(envs_),
+      frames(torch::zeros({steps_, envs_, height, width, 3}, torch::kUInt8)),
+      starts(torch::zeros({steps_, envs_}, torch::kBool)),
+      actions(torch::zeros({steps_, envs_}, torch::kInt64)),
+      rewards(static_cast<std::size_t>(steps_ * envs_)),
+      dones(static_cast<std::size_t>(steps_ * envs_)) {}
+
+Learner::Learner(A2CNet net, const A2CConfig& config)
+    : net_(std::move(net)),
+      config_(config),
+      optimizer_(net_->parameters(), torch::optim::AdamOptions(config.learning_rate)) {}
+
+UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstrap) {
+  const std::int64_t T = r.steps, N = r.envs;
+  const auto& c = net_->config();
+  net_->train();
+  const torch::Tensor obs =
+      r.frames.reshape({T * N, c.height, c.width, 3}).permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
+  const torch::Tensor features = net_->encode(obs).reshape({T, N, -1});
+  LstmState state = r.initial;
+  std::vector<torch::Tensor> logits, values;
+  for (std::int64_t t = 0; t < T; ++t) {
+    state = mask_state(state, r.starts[t]);
+    StepOutput out = net_->recur(features[t], state);
+    state = out.state;
+    logits.push_back(out.logits);
+    values.push_back(out.value);
+  }
+  const std::vector<float> returns =
+      n_step_returns(r.rewards, r.dones, bootstrap, config_.gamma, static_cast<std::size_t>(T), static_cast<std::size_t>(N));
+  const torch::Tensor R = torch::from_blob(const_cast<float*>(returns.data()), {T * N}, torch::kFloat32).clone();
+  const Losses l = a2c_losses(torch::stack(logits).reshape({T * N, -1}), torch::stack(values).reshape({T * N}),
+                              r.actions.reshape({T * N}), R, config_);
+  optimizer_.zero_grad();
+  l.total.backward();
+  UpdateStats s;
+  s.grad_norm = torch::nn::utils::clip_grad_norm_(net_->parameters(), config_.max_grad_norm);
+  optimizer_.step();
+  s.policy_loss = l.policy.item<double>();
+  s.value_loss = l.value.item<double>();
+  s.entropy = l.entropy.item<double>();
+  s.mean_return = R.mean().item<double>();
+  return s;
+}
+
+int choose_action(const torch::Tensor& logits, bool greedy, std::mt19937_64& rng) {
+  const torch::Tensor p = torch::softmax(logits.to(torch::kFloat64), -1).contiguous();
+  const auto* v = p.data_ptr<double>();
+  const int n = static_cast<int>(p.numel());
+  if (greedy) {
+    int best = 0;
+    for (int i = 1; i < n; ++i)
+      if (v[i] > v[best]) best = i;
+    return best;
+  }
+  const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  double acc = 0.0;
+  for (int i = 0; i < n; ++i) {
+    acc += v[i];
+    if (u < acc) return i;
+  }
+  return n - 1;
+}
+
+void save_policy(A2CNet& net, const std::string& path) {
+  torch::serialize::OutputArchive archive, weights;
+  archive.write("follow_policy_format", torch::tensor(kPolicyFormat));
+  archive.write("net_config", config_tensor(net->config()));
+  net->save(weights);
+  archive.write("net", weights);
+  write_atomically(archive, path);
+}
+
+A2CNet load_policy(const std::string& path) {
+  auto archive = open_archive(path);
+  const torch::Tensor format = read_tensor(archive, "follow_policy_format", path);
+  if (format.numel() != 1 || format.item<std::int64_t>() != kPolicyFormat)
+    fail(path, "policy format " + std::to_string(format.item<std::int64_t>()) + ", this build reads " +
+                   std::to_string(kPolicyFormat));
+  A2CNet net(config_from(read_tensor(archive, "net_config", path), path));
+  torch::serialize::InputArchive weights;
+  if (!archive.try_read("net", weights)) fail(path, "no network weights in it");
+  try {
+    load_net(net, weights, path);
+  } catch (const c10::Error& e) {
+    fail(path, "does not match the network (" + first_line(e.what_without_backtrace()) + ")");
+  }
+  net->eval();
+  return net;
+}
+
+void save_checkpoint(Learner& learner, const TrainingState& st, const std::string& path) {
+  torch::serialize::OutputArchive archive, weights, optim;
+  archive.write("follow_policy_format", torch::tensor(kPolicyFormat));
+  archive.write("net_config", config_tensor(learner.net()->config()));
+  learner.net()->save(weights);
+  archive.write("net", weights);
+  learner.optimizer().save(optim);
+  archive.write("optimizer", optim);
+  archive.write("counters", torch::tensor({static_cast<std::int64_t>(st.episodes),
+                                           static_cast<std::int64_t>(st.env_steps),
+                                           static_cast<std::int64_t>(st.updates)},
+                                          torch::kInt64));
+  archive.write("best_score", torch::tensor(st.best_score, torch::kFloat64));
+  archive.write("rng", torch::from_blob(const_cast<char*>(st.rng.data()), {static_cast<std::int64_t>(st.rng.size())},
+                                        torch::kUInt8)
+                           .clone());
+  write_atomically(archive, path);
+}
+
+TrainingState load_checkpoint(Learner& learner, const std::string& path) {
+  auto archive = open_archive(path);
+  const NetConfig c = config_from(read_tensor(archive, "net_config", path), path);
+  const NetConfig& mine = learner.net()->config();
+  if (c.height != mine.height || c.width != mine.width || c.hidden != mine.hidden || c.actions != mine.actions ||
+      c.conv_channels != mine.conv_channels || c.conv_layers != mine.conv_layers)
+    fail(path, "the checkpoint's network differs from the one being trained");
+  torch::serialize::InputArchive weights, optim;
+  if (!archive.try_read("net", weights) || !archive.try_read("optimizer", optim))
+    fail(path, "not a training checkpoint (no optimizer state; a policy file?)");
+  try {
+    load_net(learner.net(), weights, path);
+    learner.optimizer().load(optim);
+  } catch (const c10::Error& e) {
+    fail(path, "does not match the network (" + first_line(e.what_without_backtrace()) + ")");
+  }
+  const torch::Tensor counters = read_tensor(archive, "counters", path);
+  if (counters.numel() != 3) fail(path, "counters are not 3 integers");
+  TrainingState st;
+  st.episodes = static_cast<std::uint64_t>(counters[0].item<std::int64_t>());
+  st.env_steps = static_cast<std::uint64_t>(counters[1].item<std::int64_t>());
+  st.updates = static_cast<std::uint64_t>(counters[2].item<std::int64_t>());
+  st.best_score = read_tensor(archive, "best_score", path).item<double>();
+  const torch::Tensor rng = read_tensor(archive, "rng", path).contiguous();
+  st.rng.assign(reinterpret_cast<const char*>(rng.data_ptr<std::uint8_t>()), static_cast<std::size_t>(rng.numel()));
+  return st;
+}
+
+}  // namespace follow::a2c

@@ -1,0 +1,65 @@
+#include "a2c_agent/model.hpp"
+
+#include <sstream>
+
+namespace follow::a2c {
+
+A2CNetImpl::A2CNetImpl(const NetConfig& config) : config_(config) {
+  encoder_ = torch::nn::Sequential();
+  std::int64_t in = 3, h = config.height, w = config.width;
+  for (std::int64_t i = 0; i < config.conv_layers; ++i) {
+    encoder_->push_back(torch::nn::Conv2d(
+        torch::nn::Conv2dOptions(in, config.conv_channels, 3).stride(2).padding(1)));
+    encoder_->push_back(torch::nn::ELU());
+    in = config.conv_channels;
+    h = (h - 1) / 2 + 1;
+    w = (w - 1) / 2 + 1;
+  }
+  encoder_->push_back(torch::nn::Flatten());
+  register_module("encoder", encoder_);
+  lstm_ = register_module("lstm", torch::nn::LSTMCell(in * h * w, config.hidden));
+  actor_ = register_module("actor", torch::nn::Linear(config.hidden, config.actions));
+  critic_ = register_module("critic", torch::nn::Linear(config.hidden, 1));
+  // Small initial logits: the first policy is near uniform.
+  torch::NoGradGuard no_grad;
+  actor_->weight.mul_(0.01);
+  actor_->bias.zero_();
+  critic_->bias.zero_();
+  lstm_->bias_ih.zero_();
+  lstm_->bias_hh.zero_();
+}
+
+StepOutput A2CNetImpl::step(const torch::Tensor& obs, const LstmState& state) { return recur(encode(obs), state); }
+
+torch::Tensor A2CNetImpl::encode(const torch::Tensor& obs) { return encoder_->forward(obs); }
+
+StepOutput A2CNetImpl::recur(const torch::Tensor& features, const LstmState& state) {
+  auto [h, c] = lstm_->forward(features, std::make_tuple(state.h, state.c));
+  return {actor_->forward(h), critic_->forward(h).squeeze(-1), {h, c}};
+}
+
+LstmState A2CNetImpl::initial_state(std::int64_t batch) const {
+  return {torch::zeros({batch, config_.hidden}), torch::zeros({batch, config_.hidden})};
+}
+
+std::string A2CNetImpl::describe() {
+  std::int64_t n = 0;
+  for (const auto& p : parameters()) n += p.numel();
+  std::ostringstream s;
+  s << "conv " << config_.conv_layers << " x 3x3/2 x " << config_.conv_channels << " on " << config_.height << "x"
+    << config_.width << "x3, LSTM " << config_.hidden << ", " << config_.actions << " actions: " << n
+    << " parameters";
+  return s.str();
+}
+
+torch::Tensor frames_to_tensor(const std::uint8_t* rgb, std::int64_t n, std::int64_t height, std::int64_t width) {
+  const auto bytes = torch::from_blob(const_cast<std::uint8_t*>(rgb), {n, height, width, 3}, torch::kUInt8);
+  return bytes.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f).contiguous();
+}
+
+LstmState mask_state(const LstmState& s, const torch::Tensor& reset) {
+  const torch::Tensor keep = (~reset).to(torch::kFloat32).unsqueeze(1);
+  return {s.h * keep, s.c * keep};
+}
+
+}  // namespace follow::a2c

@@ -1,0 +1,189 @@
+// The network, the A2C losses and update, and the policy and checkpoint files.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "a2c_agent/a2c.hpp"
+
+namespace follow::a2c {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small network of the same shape of layers, so tests run in seconds.
+NetConfig tiny() { return NetConfig{16, 16, 4, 2, 8, 3}; }
+
+Rollout fixed_rollout(const NetConfig& c, std::int64_t T, std::int64_t N) {
+  torch::manual_seed(123);
+  Rollout r(T, N, c.height, c.width);
+  r.frames = torch::randint(0, 256, {T, N, c.height, c.width, 3}, torch::kInt64).to(torch::kUInt8);
+  r.starts[0].fill_(true);
+  r.actions = torch::randint(0, 3, {T, N}, torch::kInt64);
+  for (std::int64_t i = 0; i < T * N; ++i) r.rewards[static_cast<std::size_t>(i)] = (i % 3 == 0) ? 1.0f : -0.5f;
+  r.dones[static_cast<std::size_t>(T * N - 1)] = 1.0f;
+  r.initial = {torch::zeros({N, c.hidden}), torch::zeros({N, c.hidden})};
+  return r;
+}
+
+class A2C : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    torch::set_num_threads(1);
+    dir_ = fs::temp_directory_path() / ("a2c_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(A2C, ThePapersNetworkHasTable2sShapes) {
+  A2CNet net;  // 128x128x3, 4 convolutions of 32, LSTM 256, 3 + 1 heads
+  const auto out = net->step(torch::zeros({2, 3, 128, 128}), net->initial_state(2));
+  EXPECT_EQ(out.logits.sizes(), (std::vector<std::int64_t>{2, 3}));
+  EXPECT_EQ(out.value.sizes(), (std::vector<std::int64_t>{2}));
+  EXPECT_EQ(out.state.h.sizes(), (std::vector<std::int64_t>{2, 256}));
+  EXPECT_EQ(net->encode(torch::zeros({1, 3, 128, 128})).size(1), 8 * 8 * 32);
+  std::int64_t params = 0;
+  for (const auto& p : net->parameters()) params += p.numel();
+  // convs 896 + 3 x 9248, LSTM 4 x 256 x (2048 + 256 + 2), heads 771 + 257
+  EXPECT_EQ(params, 896 + 3 * 9248 + 4 * 256 * (2048 + 256 + 2) + 771 + 257);
+}
+
+TEST_F(A2C, LossTermsHaveTheirHandComputedValues) {
+  // Uniform policy over 3 actions: log pi = -ln 3 everywhere, entropy ln 3.
+  const auto logits = torch::zeros({2, 3});
+  const auto values = torch::tensor({1.0f, 2.0f});
+  const auto actions = torch::tensor({0, 2}, torch::kInt64);
+  const auto returns = torch::tensor({3.0f, 1.0f});  // advantages 2 and -1
+  A2CConfig cfg;
+  const Losses l = a2c_losses(logits, values, actions, returns, cfg);
+  const double ln3 = std::log(3.0);
+  EXPECT_NEAR(l.policy.item<double>(), -(2 * -ln3 + -1 * -ln3) / 2, 1e-6);  // ln 3 / 2
+  EXPECT_NEAR(l.value.item<double>(), (4.0 + 1.0) / 2, 1e-6);
+  EXPECT_NEAR(l.entropy.item<double>(), ln3, 1e-6);
+  EXPECT_NEAR(l.total.item<double>(), ln3 / 2 + 0.5 * 2.5 - 0.01 * ln3, 1e-6);
+}
+
+TEST_F(A2C, PolicyGradientPushesTowardActionsWithPositiveAdvantage) {
+  auto logits = torch::zeros({1, 3}, torch::requires_grad());
+  const Losses l = a2c_losses(logits, torch::zeros({1}), torch::tensor({1}, torch::kInt64), torch::tensor({1.0f}),
+                              A2CConfig{});
+  l.policy.backward();
+  // d(-A log softmax_1)/d logit = -A (onehot - p) = (1/3, -2/3, 1/3)
+  const auto g = logits.grad();
+  EXPECT_NEAR(g[0][0].item<double>(), 1.0 / 3, 1e-6);
+  EXPECT_NEAR(g[0][1].item<double>(), -2.0 / 3, 1e-6);
+  EXPECT_NEAR(g[0][2].item<double>(), 1.0 / 3, 1e-6);
+}
+
+TEST_F(A2C, ATinyModelOverfitsAFixedRollout) {
+  torch::manual_seed(1);
+  A2CConfig cfg;
+  cfg.learning_rate = 3e-3;
+  cfg.entropy_coef = 0.0f;
+  Learner learner(A2CNet(tiny()), cfg);
+  const Rollout r = fixed_rollout(tiny(), 6, 2);
+  const std::vector<float> bootstrap = {0.0f, 0.0f};
+  const UpdateStats first = learner.update(r, bootstrap);
+  UpdateStats last;
+  for (int i = 0; i < 300; ++i) last = learner.update(r, bootstrap);
+  EXPECT_LT(last.value_loss, 0.02 * first.value_loss) << first.value_loss << " -> " << last.value_loss;
+  EXPECT_TRUE(std::isfinite(last.policy_loss));
+}
+
+TEST_F(A2C, SameSeedSameRolloutSameWeightsAfterAnUpdate) {
+  auto weights_after_update = [] {
+    torch::manual_seed(42);
+    Learner learner(A2CNet(tiny()), A2CConfig{});
+    learner.update(fixed_rollout(tiny(), 4, 3), {0.5f, 0.0f, -0.5f});
+    std::vector<torch::Tensor> w;
+    for (const auto& p : learner.net()->parameters()) w.push_back(p.detach().clone());
+    return w;
+  };
+  const auto a = weights_after_update(), b = weights_after_update();
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(torch::equal(a[i], b[i])) << "parameter " << i;
+}
+
+TEST_F(A2C, AResumedCheckpointContinuesExactlyAsTheRunItCameFrom) {
+  torch::manual_seed(5);
+  const Rollout r = fixed_rollout(tiny(), 4, 2);
+  Learner a(A2CNet(tiny()), A2CConfig{});
+  a.update(r, {0, 0});
+  std::mt19937_64 rng(9);
+  std::ostringstream rng_text;
+  rng_text << rng;
+  const std::string path = (dir_ / "latest.pt").string();
+  save_checkpoint(a, TrainingState{12, 3456, 1, 800.5, rng_text.str()}, path);
+  EXPECT_FALSE(fs::exists(path + ".tmp"));
+
+  torch::manual_seed(99);  // other initial weights: all must come from the file
+  Learner b(A2CNet(tiny()), A2CConfig{});
+  const TrainingState st = load_checkpoint(b, path);
+  EXPECT_EQ(st.episodes, 12u);
+  EXPECT_EQ(st.env_steps, 3456u);
+  EXPECT_EQ(st.updates, 1u);
+  EXPECT_DOUBLE_EQ(st.best_score, 800.5);
+  std::mt19937_64 restored;
+  std::istringstream(st.rng) >> restored;
+  EXPECT_EQ(restored(), rng());
+  // The next update (Adam's moments included) gives the same weights in both.
+  a.update(r, {0, 0});
+  b.update(r, {0, 0});
+  const auto pa = a.net()->parameters(), pb = b.net()->parameters();
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+}
+
+TEST_F(A2C, PolicyFilesRoundTripAndActGreedily) {
+  torch::manual_seed(3);
+  A2CNet net(tiny());
+  const std::string path = (dir_ / "policy.pt").string();
+  save_policy(net, path);
+  A2CNet loaded = load_policy(path);
+  EXPECT_EQ(loaded->config().hidden, tiny().hidden);
+  const auto obs = torch::rand({1, 3, 16, 16});
+  torch::NoGradGuard no_grad;
+  const auto x = net->step(obs, net->initial_state(1)), y = loaded->step(obs, loaded->initial_state(1));
+  EXPECT_TRUE(torch::equal(x.logits, y.logits));
+  std::mt19937_64 rng(1);
+  EXPECT_EQ(choose_action(torch::tensor({0.1f, 2.0f, -1.0f}), true, rng), 1);
+  int counts[3] = {0, 0, 0};
+  for (int i = 0; i < 3000; ++i) ++counts[choose_action(torch::tensor({0.0f, std::log(2.0f), 0.0f}), false, rng)];
+  EXPECT_NEAR(counts[1] / 3000.0, 0.5, 0.05);  // softmax(0, ln 2, 0) = (1/4, 1/2, 1/4)
+}
+
+TEST_F(A2C, BadPolicyFilesGetOneLineNamingTheFile) {
+  const std::string text = (dir_ / "notes.txt").string();
+  std::ofstream(text) << "not a policy\n";
+  for (const std::string& path : {text, (dir_ / "missing.pt").string()}) {
+    try {
+      load_policy(path);
+      FAIL() << "no error for " << path;
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(path + ": ", 0), 0u) << what;
+      EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    }
+  }
+  // A policy of another network shape cannot resume this training.
+  A2CNet other(NetConfig{16, 16, 4, 2, 12, 3});
+  const std::string wrong = (dir_ / "other.pt").string();
+  save_policy(other, wrong);
+  Learner learner(A2CNet(tiny()), A2CConfig{});
+  try {
+    load_checkpoint(learner, wrong);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("differs"), std::string::npos) << e.what();
+  }
+  // A policy file is not a checkpoint.
+  save_policy(learner.net(), wrong);
+  EXPECT_THROW(load_checkpoint(learner, wrong), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace follow::a2c
