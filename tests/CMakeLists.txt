@@ -59,5 +59,5 @@ if(BUILD_TESTING)
     SOURCES episode/test_orchestrator.cpp
     DEPS follow_dds::follow_dds reward_monitor::reward_monitor_core
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
-    TIMEOUT 240)
+    TIMEOUT 300)
 endif()

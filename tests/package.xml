@@ -13,6 +13,7 @@
   <test_depend>actor_driver</test_depend>
   <test_depend>sim_bridge</test_depend>
   <test_depend>orchestrator</test_depend>
+  <test_depend>a2c_agent</test_depend>
   <test_depend>cyclonedds</test_depend>
   <test_depend>gtest</test_depend>
   <export>

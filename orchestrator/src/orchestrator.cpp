@@ -11,6 +11,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cmath>
@@ -80,6 +81,15 @@ int claim_domain() {
   die("no free DDS domain in 100..199 (more than 100 runs at once?); set ROS_DOMAIN_ID");
 }
 
+// The last non-empty line of a log file (what a node said as it died).
+std::string last_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last.empty() ? "nothing in its log" : last;
+}
+
 std::string git_revision() {
   follow::proc::SpawnOptions o;
   o.capture_stdout = true;
@@ -139,6 +149,12 @@ struct Settings {
   fs::path dir;
   int domain = 0;
   double heartbeat_timeout = 10.0;
+  // train: the learner is the policy; episodes are handed out until the budget is spent
+  bool train = false;
+  long step_budget = 0;        // 0: episodes alone
+  std::string policy_file;     // eval with a learned policy
+  std::vector<std::string> agent_args;
+  std::uint32_t first_episode = 0;  // a resumed training goes on counting
 };
 
 class Run {
@@ -160,12 +176,19 @@ class Run {
 
     t0_ = Clock::now();
     int next = 0;
-    while (static_cast<int>(done_.size()) < settings_.episodes && !follow::node::shutdown_requested()) {
+    // Evaluation runs exactly its episodes. Training keeps every environment busy (the
+    // learner steps all of them together) until the budget is spent; the episodes then in
+    // progress are dropped.
+    auto budget_spent = [&] {
+      return static_cast<int>(done_.size()) >= settings_.episodes ||
+             (settings_.step_budget > 0 && steps_ >= settings_.step_budget);
+    };
+    while (!budget_spent() && !follow::node::shutdown_requested()) {
       for (auto& env : envs_) drain_status(env);
       check_nodes();
       for (auto& env : envs_) {
-        if (env.phase == Phase::kIdle && next < settings_.episodes) {
-          env.episode = static_cast<std::uint32_t>(next++);
+        if (env.phase == Phase::kIdle && (settings_.train || next < settings_.episodes)) {
+          env.episode = settings_.first_episode + static_cast<std::uint32_t>(next++);
           env.attempt = 0;
           begin_reset(env);
         }
@@ -231,9 +254,18 @@ class Run {
           ns + "/" + follow::topics::kEpisodeMetrics, dds::QosPreset::kDefault, 64));
       envs_.push_back(std::move(env));
     }
-    Proc* policy = add("policy", "policy",
-                       {find_executable("orchestrator", "baseline_policy"), "--kind", policy_, "--namespace",
-                        all_namespaces});
+    std::vector<std::string> policy_argv;
+    if (settings_.train) {
+      policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "train", "--out", (dir_ / "agent").string(),
+                     "--seed", std::to_string(settings_.seed)};
+    } else if (!settings_.policy_file.empty()) {
+      policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--policy", settings_.policy_file};
+    } else {
+      policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", policy_};
+    }
+    policy_argv.insert(policy_argv.end(), settings_.agent_args.begin(), settings_.agent_args.end());
+    policy_argv.insert(policy_argv.end(), {"--namespace", all_namespaces});
+    Proc* policy = add("policy", "policy", policy_argv);
     for (auto& env : envs_) {
       env.views.push_back(View(policy));
       waiter_.add(*env.status);
@@ -286,7 +318,8 @@ class Run {
         drain_status(env);
         for (auto& v : env.views) {
           if (auto st = v.proc->child->poll())
-            die(v.proc->name + " " + st->describe() + " at start; see " + v.proc->log);
+            die(v.proc->name + " " + st->describe() + " at start: " + last_line(v.proc->log) + " (see " +
+                v.proc->log + ")");
           if (!v.heard) missing.push_back(v.proc->name + " in " + env.ns + " (no heartbeat, or its readers not connected)");
         }
       }
@@ -344,6 +377,13 @@ class Run {
       env.resend = Clock::now();
     }
     if (++p.restarts > 5) die(p.name + " failed more than 5 times; see " + p.log);
+    const fs::path checkpoint = dir_ / "agent" / "latest.pt";
+    if (settings_.train && &p == procs_.back().get() && fs::exists(checkpoint)) {
+      // A learner goes on from its last checkpoint: at most the episodes since are lost.
+      auto it = std::find(p.argv.begin(), p.argv.end(), "--resume");
+      if (it != p.argv.end()) p.argv.erase(it, it + 2);
+      p.argv.insert(p.argv.end(), {"--resume", checkpoint.string()});
+    }
     forget_dead(p);
     spawn(p);
     wait_for_nodes();
@@ -450,8 +490,9 @@ class Run {
     follow_msgs::msg::EpisodeControl c;
     c.command(C::STOP);
     for (auto& env : envs_) env.control->write(c);
+    // The learner writes its last checkpoint as it stops: give it time.
     for (auto& p : procs_)
-      if (p->child) p->child->stop(3s);
+      if (p->child) p->child->stop(p->name == "policy" ? 60s : 3s);
   }
 
   void write_config() {
@@ -464,7 +505,10 @@ class Run {
       << scenario_.reward.C << ",\"d\":" << scenario_.reward.d << ",\"alpha\":\"" << scenario_.reward.alpha
       << "\"},\"termination\":{\"lost_distance\":" << scenario_.termination.lost_distance
       << ",\"lost_steps\":" << scenario_.termination.lost_steps << ",\"max_steps\":" << scenario_.termination.max_steps
-      << "},\"git_revision\":\"" << git_revision() << "\",\"version\":\"0.1.0\"}\n";
+      << "},\"agent_args\":[";
+    for (std::size_t i = 0; i < settings_.agent_args.size(); ++i)
+      o << (i ? "," : "") << "\"" << settings_.agent_args[i] << "\"";
+    o << "],\"git_revision\":\"" << git_revision() << "\",\"version\":\"0.1.0\"}\n";
   }
 
  public:
@@ -507,6 +551,30 @@ class Run {
   dds::Waiter waiter_;
 };
 
+// A learned policy file is loaded once before anything is spawned: a file that is not a
+// policy, or one of another network, fails here with the loader's one line.
+void check_policy_file(const std::string& file) {
+  follow::proc::SpawnOptions o;
+  o.capture_stdout = true;
+  follow::proc::Child check({find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--check", "--policy", file}, o);
+  check.read_output(60s);
+  const auto st = check.wait_for(60s);
+  if (!st || !st->ok()) std::exit(2);  // a2c_agent said what is wrong on stderr
+}
+
+// The episodes a checkpoint has seen, from the counters the agent writes beside it.
+std::uint32_t resumed_episodes(const std::string& checkpoint) {
+  const fs::path side = fs::path(checkpoint).replace_extension(".json");
+  std::ifstream in(side);
+  if (!in) die(side.string() + ": cannot read the counters written beside the checkpoint");
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str(), key = "\"episodes\":";
+  const auto at = s.find(key);
+  if (at == std::string::npos) die(side.string() + ": no \"episodes\" in it");
+  return static_cast<std::uint32_t>(std::stoul(s.substr(at + key.size())));
+}
+
 int count_retries(const fs::path& log) {
   std::ifstream in(log);
   std::string line;
@@ -522,22 +590,38 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   auto* scenarios = app.add_subcommand("scenarios", "list the scenarios");
   auto* eval = app.add_subcommand("eval", "evaluate a policy on a scenario");
-  std::string scenario_name = "test_base_square", policy = "oracle", out;
+  auto* train = app.add_subcommand("train", "train the A2C agent on a scenario");
+  std::string scenario_name, policy = "oracle", out, resume;
   int episodes = 0;
+  long steps = 0;
   std::optional<std::uint64_t> seed;
   double heartbeat_timeout = 10.0;
-  int envs = 1;
-  eval->add_option("scenario", scenario_name, "scenario name or file")->capture_default_str();
-  eval->add_option("--policy", policy, "oracle | random")->capture_default_str()->check(CLI::IsMember({"oracle", "random"}));
-  eval->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
-  eval->add_option("--seed", seed, "run seed (default: the scenario's)");
-  eval->add_option("--out", out, "run directory (default: runs/SCENARIO-POLICY-seedS)");
-  eval->add_option("--envs", envs, "environment instances run side by side, under /env0 ... /envN-1")
+  int envs = 0;
+  double lr = 1e-4, entropy = 0.01, reward_scale = 0.1;
+  int rollout = 20, checkpoint_every = 50;
+  for (CLI::App* sub : {eval, train}) {
+    sub->add_option("scenario", scenario_name, "scenario name or file (default: test_base_square; train: train_base_square)");
+    sub->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
+    sub->add_option("--seed", seed, "run seed (default: the scenario's)");
+    sub->add_option("--out", out, "run directory (default: runs/SCENARIO-POLICY-seedS)");
+    sub->add_option("--envs", envs, "environment instances side by side, under /env0 ... /envN-1 (default: eval 1, train 8)")
+        ->check(CLI::Range(1, 64));
+    sub->add_option("--heartbeat-timeout", heartbeat_timeout, "s of silence before a node is restarted")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 3600.0));
+  }
+  eval->add_option("--policy", policy, "oracle | random | a policy file written by train")->capture_default_str();
+  train->add_option("--steps", steps, "stop after this many environment steps as well")->check(CLI::Range(1L, 1000000000L));
+  train->add_option("--resume", resume, "a checkpoint (RUN/agent/latest.pt) to go on from")->check(CLI::ExistingFile);
+  train->add_option("--lr", lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
+  train->add_option("--entropy", entropy, "entropy bonus")->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  train->add_option("--rollout", rollout, "steps per environment between updates")->capture_default_str()->check(CLI::Range(1, 10000));
+  train->add_option("--reward-scale", reward_scale, "rewards are multiplied by this for learning")
       ->capture_default_str()
-      ->check(CLI::Range(1, 64));
-  eval->add_option("--heartbeat-timeout", heartbeat_timeout, "s of silence before a node is restarted")
+      ->check(CLI::PositiveNumber);
+  train->add_option("--checkpoint-every", checkpoint_every, "episodes between checkpoints")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 3600.0));
+      ->check(CLI::Range(1, 1000000));
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
   std::string run_dir;
   report->add_option("run_dir", run_dir, "run directory")->required()->check(CLI::ExistingDirectory);
@@ -566,18 +650,48 @@ int main(int argc, char** argv) {
       return 0;
     }
     // Everything is checked before anything is spawned.
+    const bool training = train->parsed();
+    if (scenario_name.empty()) scenario_name = training ? "train_base_square" : "test_base_square";
     const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
     const int n = episodes > 0 ? episodes : scenario.episodes;
     const std::uint64_t s = seed.value_or(scenario.seed);
-    const fs::path dir = out.empty() ? fs::path("runs") / (scenario.name + "-" + policy + "-seed" + std::to_string(s))
+    Settings settings;
+    settings.train = training;
+    settings.step_budget = steps;
+    if (training) {
+      policy = "a2c";
+      settings.agent_args = {"--lr", std::to_string(lr), "--entropy", std::to_string(entropy),
+                             "--rollout", std::to_string(rollout), "--reward-scale", std::to_string(reward_scale),
+                             "--checkpoint-every", std::to_string(checkpoint_every)};
+      if (!resume.empty()) {
+        settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});
+        settings.first_episode = resumed_episodes(resume);
+      }
+    } else if (policy != "oracle" && policy != "random") {
+      if (!fs::is_regular_file(policy))
+        die("--policy " + policy + ": no such policy file (oracle, random, or a file written by train)");
+      settings.policy_file = fs::absolute(policy).string();
+      check_policy_file(settings.policy_file);
+      policy = "a2c:" + fs::path(policy).filename().string();
+    }
+    const std::string label = training ? "a2c-train" : (settings.policy_file.empty() ? policy : "a2c");
+    const fs::path dir = out.empty() ? fs::path("runs") / (scenario.name + "-" + label + "-seed" + std::to_string(s))
                                      : fs::path(out);
+    if (envs == 0) envs = training ? 8 : 1;
     if (fs::exists(dir / "episodes.csv"))
       die((dir / "episodes.csv").string() + " exists: choose a new --out (a run directory holds one run)");
     const int domain = claim_domain();
     follow::node::install_shutdown_handlers();
     std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
                  scenario.name.c_str(), policy.c_str(), n, envs, static_cast<unsigned long long>(s), domain, dir.c_str());
-    Run run(scenario, Settings{policy, n, envs, s, dir, domain, heartbeat_timeout});
+    settings.policy = policy;
+    settings.episodes = n;
+    settings.envs = envs;
+    settings.seed = s;
+    settings.dir = dir;
+    settings.domain = domain;
+    settings.heartbeat_timeout = heartbeat_timeout;
+    Run run(scenario, settings);
     return run.execute();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());

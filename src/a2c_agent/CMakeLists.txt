@@ -19,6 +19,10 @@ follow_add_executable(a2c_agent
   SOURCES src/a2c_agent_node.cpp
   DEPS a2c_core follow_dds::follow_node sim_bridge::sim_bridge_episode CLI11::CLI11)
 
+follow_add_executable(a2c_bench
+  SOURCES bench/a2c_bench.cpp
+  DEPS a2c_core CLI11::CLI11)
+
 follow_add_gtest(test_returns SOURCES test/test_returns.cpp DEPS a2c_returns)
 follow_add_gtest(test_a2c SOURCES test/test_a2c.cpp DEPS a2c_core TIMEOUT 300)
 

@@ -162,4 +162,70 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
   }
 }
 
+// Training over DDS with the A2C agent as the policy process: short runs, counted in
+// episodes, that check the files and the supervision, not what is learnt.
+class Training : public Orchestrator {};
+
+std::uint64_t counter(const fs::path& json, const std::string& key) {
+  const std::string s = slurp(json), k = "\"" + key + "\":";
+  const auto at = s.find(k);
+  return at == std::string::npos ? 0 : std::stoull(s.substr(at + k.size()));
+}
+
+TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
+  const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
+  auto t = start({"train", "--episodes", "12", "--envs", "2", "--rollout", "5", "--checkpoint-every", "4",
+                  "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  for (const char* f : {"latest.pt", "latest.json", "policy.pt", "train_log.csv"})
+    EXPECT_TRUE(fs::exists(run / "agent" / f)) << f;
+  EXPECT_GE(counter(run / "agent" / "latest.json", "episodes"), 8u);
+  EXPECT_GE(counter(run / "agent" / "latest.json", "updates"), 1u);
+  const std::string log = slurp(run / "agent" / "train_log.csv");
+  EXPECT_EQ(log.rfind("update,env_steps,episodes,policy_loss", 0), 0u) << log;
+  EXPECT_EQ(log.find("nan"), std::string::npos) << log;
+  EXPECT_GE(follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes.size(), 12u);
+
+  // The policy file evaluates like any other policy.
+  auto e = start({"eval", "--policy", (run / "agent" / "policy.pt").string(), "--episodes", "2", "--out",
+                  eval.string()});
+  const auto se = e.wait_for(120s);
+  ASSERT_TRUE(se && se->ok()) << (se ? se->describe() : "did not finish");
+  EXPECT_EQ(follow::reward::read_episode_csv((eval / "episodes.csv").string()).episodes.size(), 2u);
+
+  // Resuming goes on counting: episodes, steps and updates continue from the checkpoint.
+  const auto before = counter(run / "agent" / "latest.json", "env_steps");
+  auto r = start({"train", "--episodes", "4", "--envs", "2", "--rollout", "5", "--resume",
+                  (run / "agent" / "latest.pt").string(), "--out", again.string()});
+  const auto sr = r.wait_for(240s);
+  ASSERT_TRUE(sr && sr->ok()) << (sr ? sr->describe() : "did not finish");
+  EXPECT_NE(slurp(again / "logs" / "policy.log").find("a2c_agent: resumed"), std::string::npos);
+  EXPECT_GT(counter(again / "agent" / "latest.json", "env_steps"), before);
+  const auto resumed = follow::reward::read_episode_csv((again / "episodes.csv").string());
+  ASSERT_FALSE(resumed.episodes.empty());
+  for (const auto& ep : resumed.episodes)
+    EXPECT_GE(ep.id.episode, counter(run / "agent" / "latest.json", "episodes")) << "episode numbers start again";
+}
+
+TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--episodes", "30", "--envs", "2", "--rollout", "5", "--checkpoint-every", "3",
+                  "--out", run.string()});
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  bool killed = false;
+  while (!killed && std::chrono::steady_clock::now() < deadline) {
+    if (counter(run / "agent" / "latest.json", "episodes") >= 6)
+      for (pid_t p : children_named(t.pid(), "a2c_agent")) killed = ::kill(p, SIGKILL) == 0;
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(killed) << "no checkpoint with 6 episodes, or no learner to kill";
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
+  EXPECT_NE(slurp(run / "logs" / "policy.log").find("a2c_agent: resumed"), std::string::npos)
+      << slurp(run / "logs" / "policy.log");
+  EXPECT_NE(slurp(run / "run_log.jsonl").find("\"node\":\"policy\""), std::string::npos);
+  EXPECT_GE(counter(run / "agent" / "latest.json", "episodes"), 6u);
+}
+
 }  // namespace

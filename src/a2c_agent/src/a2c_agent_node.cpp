@@ -95,13 +95,23 @@ class Agent {
 
   int spin() {
     while (!follow::node::shutdown_requested()) {
+      const auto t0 = Clock::now();
       waiter_.wait(100ms);
+      const auto t1 = Clock::now();
       for (std::size_t k = 0; k < envs_.size(); ++k) {
         for (auto& step : envs_[k].link->poll()) receive(k, std::move(step));
         envs_[k].link->report();
       }
+      const auto t2 = Clock::now();
       act();
+      waiting_ += t1 - t0;
+      receiving_ += t2 - t1;
+      acting_ += Clock::now() - t2;
     }
+    std::fprintf(stderr, "a2c_agent: %llu steps; %.1f s waiting for the environments, %.1f s taking their messages, "
+                 "%.1f s acting, of which %.1f s updating\n",
+                 static_cast<unsigned long long>(state_.env_steps), seconds(waiting_), seconds(receiving_),
+                 seconds(acting_), seconds(updating_));
     if (learner_) checkpoint();
     for (auto& e : envs_) e.link->report_stopping();
     return 0;
@@ -200,7 +210,9 @@ class Agent {
       const torch::Tensor v = net_->step(obs, s).value.contiguous();
       bootstrap.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
     }
+    const auto t0 = Clock::now();
     const a2c::UpdateStats st = learner_->update(*rollout_, bootstrap);
+    updating_ += Clock::now() - t0;
     ++state_.updates;
     row_ = 0;
     const double secs = std::chrono::duration<double>(Clock::now() - t0_).count();
@@ -221,6 +233,12 @@ class Agent {
     state_.rng = rng.str();
     const fs::path dir(options_.out);
     a2c::save_checkpoint(*learner_, state_, (dir / "latest.pt").string());
+    {  // the counters, readable without LibTorch (the orchestrator resumes its numbering)
+      std::ofstream(dir / "latest.json.tmp")
+          << "{\"episodes\":" << state_.episodes << ",\"env_steps\":" << state_.env_steps
+          << ",\"updates\":" << state_.updates << "}\n";
+      fs::rename(dir / "latest.json.tmp", dir / "latest.json");
+    }
     a2c::save_policy(learner_->net(), (dir / "policy.pt").string());
     if (recent_.size() >= 10 && mean_recent > state_.best_score) {
       state_.best_score = mean_recent;
@@ -243,6 +261,8 @@ class Agent {
   std::uint64_t steps_at_start_ = 0;
   std::ofstream log_;
   Clock::time_point t0_;
+  Clock::duration waiting_{}, receiving_{}, acting_{}, updating_{};
+  static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 };
 
 }  // namespace
@@ -265,6 +285,8 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "train: folder for checkpoints, policy files and train_log.csv");
   app.add_option("--policy", o.policy, "eval: the policy file to act with");
   app.add_option("--resume", o.resume, "train: a checkpoint to go on from");
+  bool check = false;
+  app.add_flag("--check", check, "eval: load the policy file, say what it holds, and exit");
   app.add_flag("--sample", o.sample, "eval: sample actions instead of taking the most likely");
   app.add_option("--seed", o.seed, "initial weights and action sampling")->capture_default_str();
   app.add_option("--checkpoint-every", o.checkpoint_every, "episodes between checkpoints")
@@ -291,6 +313,16 @@ int main(int argc, char** argv) {
   if (o.mode == "train" && o.out.empty()) {
     std::fprintf(stderr, "a2c_agent: --mode train needs --out DIR\n");
     return 2;
+  }
+  if (check) {
+    try {
+      auto net = follow::a2c::load_policy(o.policy);
+      std::printf("%s: %s\n", o.policy.c_str(), net->describe().c_str());
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "a2c_agent: %s\n", e.what());
+      return 1;
+    }
   }
   try {
     torch::set_num_threads(threads);

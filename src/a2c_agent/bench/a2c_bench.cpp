@@ -1,0 +1,86 @@
+// a2c_bench: what the learner costs on this machine, without simulation or DDS: batched
+// inference latency with LSTM state, and the A2C update of one T x N rollout. Prints a
+// table and, with --json, one JSON object.
+#include <CLI/CLI.hpp>
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include "a2c_agent/a2c.hpp"
+
+namespace {
+using Clock = std::chrono::steady_clock;
+
+struct Figure {
+  double median_ms = 0, p90_ms = 0;
+};
+
+template <class F>
+Figure time_it(int repeats, F&& f) {
+  for (int i = 0; i < 3; ++i) f();  // warm-up
+  std::vector<double> ms;
+  for (int i = 0; i < repeats; ++i) {
+    const auto t0 = Clock::now();
+    f();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  std::sort(ms.begin(), ms.end());
+  return {ms[ms.size() / 2], ms[ms.size() * 9 / 10]};
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  CLI::App app{"a2c_bench: inference and update cost of the paper's network"};
+  int threads = 2, envs = 8, rollout = 20, repeats = 30;
+  bool json = false;
+  app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
+  app.add_option("--envs", envs, "batch of environments")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--rollout", rollout, "T")->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--repeats", repeats, "timed repetitions")->capture_default_str()->check(CLI::Range(3, 100000));
+  app.add_flag("--json", json, "print JSON");
+  CLI11_PARSE(app, argc, argv);
+  torch::set_num_threads(threads);
+  torch::manual_seed(1);
+  follow::a2c::A2CConfig cfg;
+  cfg.rollout = rollout;
+  follow::a2c::Learner learner(follow::a2c::A2CNet(follow::a2c::NetConfig{}), cfg);
+  auto& net = learner.net();
+  const auto n = static_cast<std::int64_t>(envs);
+  auto infer = [&](std::int64_t batch) {
+    const auto obs = torch::rand({batch, 3, 128, 128});
+    auto state = net->initial_state(batch);
+    return time_it(repeats, [&] {
+      torch::NoGradGuard g;
+      state = net->step(obs, state).state;
+    });
+  };
+  const Figure one = infer(1), many = infer(n);
+  follow::a2c::Rollout r(rollout, n, 128, 128);
+  r.frames = torch::randint(0, 256, r.frames.sizes(), torch::kInt64).to(torch::kUInt8);
+  r.actions = torch::randint(0, 3, {rollout, n}, torch::kInt64);
+  r.initial = net->initial_state(n);
+  const std::vector<float> bootstrap(static_cast<std::size_t>(n), 0.0f);
+  const Figure update = time_it(std::max(3, repeats / 5), [&] { learner.update(r, bootstrap); });
+  const double samples = static_cast<double>(rollout * n);
+  // One environment step costs a batched forward share plus its share of the update.
+  const double per_step_ms = many.median_ms / static_cast<double>(n) + update.median_ms / samples;
+  if (json) {
+    std::printf("{\"threads\":%d,\"envs\":%d,\"rollout\":%d,\"inference_batch1_ms\":%.3f,\"inference_batch%d_ms\":%.3f,"
+                "\"update_ms\":%.2f,\"update_ms_per_sample\":%.3f,\"learner_steps_per_s\":%.0f}\n",
+                threads, envs, rollout, one.median_ms, envs, many.median_ms, update.median_ms,
+                update.median_ms / samples, 1000.0 / per_step_ms);
+    return 0;
+  }
+  std::printf("paper network, %d LibTorch threads, median (p90) of %d\n", threads, repeats);
+  std::printf("  inference, batch 1, LSTM state:   %7.3f ms (%.3f)\n", one.median_ms, one.p90_ms);
+  std::printf("  inference, batch %-3d              %7.3f ms (%.3f)\n", envs, many.median_ms, many.p90_ms);
+  std::printf("  A2C update, T=%d x N=%d:          %7.1f ms (%.1f), %.3f ms a sample\n", rollout, envs,
+              update.median_ms, update.p90_ms, update.median_ms / samples);
+  std::printf("  learner alone:                     %7.0f environment steps/s\n", 1000.0 / per_step_ms);
+  return 0;
+}
