@@ -6,11 +6,20 @@ find_package(follow_scenario REQUIRED)
 find_package(reward_monitor REQUIRED)
 find_package(sim_bridge REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
+find_package(follow_scenarios REQUIRED)
 include(CTest)
 
 follow_add_library(orchestrator_core
   SOURCES src/report.cpp src/graph.cpp
   PUBLIC_DEPS reward_monitor::reward_monitor_core)
+
+# The classical vision baseline: OpenCV's HOG person detector and the oracle's controller.
+follow_add_library(orchestrator_vision
+  SOURCES src/vision.cpp
+  PUBLIC_DEPS sim_bridge::sim_bridge_episode
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_objdetect)
+target_include_directories(orchestrator_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 follow_add_executable(orchestrator
   SOURCES src/orchestrator.cpp
@@ -19,9 +28,11 @@ target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRE
 
 follow_add_executable(baseline_policy
   SOURCES src/baseline_policy.cpp
-  DEPS sim_bridge::sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
+  DEPS orchestrator_vision sim_bridge::sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
 
 follow_add_gtest(test_report SOURCES test/test_report.cpp DEPS orchestrator_core)
 follow_add_gtest(test_graph SOURCES test/test_graph.cpp DEPS orchestrator_core)
+follow_add_gtest(test_vision SOURCES test/test_vision.cpp DEPS orchestrator_vision
+  DEFINITIONS FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
 
 follow_export_package()

@@ -13,6 +13,9 @@
   <depend>sim_bridge</depend>
   <depend>actor_driver</depend>
   <depend>cli11</depend>
+  <depend>follow_scenarios</depend>
+  <depend>libopencv-dev</depend>
+  <exec_depend>a2c_agent</exec_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -6,9 +6,12 @@
 // clock runs on across episodes, so a late part of the last episode pairs with nothing.
 //   oracle: turns toward the ground-truth person, walks when farther than 2 m (the upper
 //           bound, and the check that a scenario is feasible at all);
+//   vision: OpenCV's HOG person detector on the camera frame and the oracle's rule on its
+//           estimate of bearing and distance (what a user without learning would run);
 //   random: a uniformly random action each step, seeded per episode (the floor).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <memory>
@@ -19,6 +22,7 @@
 #include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
 #include "follow_scenario/random.hpp"
+#include "orchestrator/vision.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 namespace {
@@ -28,17 +32,22 @@ using namespace std::chrono_literals;
 
 struct Env {
   std::unique_ptr<follow::node::EnvLink> link;
+  std::unique_ptr<follow::orchestrator::VisionFollower> vision;
   std::mt19937_64 rng;
   std::uint32_t resets_seen = 0;
 };
 
 class BaselinePolicy {
  public:
-  BaselinePolicy(dds::Participant& p, std::string kind, const std::vector<std::string>& namespaces)
+  BaselinePolicy(dds::Participant& p, std::string kind, const std::vector<std::string>& namespaces,
+                 double hfov)
       : kind_(std::move(kind)) {
     for (const auto& ns : namespaces) {
       Env e;
-      e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", true});
+      // The vision follower sees the camera alone; the oracle reads the ground truth.
+      e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", kind_ == "oracle"});
+      if (kind_ == "vision")
+        e.vision = std::make_unique<follow::orchestrator::VisionFollower>(follow::orchestrator::VisionOptions{hfov});
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
     }
@@ -61,17 +70,26 @@ class BaselinePolicy {
     if (e.resets_seen != e.link->resets_handled()) {  // a new episode: its own random stream
       e.resets_seen = e.link->resets_handled();
       e.rng = follow::scenario::component_rng(s.seed, s.episode * 1000u + s.attempt, "policy.random");
+      if (e.vision) e.vision->reset();
     }
     if (!s.running) return;
     int a = 0;
     if (kind_ == "oracle") {
       a = follow::sim::oracle_action({s.robot->x, s.robot->y, s.robot->yaw},
                                      Eigen::Vector3d(s.person->x, s.person->y, 0.0));
+    } else if (e.vision) {
+      const auto d = e.vision->detect(s.image.data().data(), static_cast<int>(s.image.width()),
+                                      static_cast<int>(s.image.height()));
+      a = e.vision->action(d);
+      if (std::getenv("FOLLOW_POLICY_TRACE"))
+        std::fprintf(stderr, "%s t=%lld step=%u person %s bearing=%.2f distance=%.2f score=%.2f action=%d\n",
+                     e.link->ros_namespace().c_str(), static_cast<long long>(s.time_ns), s.step,
+                     d ? "seen" : "not seen", d ? d->bearing : 0.0, d ? d->distance : 0.0, d ? d->score : 0.0, a);
     } else {
       a = static_cast<int>(e.rng() % 3);
     }
     e.link->act(follow::sim::kPaperActions[a].linear, follow::sim::kPaperActions[a].angular);
-    if (std::getenv("FOLLOW_POLICY_TRACE"))
+    if (std::getenv("FOLLOW_POLICY_TRACE") && s.robot)
       std::fprintf(stderr, "%s t=%lld robot=(%.3f,%.3f,%.3f) person=(%.3f,%.3f) action=%d\n",
                    e.link->ros_namespace().c_str(), static_cast<long long>(s.time_ns), s.robot->x, s.robot->y,
                    s.robot->yaw, s.person->x, s.person->y, a);
@@ -85,13 +103,19 @@ class BaselinePolicy {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"baseline_policy: the oracle and random followers over DDS"};
+  CLI::App app{"baseline_policy: the oracle, vision and random followers over DDS"};
   std::string kind = "oracle", transport = "default";
   follow::dds::ParticipantOptions participant;
   participant.name = "baseline_policy";
   std::vector<std::string> namespaces;
   std::optional<int> domain;
-  app.add_option("--kind", kind, "oracle | random")->capture_default_str()->check(CLI::IsMember({"oracle", "random"}));
+  double hfov_deg = 58.0;
+  app.add_option("--kind", kind, "oracle | vision | random")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"oracle", "vision", "random"}));
+  app.add_option("--hfov-deg", hfov_deg, "vision: the camera's horizontal field of view")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 179.0));
   app.add_option("--namespace", namespaces, "ROS namespace of each environment served (default: /)")
       ->delimiter(',');
   app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
@@ -103,7 +127,7 @@ int main(int argc, char** argv) {
     participant.transport = follow::dds::parse_transport_profile(transport);
     follow::node::install_shutdown_handlers();
     follow::dds::Participant p(participant);
-    BaselinePolicy node(p, kind, namespaces);
+    BaselinePolicy node(p, kind, namespaces, hfov_deg * M_PI / 180.0);
     return node.spin();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "baseline_policy: %s\n", e.what());

@@ -261,7 +261,8 @@ class Run {
     } else if (!settings_.policy_file.empty()) {
       policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--policy", settings_.policy_file};
     } else {
-      policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", policy_};
+      policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", policy_, "--hfov-deg",
+                     std::to_string(robot.camera.horizontal_fov * 180.0 / M_PI)};
     }
     policy_argv.insert(policy_argv.end(), settings_.agent_args.begin(), settings_.agent_args.end());
     policy_argv.insert(policy_argv.end(), {"--namespace", all_namespaces});
@@ -610,7 +611,7 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(1.0, 3600.0));
   }
-  eval->add_option("--policy", policy, "oracle | random | a policy file written by train")->capture_default_str();
+  eval->add_option("--policy", policy, "oracle | vision | random | a policy file written by train")->capture_default_str();
   train->add_option("--steps", steps, "stop after this many environment steps as well")->check(CLI::Range(1L, 1000000000L));
   train->add_option("--resume", resume, "a checkpoint (RUN/agent/latest.pt) to go on from")->check(CLI::ExistingFile);
   train->add_option("--lr", lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
@@ -667,9 +668,9 @@ int main(int argc, char** argv) {
         settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});
         settings.first_episode = resumed_episodes(resume);
       }
-    } else if (policy != "oracle" && policy != "random") {
+    } else if (policy != "oracle" && policy != "vision" && policy != "random") {
       if (!fs::is_regular_file(policy))
-        die("--policy " + policy + ": no such policy file (oracle, random, or a file written by train)");
+        die("--policy " + policy + ": no such policy file (oracle, vision, random, or a file written by train)");
       settings.policy_file = fs::absolute(policy).string();
       check_policy_file(settings.policy_file);
       policy = "a2c:" + fs::path(policy).filename().string();
