@@ -8,12 +8,17 @@
 //           bound, and the check that a scenario is feasible at all);
 //   vision: OpenCV's HOG person detector on the camera frame and the oracle's rule on its
 //           estimate of bearing and distance (what a user without learning would run);
-//   random: a uniformly random action each step, seeded per episode (the floor).
+//   random: a uniformly random action each step, seeded per episode (the floor);
+//   replay: the actions another run logged (--actions RUN/actions.jsonl), episode by
+//           episode, to check that the same seed and actions give the same observations.
+// With --episode-log FILE every finished episode's record (hash of frames and rewards,
+// actions) is appended there.
 #include <CLI/CLI.hpp>
 
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <map>
 #include <memory>
 #include <random>
 
@@ -40,8 +45,10 @@ struct Env {
 class BaselinePolicy {
  public:
   BaselinePolicy(dds::Participant& p, std::string kind, const std::vector<std::string>& namespaces,
-                 double hfov)
+                 double hfov, const std::string& episode_log, const std::string& actions)
       : kind_(std::move(kind)) {
+    if (!episode_log.empty()) log_ = std::make_unique<follow::node::EpisodeLog>(episode_log);
+    if (kind_ == "replay") replay_ = follow::node::read_episode_log(actions);
     for (const auto& ns : namespaces) {
       Env e;
       // The vision follower sees the camera alone; the oracle reads the ground truth.
@@ -72,7 +79,10 @@ class BaselinePolicy {
       e.rng = follow::scenario::component_rng(s.seed, s.episode * 1000u + s.attempt, "policy.random");
       if (e.vision) e.vision->reset();
     }
-    if (!s.running) return;
+    if (!s.running) {
+      if (log_) log_->append(e.link->record());
+      return;
+    }
     int a = 0;
     if (kind_ == "oracle") {
       a = follow::sim::oracle_action({s.robot->x, s.robot->y, s.robot->yaw},
@@ -85,10 +95,22 @@ class BaselinePolicy {
         std::fprintf(stderr, "%s t=%lld step=%u person %s bearing=%.2f distance=%.2f score=%.2f action=%d\n",
                      e.link->ros_namespace().c_str(), static_cast<long long>(s.time_ns), s.step,
                      d ? "seen" : "not seen", d ? d->bearing : 0.0, d ? d->distance : 0.0, d ? d->score : 0.0, a);
+    } else if (kind_ == "replay") {
+      const auto it = replay_.find(s.episode);
+      const std::size_t i = e.link->record().actions.size();
+      if (it == replay_.end() || i >= it->second.actions.size()) {
+        // The episode went on longer than the logged one: it has diverged already (the
+        // check will say so); walk on.
+        std::fprintf(stderr, "baseline_policy: the action log has no action %zu for episode %u: diverged\n", i,
+                     s.episode);
+        a = 0;
+      } else {
+        a = it->second.actions[i] - '0';
+      }
     } else {
       a = static_cast<int>(e.rng() % 3);
     }
-    e.link->act(follow::sim::kPaperActions[a].linear, follow::sim::kPaperActions[a].angular);
+    e.link->act(follow::sim::kPaperActions[a].linear, follow::sim::kPaperActions[a].angular, a);
     if (std::getenv("FOLLOW_POLICY_TRACE") && s.robot)
       std::fprintf(stderr, "%s t=%lld robot=(%.3f,%.3f,%.3f) person=(%.3f,%.3f) action=%d\n",
                    e.link->ros_namespace().c_str(), static_cast<long long>(s.time_ns), s.robot->x, s.robot->y,
@@ -96,6 +118,8 @@ class BaselinePolicy {
   }
 
   std::string kind_;
+  std::unique_ptr<follow::node::EpisodeLog> log_;
+  std::map<std::uint32_t, follow::node::EpisodeRecord> replay_;
   dds::Waiter waiter_;
   std::vector<Env> envs_;
 };
@@ -110,9 +134,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> namespaces;
   std::optional<int> domain;
   double hfov_deg = 58.0;
-  app.add_option("--kind", kind, "oracle | vision | random")
+  std::string episode_log, actions;
+  app.add_option("--kind", kind, "oracle | vision | random | replay")
       ->capture_default_str()
-      ->check(CLI::IsMember({"oracle", "vision", "random"}));
+      ->check(CLI::IsMember({"oracle", "vision", "random", "replay"}));
+  app.add_option("--episode-log", episode_log, "append each finished episode's record (hash, actions) here");
+  app.add_option("--actions", actions, "replay: the episode log whose actions to play")->check(CLI::ExistingFile);
   app.add_option("--hfov-deg", hfov_deg, "vision: the camera's horizontal field of view")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 179.0));
@@ -127,7 +154,8 @@ int main(int argc, char** argv) {
     participant.transport = follow::dds::parse_transport_profile(transport);
     follow::node::install_shutdown_handlers();
     follow::dds::Participant p(participant);
-    BaselinePolicy node(p, kind, namespaces, hfov_deg * M_PI / 180.0);
+    if (kind == "replay" && actions.empty()) throw std::runtime_error("--kind replay needs --actions FILE");
+    BaselinePolicy node(p, kind, namespaces, hfov_deg * M_PI / 180.0, episode_log, actions);
     return node.spin();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "baseline_policy: %s\n", e.what());

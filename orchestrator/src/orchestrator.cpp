@@ -5,6 +5,8 @@
 //
 //   orchestrator scenarios
 //   orchestrator eval [SCENARIO] [--policy oracle|random] [--episodes N] [--envs N] [--seed S] [--out DIR]
+//   orchestrator train [SCENARIO] [--episodes N] [--steps S] [--envs N] [--resume CHECKPOINT] ...
+//   orchestrator replay RUN_DIR
 //   orchestrator report RUN_DIR
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
@@ -34,6 +36,7 @@
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
 #include "follow_msgs/msg/EpisodeMetricsPubSubTypes.h"
 #include "follow_msgs/msg/NodeStatusPubSubTypes.h"
+#include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "orchestrator/graph.hpp"
@@ -155,6 +158,7 @@ struct Settings {
   std::string policy_file;     // eval with a learned policy
   std::vector<std::string> agent_args;
   std::uint32_t first_episode = 0;  // a resumed training goes on counting
+  std::string replay_actions;       // replay: the episode log to play
 };
 
 class Run {
@@ -258,6 +262,9 @@ class Run {
     if (settings_.train) {
       policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "train", "--out", (dir_ / "agent").string(),
                      "--seed", std::to_string(settings_.seed)};
+    } else if (!settings_.replay_actions.empty()) {
+      policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", "replay", "--actions",
+                     settings_.replay_actions};
     } else if (!settings_.policy_file.empty()) {
       policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--policy", settings_.policy_file};
     } else {
@@ -265,7 +272,8 @@ class Run {
                      std::to_string(robot.camera.horizontal_fov * 180.0 / M_PI)};
     }
     policy_argv.insert(policy_argv.end(), settings_.agent_args.begin(), settings_.agent_args.end());
-    policy_argv.insert(policy_argv.end(), {"--namespace", all_namespaces});
+    policy_argv.insert(policy_argv.end(),
+                       {"--episode-log", (dir_ / "actions.jsonl").string(), "--namespace", all_namespaces});
     Proc* policy = add("policy", "policy", policy_argv);
     for (auto& env : envs_) {
       env.views.push_back(View(policy));
@@ -552,6 +560,47 @@ class Run {
   dds::Waiter waiter_;
 };
 
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) die(file.string() + ": cannot read");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// "key":"value" and "key":number in the flat JSON this program writes.
+std::string json_string(const std::string& s, const std::string& key, const fs::path& file) {
+  const std::string k = "\"" + key + "\":\"";
+  const auto at = s.find(k);
+  if (at == std::string::npos) die(file.string() + ": no \"" + key + "\" (not a run directory?)");
+  return s.substr(at + k.size(), s.find('"', at + k.size()) - at - k.size());
+}
+std::string json_number(const std::string& s, const std::string& key, const fs::path& file) {
+  const std::string k = "\"" + key + "\":";
+  const auto at = s.find(k);
+  if (at == std::string::npos) die(file.string() + ": no \"" + key + "\" (not a run directory?)");
+  return s.substr(at + k.size(), s.find_first_of(",}", at + k.size()) - at - k.size());
+}
+
+// Every episode of the original log against its replay: same steps, same hash.
+int compare_replay(const fs::path& original, const fs::path& replayed) {
+  const auto a = follow::node::read_episode_log(original.string());
+  const auto b = follow::node::read_episode_log(replayed.string());
+  int same = 0;
+  std::string differ;
+  for (const auto& [episode, r] : a) {
+    const auto it = b.find(episode);
+    if (it != b.end() && it->second.observation_hash == r.observation_hash && it->second.steps == r.steps &&
+        it->second.actions == r.actions)
+      ++same;
+    else
+      differ += (differ.empty() ? "" : ", ") + std::to_string(episode);
+  }
+  std::fprintf(stderr, "replay: %d of %zu episodes reproduced their observations and rewards bit for bit%s%s\n",
+               same, a.size(), differ.empty() ? "" : "; differ: ", differ.c_str());
+  return differ.empty() ? 0 : 3;
+}
+
 // A learned policy file is loaded once before anything is spawned: a file that is not a
 // policy, or one of another network, fails here with the loader's one line.
 void check_policy_file(const std::string& file) {
@@ -623,6 +672,11 @@ int main(int argc, char** argv) {
   train->add_option("--checkpoint-every", checkpoint_every, "episodes between checkpoints")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
+  auto* replay = app.add_subcommand("replay", "play a run's logged actions again and check its observation hashes");
+  std::string replay_dir;
+  replay->add_option("run_dir", replay_dir, "the run directory to replay")->required()->check(CLI::ExistingDirectory);
+  replay->add_option("--out", out, "run directory of the replay (default: RUN_DIR-replay)");
+  replay->add_option("--envs", envs, "environment instances side by side")->check(CLI::Range(1, 64));
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
   std::string run_dir;
   report->add_option("run_dir", run_dir, "run directory")->required()->check(CLI::ExistingDirectory);
@@ -650,6 +704,16 @@ int main(int argc, char** argv) {
       Run::summarise_run(run_dir, field("scenario"), field("policy"), count_retries(fs::path(run_dir) / "run_log.jsonl"));
       return 0;
     }
+    if (*replay) {
+      const fs::path from(replay_dir);
+      const std::string config = read_text(from / "config.json");
+      const auto logged = follow::node::read_episode_log((from / "actions.jsonl").string());
+      if (logged.empty()) die((from / "actions.jsonl").string() + ": no finished episode to replay");
+      scenario_name = json_string(config, "scenario_file", from / "config.json");
+      seed = std::stoull(json_number(config, "seed", from / "config.json"));
+      episodes = static_cast<int>(logged.rbegin()->first) + 1;
+      if (out.empty()) out = from.string() + "-replay";
+    }
     // Everything is checked before anything is spawned.
     const bool training = train->parsed();
     if (scenario_name.empty()) scenario_name = training ? "train_base_square" : "test_base_square";
@@ -668,6 +732,9 @@ int main(int argc, char** argv) {
         settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});
         settings.first_episode = resumed_episodes(resume);
       }
+    } else if (*replay) {
+      policy = "replay";
+      settings.replay_actions = fs::absolute(fs::path(replay_dir) / "actions.jsonl").string();
     } else if (policy != "oracle" && policy != "vision" && policy != "random") {
       if (!fs::is_regular_file(policy))
         die("--policy " + policy + ": no such policy file (oracle, vision, random, or a file written by train)");
@@ -693,7 +760,9 @@ int main(int argc, char** argv) {
     settings.domain = domain;
     settings.heartbeat_timeout = heartbeat_timeout;
     Run run(scenario, settings);
-    return run.execute();
+    const int rc = run.execute();
+    if (rc != 0 || !*replay) return rc;
+    return compare_replay(fs::path(replay_dir) / "actions.jsonl", dir / "actions.jsonl");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());
     return 2;

@@ -148,6 +148,29 @@ TEST_F(Orchestrator, TwoRunsAtOnceAndTwoEnvironmentsGiveTheResultsOfOneRunAlone)
       << "two runs at once shared a DDS domain";
 }
 
+TEST_F(Orchestrator, ReplayingARunsActionsReproducesItsObservationsAndATamperedLogDoesNot) {
+  const auto run = dir_ / "run";
+  auto a = start({"eval", "--policy", "random", "--episodes", "4", "--envs", "2", "--out", run.string()});
+  const auto sa = a.wait_for(120s);
+  ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish");
+  ASSERT_TRUE(fs::exists(run / "actions.jsonl"));
+  auto r = start({"replay", run.string(), "--out", (dir_ / "replay").string()});
+  const auto sr = r.wait_for(120s);
+  ASSERT_TRUE(sr.has_value());
+  EXPECT_EQ(sr->code, 0) << slurp(dir_ / "replay" / "actions.jsonl") << "\n---\n" << slurp(run / "actions.jsonl");
+  EXPECT_EQ(sorted_episode_lines(dir_ / "replay" / "episodes.csv"), sorted_episode_lines(run / "episodes.csv"));
+
+  // Change the first action of one episode: the replay now sees other frames.
+  std::string log = slurp(run / "actions.jsonl");
+  const auto at = log.find("\"actions\":\"") + 11;
+  log[at] = log[at] == '0' ? '1' : '0';
+  std::ofstream(run / "actions.jsonl") << log;
+  auto t = start({"replay", run.string(), "--out", (dir_ / "tampered").string()});
+  const auto st = t.wait_for(120s);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_EQ(st->code, 3) << "a replay of other actions passed the check";
+}
+
 TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"eval", "no_such_scenario", "--out", dir_.string()},

@@ -41,6 +41,7 @@ struct Options {
   std::string out;       // train: checkpoints and train_log.csv
   std::string policy;    // eval: the policy file
   std::string resume;    // train: a checkpoint to go on from
+  std::string episode_log;  // append each finished episode's record here
   bool sample = false;   // eval: sample instead of greedy
   std::uint64_t seed = 1;
   int checkpoint_every = 50;
@@ -66,6 +67,7 @@ class Agent {
       envs_.push_back(std::move(e));
     }
     const auto n = static_cast<std::int64_t>(envs_.size());
+    if (!options_.episode_log.empty()) episode_log_ = std::make_unique<follow::node::EpisodeLog>(options_.episode_log);
     torch::manual_seed(options_.seed);
     if (options_.mode == "eval") {
       net_ = a2c::load_policy(options_.policy);
@@ -144,6 +146,7 @@ class Agent {
       e.episode_return += step.reward;
     }
     if (!step.running) {  // the episode ended here
+      if (episode_log_) episode_log_->append(e.link->record());
       ++state_.episodes;
       recent_.push_back(e.episode_return);
       if (recent_.size() > 20) recent_.pop_front();
@@ -197,7 +200,7 @@ class Agent {
       }
       e.start = false;
       e.ready.reset();
-      e.link->act(follow::sim::kPaperActions[a].linear, follow::sim::kPaperActions[a].angular);
+      e.link->act(follow::sim::kPaperActions[a].linear, follow::sim::kPaperActions[a].angular, a);
       ++state_.env_steps;
     }
     if (learner_) ++row_;
@@ -253,6 +256,7 @@ class Agent {
   std::vector<EnvSlot> envs_;
   a2c::A2CNet net_{nullptr};
   std::unique_ptr<a2c::Learner> learner_;
+  std::unique_ptr<follow::node::EpisodeLog> episode_log_;
   std::unique_ptr<a2c::Rollout> rollout_;
   a2c::LstmState lstm_;
   a2c::TrainingState state_;
@@ -285,6 +289,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "train: folder for checkpoints, policy files and train_log.csv");
   app.add_option("--policy", o.policy, "eval: the policy file to act with");
   app.add_option("--resume", o.resume, "train: a checkpoint to go on from");
+  app.add_option("--episode-log", o.episode_log, "append each finished episode's record (hash, actions) here");
   bool check = false;
   app.add_flag("--check", check, "eval: load the policy file, say what it holds, and exit");
   app.add_flag("--sample", o.sample, "eval: sample actions instead of taking the most likely");

@@ -61,6 +61,7 @@ class SimBridgeNode {
     waiter_.add(cmd_);
     waiter_.add(control_);
     person_waiter_.add(person_);
+    person_waiter_.add(gait_);
     const auto& cam = env_.robot().camera;
     image_msg_.header().frame_id(cam.frame);
     image_msg_.encoding("rgb8");
@@ -205,15 +206,17 @@ class SimBridgeNode {
     clock_.write(c);
   }
 
-  // The person's pose and gait stamped exactly t; older ones are dropped.
+  // The person's pose and gait stamped exactly t (two topics, so they come in either
+  // order: both are awaited); older ones are dropped.
   std::optional<actor::PersonState> wait_person(std::int64_t t) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.person_timeout);
     auto resend = std::chrono::steady_clock::now() + 1s;
+    std::optional<actor::PersonState> pose;
+    std::optional<follow_msgs::msg::PersonGait> gait;
     while (!node::shutdown_requested()) {
       geometry_msgs::msg::PoseStamped p;
-      while (person_.take(p)) {
-        const std::int64_t stamp = node::to_ns(p.header().stamp());
-        if (stamp != t) continue;  // another step's: never paired with this one
+      while (!pose && person_.take(p)) {
+        if (node::to_ns(p.header().stamp()) != t) continue;  // another step's: never paired with this one
         if (!node::is_valid(p.pose())) {
           reject("a person pose with a non-finite value on " + person_.topic());
           continue;
@@ -222,16 +225,23 @@ class SimBridgeNode {
         st.X_WH.translation() = Eigen::Vector3d(p.pose().position().x(), p.pose().position().y(), 0.0);
         st.X_WH.linear() =
             Eigen::AngleAxisd(node::yaw_of(p.pose().orientation()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        follow_msgs::msg::PersonGait g;
-        while (gait_.take(g)) {
-          if (node::to_ns(g.header().stamp()) == t) {
-            st.walk_phase = g.phase();
-            st.walking = g.walking();
-            st.distance = g.distance();
-            st.speed = g.speed();
-          }
+        pose = st;
+      }
+      follow_msgs::msg::PersonGait g;
+      while (!gait && gait_.take(g)) {
+        if (node::to_ns(g.header().stamp()) != t) continue;
+        if (!std::isfinite(g.phase()) || !std::isfinite(g.distance()) || !std::isfinite(g.speed())) {
+          reject("a person gait with a non-finite value on " + gait_.topic());
+          continue;
         }
-        return st;
+        gait = g;
+      }
+      if (pose && gait) {
+        pose->walk_phase = gait->phase();
+        pose->walking = gait->walking();
+        pose->distance = gait->distance();
+        pose->speed = gait->speed();
+        return pose;
       }
       if (std::chrono::steady_clock::now() > resend) {
         // A tick the actor never heard (it matched late): say it again; actor_driver
@@ -240,7 +250,7 @@ class SimBridgeNode {
         resend = std::chrono::steady_clock::now() + 1s;
       }
       if (std::chrono::steady_clock::now() > deadline) {
-        problem_ = "waiting for the person's pose at t=" + std::to_string(static_cast<double>(t) * 1e-9) +
+        problem_ = "waiting for the person's pose and gait at t=" + std::to_string(static_cast<double>(t) * 1e-9) +
                    " s on " + person_.topic() + " (is actor_driver running?)";
         report();
       }

@@ -45,6 +45,35 @@ struct PolicyStep {
   std::optional<PlanarPose> person;
 };
 
+/// What an episode looked like from the policy's side, for checking determinism: a hash
+/// of every frame and reward it received and the actions it took, in order.
+struct EpisodeRecord {
+  std::uint32_t episode = 0;
+  std::uint32_t attempt = 0;
+  std::uint64_t seed = 0;
+  std::uint32_t steps = 0;           ///< steps received, the initial state included
+  std::uint64_t observation_hash = 0;  ///< FNV-1a 64 over frames (bytes) and rewards (bits)
+  std::string actions;               ///< one digit an action
+};
+
+/// Appends episode records to a JSON-lines file, one line each, synced to disk.
+class EpisodeLog {
+ public:
+  explicit EpisodeLog(const std::string& path);  ///< throws std::runtime_error naming it
+  ~EpisodeLog();
+  EpisodeLog(const EpisodeLog&) = delete;
+  EpisodeLog& operator=(const EpisodeLog&) = delete;
+  void append(const EpisodeRecord& r);
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+/// Reads what EpisodeLog wrote: the last record of each episode (a retried episode's
+/// latest attempt). Throws std::runtime_error naming file and line on a malformed line.
+std::map<std::uint32_t, EpisodeRecord> read_episode_log(const std::string& path);
+
 struct EnvLinkOptions {
   std::string node_name = "policy";  ///< as the heartbeat names the node
   bool ground_truth = false;         ///< also read odometry and the person's pose
@@ -61,8 +90,11 @@ class EnvLink {
   /// Takes everything that arrived and returns the steps now complete, oldest first.
   /// A RESET (not a repeat) starts a new episode and drops what was pending.
   std::vector<PolicyStep> poll();
-  /// Publishes one command on cmd_vel for the step last returned.
-  void act(double linear, double angular);
+  /// Publishes one command on cmd_vel for the step last returned (`action`, the index
+  /// of a discrete action, goes in the episode's record).
+  void act(double linear, double angular, int action);
+  /// The record of the episode whose last step poll() just returned (running == false).
+  const EpisodeRecord& record() const { return record_; }
   /// The heartbeat (at its period, or at once when something changed).
   void report(const std::string& message = {});
   void report_stopping();
@@ -93,6 +125,7 @@ class EnvLink {
   dds::Writer<geometry_msgs::msg::TwistPubSubType> cmd_;
   StatusReporter status_;
   std::map<std::int64_t, Slot> pending_;
+  EpisodeRecord record_;
   std::uint32_t episode_ = 0, attempt_ = 0, steps_ = 0, resets_ = 0;
   std::uint64_t seed_ = 0;
   std::uint64_t rejected_ = 0;

@@ -1,5 +1,14 @@
 #include "follow_node/env_link.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <stdexcept>
+
 #include "follow_dds/names.hpp"
 #include "follow_dds/topics.hpp"
 #include "follow_node/convert.hpp"
@@ -12,7 +21,84 @@ namespace control = follow_msgs::msg::EpisodeControl_Constants;
 namespace reward = follow_msgs::msg::StepReward_Constants;
 
 std::string in(const std::string& ns, const char* topic) { return dds::qualify_ros_name(ns, topic); }
+
+constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
+void fnv1a(std::uint64_t& h, const void* data, std::size_t n) {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+}
+
+std::string hex(std::uint64_t v) {
+  char b[17];
+  std::snprintf(b, sizeof b, "%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+// The value of "key": in a line EpisodeLog wrote (numbers and plain strings only).
+std::string field(const std::string& line, const std::string& key, const std::string& where) {
+  const std::string k = "\"" + key + "\":";
+  const auto at = line.find(k);
+  if (at == std::string::npos) throw std::runtime_error(where + ": no \"" + key + "\"");
+  std::size_t b = at + k.size(), e;
+  if (line[b] == '"') {
+    e = line.find('"', ++b);
+  } else {
+    e = line.find_first_of(",}", b);
+  }
+  if (e == std::string::npos) throw std::runtime_error(where + ": unfinished \"" + key + "\"");
+  return line.substr(b, e - b);
+}
 }  // namespace
+
+EpisodeLog::EpisodeLog(const std::string& path) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw std::runtime_error(path + ": cannot open for appending: " + std::strerror(errno));
+}
+
+EpisodeLog::~EpisodeLog() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void EpisodeLog::append(const EpisodeRecord& r) {
+  const std::string line = "{\"episode\":" + std::to_string(r.episode) + ",\"attempt\":" + std::to_string(r.attempt) +
+                           ",\"seed\":" + std::to_string(r.seed) + ",\"steps\":" + std::to_string(r.steps) +
+                           ",\"observation_hash\":\"" + hex(r.observation_hash) + "\",\"actions\":\"" + r.actions +
+                           "\"}\n";
+  if (::write(fd_, line.data(), line.size()) != static_cast<ssize_t>(line.size()) || ::fdatasync(fd_) != 0)
+    throw std::runtime_error(path_ + ": cannot append episode " + std::to_string(r.episode) + ": " +
+                             std::strerror(errno));
+}
+
+std::map<std::uint32_t, EpisodeRecord> read_episode_log(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read");
+  std::map<std::uint32_t, EpisodeRecord> out;
+  std::string line;
+  for (int n = 1; std::getline(in, line); ++n) {
+    if (line.empty()) continue;
+    const std::string where = path + ":" + std::to_string(n);
+    if (line.back() != '}') throw std::runtime_error(where + ": unfinished line");
+    EpisodeRecord r;
+    try {
+      r.episode = static_cast<std::uint32_t>(std::stoul(field(line, "episode", where)));
+      r.attempt = static_cast<std::uint32_t>(std::stoul(field(line, "attempt", where)));
+      r.seed = std::stoull(field(line, "seed", where));
+      r.steps = static_cast<std::uint32_t>(std::stoul(field(line, "steps", where)));
+      r.observation_hash = std::stoull(field(line, "observation_hash", where), nullptr, 16);
+    } catch (const std::logic_error&) {
+      throw std::runtime_error(where + ": a field is not a number");
+    }
+    r.actions = field(line, "actions", where);
+    if (r.actions.find_first_not_of("0123456789") != std::string::npos)
+      throw std::runtime_error(where + ": actions are not digits");
+    auto it = out.find(r.episode);
+    if (it == out.end() || r.attempt >= it->second.attempt) out[r.episode] = r;
+  }
+  return out;
+}
 
 EnvLink::EnvLink(dds::Participant& p, std::string ros_namespace, EnvLinkOptions options)
     : namespace_(ros_namespace.empty() ? p.ros_namespace() : std::move(ros_namespace)),
@@ -60,6 +146,7 @@ std::vector<PolicyStep> EnvLink::poll() {
     episode_ = c.episode();
     attempt_ = c.attempt();
     seed_ = c.seed();
+    record_ = EpisodeRecord{episode_, attempt_, seed_, 0, kFnvOffset, {}};
     steps_ = 0;
     ++resets_;
   }
@@ -106,6 +193,9 @@ std::vector<PolicyStep> EnvLink::poll() {
     step.cause = s.reward->cause();
     step.running = s.reward->status() == reward::RUNNING;
     step.image = std::move(*s.image);
+    ++record_.steps;
+    fnv1a(record_.observation_hash, step.image.data().data(), step.image.data().size());
+    fnv1a(record_.observation_hash, &step.reward, sizeof step.reward);
     step.robot = s.robot;
     step.person = s.person;
     out.push_back(std::move(step));
@@ -114,7 +204,8 @@ std::vector<PolicyStep> EnvLink::poll() {
   return out;
 }
 
-void EnvLink::act(double linear, double angular) {
+void EnvLink::act(double linear, double angular, int action) {
+  record_.actions += static_cast<char>('0' + (action >= 0 && action <= 9 ? action : 9));
   geometry_msgs::msg::Twist tw;
   tw.linear().x(linear);
   tw.angular().z(angular);
