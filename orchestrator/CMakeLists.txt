@@ -6,7 +6,7 @@ find_package(follow_scenario REQUIRED)
 find_package(reward_monitor REQUIRED)
 find_package(sim_bridge REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(follow_scenarios REQUIRED)
 include(CTest)
 
@@ -21,9 +21,15 @@ follow_add_library(orchestrator_vision
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_objdetect)
 target_include_directories(orchestrator_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
+# Plots of a run, drawn with OpenCV.
+follow_add_library(orchestrator_plots
+  SOURCES src/plots.cpp
+  PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs)
+target_include_directories(orchestrator_plots SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
 follow_add_executable(orchestrator
   SOURCES src/orchestrator.cpp
-  DEPS orchestrator_core follow_dds::follow_node sim_bridge::sim_bridge_core actor_driver::actor_driver_core CLI11::CLI11)
+  DEPS orchestrator_core orchestrator_plots follow_dds::follow_node sim_bridge::sim_bridge_core actor_driver::actor_driver_core CLI11::CLI11)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 follow_add_executable(baseline_policy
@@ -32,6 +38,7 @@ follow_add_executable(baseline_policy
 
 follow_add_gtest(test_report SOURCES test/test_report.cpp DEPS orchestrator_core)
 follow_add_gtest(test_graph SOURCES test/test_graph.cpp DEPS orchestrator_core)
+follow_add_gtest(test_plots SOURCES test/test_plots.cpp DEPS orchestrator_plots opencv_imgcodecs)
 follow_add_gtest(test_vision SOURCES test/test_vision.cpp DEPS orchestrator_vision
   DEFINITIONS FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
 

@@ -40,6 +40,7 @@
 #include "follow_node/shutdown.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "orchestrator/graph.hpp"
+#include "orchestrator/plots.hpp"
 #include "orchestrator/report.hpp"
 #include "reward_monitor/episode_csv.hpp"
 #include "sim_bridge/robot_model.hpp"
@@ -106,6 +107,9 @@ std::string git_revision() {
     return "unknown";
   }
 }
+
+std::string read_text(const fs::path& file);
+std::string json_string(const std::string& s, const std::string& key, const fs::path& file);
 
 // A node process: an environment's own (sim_bridge, actor_driver, reward_monitor) or the
 // policy, which serves every environment.
@@ -540,6 +544,79 @@ class Run {
     const std::string report = follow::orchestrator::to_markdown(summary, "Run directory: " + dir.string() + ".");
     std::ofstream(dir / "report.md") << report;
     std::printf("%s", report.c_str());
+    try {
+      write_plots(dir, scenario, policy, csv.episodes, episodes);
+      write_clip(dir);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "orchestrator: %s\n", e.what());  // the report stands without them
+    }
+  }
+
+  // plots/episodes.png: accumulated reward and length per episode (the paper's Figures
+  // 10-14); for a training run also plots/training.png, the curves against environment
+  // steps in the order episodes finished (Figure 7).
+  static void write_plots(const fs::path& dir, const std::string& scenario, const std::string& policy,
+                          const std::vector<follow::reward::EpisodeMetrics>& finished,
+                          const std::vector<follow::reward::EpisodeMetrics>& episodes) {
+    namespace o = follow::orchestrator;
+    fs::create_directories(dir / "plots");
+    std::vector<double> index, reward, length;
+    for (const auto& e : episodes) {
+      index.push_back(e.id.episode);
+      reward.push_back(e.accumulated_reward);
+      length.push_back(e.length);
+    }
+    const std::string what = scenario + ", " + policy + ": ";
+    o::Series r{"episodes", index, reward};
+    r.points = true;
+    o::Series l{"episodes", index, length};
+    l.points = true;
+    o::Series ra{"mean of 10", index, o::moving_average(reward, 10), 214, 39, 40};
+    o::Series la{"mean of 10", index, o::moving_average(length, 10), 214, 39, 40};
+    o::write_plot((dir / "plots" / "episodes.png").string(),
+                  {o::Panel{what + "accumulated reward per episode", "episode", "accumulated reward", {r, ra}},
+                   o::Panel{what + "episode length", "episode", "steps", {l, la}}});
+    if (!fs::exists(dir / "agent" / "train_log.csv")) return;
+    std::vector<double> steps, rew, len, failed;
+    double total = 0;
+    for (const auto& e : finished) {  // the order they finished in
+      total += e.length;
+      steps.push_back(total);
+      rew.push_back(e.accumulated_reward);
+      len.push_back(e.length);
+      failed.push_back(e.failed ? 1.0 : 0.0);
+    }
+    o::Series tr{"episodes", steps, rew, 160, 160, 160};
+    tr.points = true;
+    o::write_plot(
+        (dir / "plots" / "training.png").string(),
+        {o::Panel{what + "training: accumulated reward", "environment steps", "accumulated reward",
+                  {tr, o::Series{"mean of 50", steps, o::moving_average(rew, 50)}}},
+         o::Panel{what + "training: episode length", "environment steps", "steps",
+                  {o::Series{"mean of 50", steps, o::moving_average(len, 50)}}},
+         o::Panel{what + "training: failure rate", "environment steps", "failed share",
+                  {o::Series{"mean of 50", steps, o::moving_average(failed, 50), 214, 39, 40}}}});
+  }
+
+  // plots/clip_episode_N.png: the first logged episode played again in one process with
+  // its actions, camera frames every 5 steps beside the top-down map.
+  static void write_clip(const fs::path& dir) {
+    if (!fs::exists(dir / "actions.jsonl") || !fs::exists(dir / "config.json")) return;
+    const auto log = follow::node::read_episode_log((dir / "actions.jsonl").string());
+    if (log.empty()) return;
+    const std::string config = read_text(dir / "config.json");
+    const auto& [episode, record] = *log.begin();
+    const fs::path frames = dir / "plots" / ("clip_episode_" + std::to_string(episode));
+    const fs::path strip = dir / "plots" / ("clip_episode_" + std::to_string(episode) + ".png");
+    follow::proc::SpawnOptions o;
+    o.log_file = (dir / "logs" / "sim_frames.log").string();
+    follow::proc::Child clip({find_executable("sim_bridge", "sim_frames"), json_string(config, "scenario_file", dir / "config.json"),
+                              "--out", frames.string(), "--actions", (dir / "actions.jsonl").string(), "--episode",
+                              std::to_string(episode), "--every", "5", "--strip", strip.string()},
+                             o);
+    const auto st = clip.wait_for(120s);
+    if (!st || !st->ok()) throw std::runtime_error("the episode clip failed; see " + o.log_file);
+    fs::remove_all(frames);  // the strip holds them
   }
 
  private:

@@ -65,7 +65,8 @@ TEST_F(Orchestrator, OracleEpisodesLeaveACompleteRunDirectory) {
   const auto status = run.wait_for(120s);
   ASSERT_TRUE(status.has_value()) << "the run did not finish";
   ASSERT_TRUE(status->ok()) << status->describe();
-  for (const char* f : {"config.json", "episodes.csv", "summary.json", "report.md", "run_log.jsonl"})
+  for (const char* f : {"config.json", "episodes.csv", "summary.json", "report.md", "run_log.jsonl", "actions.jsonl",
+                        "plots/episodes.png", "plots/clip_episode_0.png"})
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
   const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
   EXPECT_TRUE(csv.problems.empty());
@@ -203,6 +204,7 @@ TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
   for (const char* f : {"latest.pt", "latest.json", "policy.pt", "train_log.csv"})
     EXPECT_TRUE(fs::exists(run / "agent" / f)) << f;
+  EXPECT_TRUE(fs::exists(run / "plots" / "training.png"));
   EXPECT_GE(counter(run / "agent" / "latest.json", "episodes"), 8u);
   EXPECT_GE(counter(run / "agent" / "latest.json", "updates"), 1u);
   const std::string log = slurp(run / "agent" / "train_log.csv");

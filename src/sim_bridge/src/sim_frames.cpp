@@ -1,6 +1,9 @@
-// sim_frames: plays an episode of a scenario in one process (the oracle follower drives)
-// and writes camera frames and a top-down view of the episode as PNG files.
+// sim_frames: plays an episode of a scenario in one process and writes camera frames and
+// a top-down view of the episode as PNG files. The oracle follower drives, or the actions
+// a run logged (--actions RUN/actions.jsonl) for that episode; --strip FILE writes the
+// episode as one image: camera frames side by side, then the top-down view.
 //   sim_frames SCENARIO --out DIR [--steps 40] [--every 10] [--episode 0] [--width W --height H]
+//   sim_frames SCENARIO --out DIR --actions RUN/actions.jsonl --episode 3 --strip clip.png
 #include <CLI/CLI.hpp>
 
 #include <opencv2/imgcodecs.hpp>
@@ -10,6 +13,7 @@
 #include <filesystem>
 
 #include "actor_driver/scenario_map.hpp"
+#include "follow_node/env_link.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 int main(int argc, char** argv) {
@@ -26,13 +30,31 @@ int main(int argc, char** argv) {
   app.add_option("--width", width, "image width (default: the URDF camera's)")->check(CLI::Range(1, 640));
   app.add_option("--height", height, "image height (default: the URDF camera's)")->check(CLI::Range(1, 480));
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
+  std::string actions_file, strip;
+  std::uint64_t seed_override = 0;
+  app.add_option("--actions", actions_file, "play the actions this episode log holds for --episode")
+      ->check(CLI::ExistingFile);
+  app.add_option("--seed", seed_override, "run seed (default: the scenario's, or the log's)");
+  app.add_option("--strip", strip, "also write the episode as one PNG strip here");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(name));
     const auto robot = sim::load_robot_model(urdf);
     sim::EpisodeSim env(scenario, robot, sim::render_options(robot.camera, width, height));
     std::filesystem::create_directories(out);
-    env.reset(scenario.seed, episode);
+    std::string actions;
+    std::uint64_t seed = seed_override != 0 ? seed_override : scenario.seed;
+    if (!actions_file.empty()) {
+      const auto log = follow::node::read_episode_log(actions_file);
+      const auto it = log.find(episode);
+      if (it == log.end())
+        throw std::runtime_error(actions_file + ": no episode " + std::to_string(episode));
+      actions = it->second.actions;
+      if (seed_override == 0) seed = it->second.seed;
+      steps = static_cast<int>(actions.size());
+    }
+    env.reset(seed, episode);
+    std::vector<cv::Mat> frames;
     cv::Mat map = follow::actor::draw_scenario_map(scenario);
     const follow::actor::MapOptions mo;
     std::vector<cv::Point> path;
@@ -44,7 +66,8 @@ int main(int argc, char** argv) {
     std::vector<std::uint8_t> rgb;
     for (int k = 0; k <= steps; ++k) {
       if (k > 0) {
-        const int a = sim::oracle_action(env.state().robot, env.state().person.X_WH.translation());
+        const int a = actions.empty() ? sim::oracle_action(env.state().robot, env.state().person.X_WH.translation())
+                                      : actions[static_cast<std::size_t>(k - 1)] - '0';
         env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
       }
       path.push_back(to_px(env.state().robot.x, env.state().robot.y));
@@ -57,10 +80,28 @@ int main(int argc, char** argv) {
         char file[64];
         std::snprintf(file, sizeof file, "frame_%04d.png", k);
         cv::imwrite((std::filesystem::path(out) / file).string(), bgr);
+        cv::Mat big;
+        cv::resize(bgr, big, {}, 2.0, 2.0, cv::INTER_NEAREST);
+        cv::putText(big, "step " + std::to_string(k), {4, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
+                    cv::LINE_AA);
+        frames.push_back(big);
       }
     }
     cv::polylines(map, path, false, cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
     cv::imwrite((std::filesystem::path(out) / "episode_topdown.png").string(), map);
+    if (!strip.empty()) {
+      // Rows of at most 8 frames, the top-down view scaled to the rows' height beside them.
+      const int per_row = 8, fw = frames.front().cols, fh = frames.front().rows;
+      const int rows = (static_cast<int>(frames.size()) + per_row - 1) / per_row;
+      cv::Mat grid(rows * fh, std::min<int>(per_row, static_cast<int>(frames.size())) * fw, CV_8UC3, cv::Scalar(40, 40, 40));
+      for (std::size_t i = 0; i < frames.size(); ++i)
+        frames[i].copyTo(grid(cv::Rect(static_cast<int>(i % per_row) * fw, static_cast<int>(i / per_row) * fh, fw, fh)));
+      cv::Mat side;
+      cv::resize(map, side, {map.cols * grid.rows / map.rows, grid.rows});
+      cv::Mat both;
+      cv::hconcat(grid, side, both);
+      cv::imwrite(strip, both);
+    }
     std::printf("%s: %d steps, frames every %d, episode_topdown.png\n", out.c_str(), steps, every);
     return 0;
   } catch (const std::exception& e) {
