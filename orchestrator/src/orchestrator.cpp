@@ -7,10 +7,12 @@
 //   orchestrator eval [SCENARIO] [--policy oracle|random] [--episodes N] [--envs N] [--seed S] [--out DIR]
 //   orchestrator train [SCENARIO] [--episodes N] [--steps S] [--envs N] [--resume CHECKPOINT] ...
 //   orchestrator replay RUN_DIR
+//   orchestrator bench [--episodes 8] [--envs 1,2,4]
 //   orchestrator report RUN_DIR
 #include <CLI/CLI.hpp>
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -109,6 +111,7 @@ std::string git_revision() {
 }
 
 std::string read_text(const fs::path& file);
+int run_bench(int episodes, const std::string& env_list, const fs::path& out);
 std::string json_string(const std::string& s, const std::string& key, const fs::path& file);
 
 // A node process: an environment's own (sim_bridge, actor_driver, reward_monitor) or the
@@ -206,6 +209,11 @@ class Run {
       waiter_.wait(20ms);
     }
     std::fprintf(stderr, "\n");
+    const double seconds = std::chrono::duration<double>(Clock::now() - t0_).count();
+    std::ofstream(dir_ / "throughput.json") << "{\"envs\":" << settings_.envs << ",\"episodes\":" << done_.size()
+                                            << ",\"steps\":" << steps_ << ",\"seconds\":" << seconds
+                                            << ",\"steps_per_second\":" << (seconds > 0 ? steps_ / seconds : 0.0)
+                                            << "}\n";
     stop_all();
     const bool interrupted = follow::node::shutdown_requested();
     write_summary();
@@ -678,6 +686,93 @@ int compare_replay(const fs::path& original, const fs::path& replayed) {
   return differ.empty() ? 0 : 3;
 }
 
+// Runs a benchmark tool, its standard output captured; exits on failure naming it.
+std::string run_tool(const std::vector<std::string>& argv, std::chrono::seconds limit) {
+  follow::proc::SpawnOptions o;
+  o.capture_stdout = true;
+  follow::proc::Child c(argv, o);
+  const std::string out = c.read_output(limit);
+  const auto st = c.wait_for(limit);
+  if (!st || !st->ok()) die(argv[0] + " failed (" + (st ? st->describe() : "timed out") + ")");
+  return out;
+}
+
+double number_after(const std::string& s, const std::string& key, std::size_t from = 0) {
+  const auto at = s.find("\"" + key + "\":", from);
+  if (at == std::string::npos) return NAN;
+  return std::strtod(s.c_str() + at + key.size() + 3, nullptr);
+}
+
+// orchestrator bench: the figures of every layer on this machine, in one table.
+int run_bench(int episodes, const std::string& env_list, const fs::path& out) {
+  fs::create_directories(out);
+  std::vector<int> counts;
+  std::stringstream list(env_list);
+  for (std::string item; std::getline(list, item, ',');) {
+    try {
+      counts.push_back(std::stoi(item));
+    } catch (const std::exception&) {
+      die("--envs " + env_list + ": not a list of counts like 1,2,4");
+    }
+    if (counts.back() < 1 || counts.back() > 64) die("--envs " + env_list + ": counts go from 1 to 64");
+  }
+  std::fprintf(stderr, "bench: DDS transport...\n");
+  const std::string dds = run_tool({find_executable("follow_dds", "follow_dds_bench"), "--messages", "2000"}, 300s);
+  std::fprintf(stderr, "bench: simulator...\n");
+  const std::string sim = run_tool({find_executable("sim_bridge", "sim_bench"), "--frames", "500", "--steps", "200"}, 300s);
+  std::fprintf(stderr, "bench: learner...\n");
+  const std::string learner = run_tool({find_executable("a2c_agent", "a2c_bench"), "--envs", "8", "--json"}, 300s);
+  auto json_of = [](const std::string& text) {  // the tool's last line, its JSON
+    const std::string j = text.substr(text.rfind("{\"benchmark\""));
+    return j.substr(0, j.rfind('}') + 1);
+  };
+  const std::string sim_json = json_of(sim), dds_json = json_of(dds);
+  std::vector<std::pair<int, double>> graph;
+  for (int n : counts) {
+    std::fprintf(stderr, "bench: %d environment(s) through DDS, oracle, %d episodes...\n", n, episodes);
+    const fs::path dir = out / ("envs" + std::to_string(n));
+    fs::remove_all(dir);
+    run_tool({find_executable("orchestrator", "orchestrator"), "eval", "test_base_square", "--policy", "oracle",
+              "--episodes", std::to_string(episodes), "--envs", std::to_string(n), "--out", dir.string()},
+             std::chrono::seconds(600));
+    graph.emplace_back(n, number_after(read_text(dir / "throughput.json"), "steps_per_second"));
+  }
+  struct rusage children {};
+  getrusage(RUSAGE_CHILDREN, &children);
+  const double in_process = 1000.0 / number_after(sim_json, "median", sim_json.find("env_step_ms"));
+  const auto image = dds_json.find("sensor_msgs");
+  std::printf("| figure | value |\n|---|---|\n");
+  std::printf("| render 128x128 rgb8 (OSMesa, one thread), median | %.3f ms |\n",
+              number_after(sim_json, "median", sim_json.find("render_ms")));
+  std::printf("| physics, one 0.5 s control step, median | %.3f ms |\n",
+              number_after(sim_json, "median", sim_json.find("physics_step_ms")));
+  std::printf("| DDS one-way latency, 128x128 Image, median / p99 | %.0f / %.0f us |\n",
+              number_after(dds_json, "one_way_median_us", image), number_after(dds_json, "one_way_p99_us", image));
+  std::printf("| DDS one-way latency, 16-byte message, median / p99 | %.0f / %.0f us |\n",
+              number_after(dds_json, "one_way_median_us", dds_json.find("\"bytes\":16")),
+              number_after(dds_json, "one_way_p99_us", dds_json.find("\"bytes\":16")));
+  std::printf("| environment steps/s in one process, no DDS (physics + render) | %.0f |\n", in_process);
+  for (const auto& [n, rate] : graph)
+    std::printf("| environment steps/s through the DDS graph, oracle, %d env(s) | %.0f (%.1fx below one process, %.0fx the paper's 4.6) |\n",
+                n, rate, in_process / rate, rate / 4.6);
+  std::printf("| policy inference, batch 1 / batch 8, with LSTM state | %.2f / %.2f ms |\n",
+              number_after(learner, "inference_batch1_ms"), number_after(learner, "inference_batch8_ms"));
+  std::printf("| A2C update, T=20 x N=8 | %.0f ms (%.2f ms a sample) |\n", number_after(learner, "update_ms"),
+              number_after(learner, "update_ms_per_sample"));
+  std::printf("| learner alone (inference + update) | %.0f environment steps/s |\n",
+              number_after(learner, "learner_steps_per_s"));
+  std::printf("| peak RSS of the largest process | %.0f MiB |\n", children.ru_maxrss / 1024.0);
+  std::ostringstream js;
+  js << "{\"sim\":" << sim_json << ",\"dds\":" << dds_json << ",\"learner\":" << learner.substr(0, learner.find('\n'))
+     << ",\"in_process_steps_per_s\":" << in_process << ",\"graph\":[";
+  for (std::size_t i = 0; i < graph.size(); ++i)
+    js << (i ? "," : "") << "{\"envs\":" << graph[i].first << ",\"steps_per_s\":" << graph[i].second << "}";
+  js << "],\"paper_steps_per_s\":4.6,\"peak_rss_mib\":" << children.ru_maxrss / 1024.0 << "}";
+  std::ofstream(out / "bench.json") << js.str() << "\n";
+  std::printf("\n%s\n", js.str().c_str());
+  return 0;
+}
+
 // A learned policy file is loaded once before anything is spawned: a file that is not a
 // policy, or one of another network, fails here with the loader's one line.
 void check_policy_file(const std::string& file) {
@@ -754,6 +849,12 @@ int main(int argc, char** argv) {
   replay->add_option("run_dir", replay_dir, "the run directory to replay")->required()->check(CLI::ExistingDirectory);
   replay->add_option("--out", out, "run directory of the replay (default: RUN_DIR-replay)");
   replay->add_option("--envs", envs, "environment instances side by side")->check(CLI::Range(1, 64));
+  auto* bench = app.add_subcommand("bench", "every performance figure of the workspace, as a table and JSON");
+  std::string bench_envs = "1,2,4";
+  bench->add_option("--episodes", episodes, "oracle episodes of test_base_square per environment count (default 8)")
+      ->check(CLI::Range(1, 100000));
+  bench->add_option("--envs", bench_envs, "environment counts to step through DDS")->capture_default_str();
+  bench->add_option("--out", out, "folder for the runs and bench.json (default: runs/bench)");
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
   std::string run_dir;
   report->add_option("run_dir", run_dir, "run directory")->required()->check(CLI::ExistingDirectory);
@@ -781,6 +882,7 @@ int main(int argc, char** argv) {
       Run::summarise_run(run_dir, field("scenario"), field("policy"), count_retries(fs::path(run_dir) / "run_log.jsonl"));
       return 0;
     }
+    if (*bench) return run_bench(episodes > 0 ? episodes : 8, bench_envs, out.empty() ? "runs/bench" : out);
     if (*replay) {
       const fs::path from(replay_dir);
       const std::string config = read_text(from / "config.json");
