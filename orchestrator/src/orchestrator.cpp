@@ -6,6 +6,7 @@
 //   orchestrator scenarios
 //   orchestrator eval [SCENARIO] [--policy oracle|random] [--episodes N] [--envs N] [--seed S] [--out DIR]
 //   orchestrator train [SCENARIO] [--episodes N] [--steps S] [--envs N] [--resume CHECKPOINT] ...
+//   orchestrator demo [SCENARIO] [--policy P] [--realtime 1]
 //   orchestrator replay RUN_DIR
 //   orchestrator bench [--episodes 8] [--envs 1,2,4]
 //   orchestrator report RUN_DIR
@@ -166,6 +167,7 @@ struct Settings {
   std::vector<std::string> agent_args;
   std::uint32_t first_episode = 0;  // a resumed training goes on counting
   std::string replay_actions;       // replay: the episode log to play
+  double realtime = 0.0;            // > 0: sim_bridge steps on its own at this real-time factor
 };
 
 class Run {
@@ -255,8 +257,9 @@ class Run {
                                         // the field of view the URDF gives the camera
                                         "--hfov-deg", std::to_string(robot.camera.horizontal_fov * 180.0 / M_PI)};
       if (!t.collisions) judge.push_back("--no-collision-failure");
-      for (Proc* p : {add("sim_bridge", "sim_bridge" + tag,
-                          {find_executable("sim_bridge", "sim_bridge"), scenario_.file, "--namespace", ns}),
+      std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), scenario_.file, "--namespace", ns};
+      if (settings_.realtime > 0) sim.insert(sim.end(), {"--realtime", std::to_string(settings_.realtime)});
+      for (Proc* p : {add("sim_bridge", "sim_bridge" + tag, sim),
                       add("actor_driver", "actor_driver" + tag,
                           {find_executable("actor_driver", "actor_driver"), scenario_.file, "--namespace", ns}),
                       add("reward_monitor", "reward_monitor" + tag, judge)}) {
@@ -500,11 +503,23 @@ class Run {
       failed += e.failed ? 1 : 0;
     }
     const int done = static_cast<int>(done_.size());
-    const double eta = done > 0 ? s / done * (settings_.episodes - done) : 0;
-    std::fprintf(stderr, "\r%s %s: episode %d/%d, mean reward %.1f, failure rate %.2f, %.0f steps/s, %d retried, %.0f s left   ",
-                 scenario_.name.c_str(), policy_.c_str(), done, settings_.episodes, done ? reward / done : 0.0,
-                 done ? static_cast<double>(failed) / done : 0.0, s > 0 ? static_cast<double>(steps_) / s : 0.0,
-                 retried_, eta);
+    double eta = done > 0 ? s / done * (settings_.episodes - done) : 0;
+    if (settings_.step_budget > 0 && steps_ > 0)
+      eta = std::min(eta, s / static_cast<double>(steps_) * static_cast<double>(settings_.step_budget - steps_));
+    // Training: the failure rate and reward of the last 100 episodes, the learning curve now.
+    const std::size_t window = settings_.train ? std::min<std::size_t>(100, done_.size()) : done_.size();
+    reward = 0;
+    failed = 0;
+    for (std::size_t i = done_.size() - window; i < done_.size(); ++i) {
+      reward += done_[i].accumulated_reward;
+      failed += done_[i].failed ? 1 : 0;
+    }
+    const int n = static_cast<int>(window);
+    std::fprintf(stderr, "\r%s %s: episode %d/%d, step %ld%s, mean reward %.1f, failure rate %.2f%s, %.0f steps/s, %d retried, %.0f s left   ",
+                 scenario_.name.c_str(), policy_.c_str(), done, settings_.episodes, steps_,
+                 settings_.step_budget > 0 ? ("/" + std::to_string(settings_.step_budget)).c_str() : "",
+                 n ? reward / n : 0.0, n ? static_cast<double>(failed) / n : 0.0,
+                 settings_.train ? " (last 100)" : "", s > 0 ? static_cast<double>(steps_) / s : 0.0, retried_, eta);
   }
 
   void stop_all() {
@@ -521,7 +536,8 @@ class Run {
     o << "{\"scenario\":\"" << scenario_.name << "\",\"scenario_file\":\"" << scenario_.file << "\",\"world\":\""
       << scenario_.world.file << "\",\"policy\":\"" << policy_ << "\",\"episodes\":" << settings_.episodes
       << ",\"envs\":" << settings_.envs << ",\"seed\":" << settings_.seed
-      << ",\"control_period\":" << scenario_.control_period << ",\"domain\":" << settings_.domain
+      << ",\"control_period\":" << scenario_.control_period << ",\"realtime\":" << settings_.realtime
+      << ",\"domain\":" << settings_.domain
       << ",\"reward\":{\"A\":" << scenario_.reward.A << ",\"B\":" << scenario_.reward.B << ",\"C\":"
       << scenario_.reward.C << ",\"d\":" << scenario_.reward.d << ",\"alpha\":\"" << scenario_.reward.alpha
       << "\"},\"termination\":{\"lost_distance\":" << scenario_.termination.lost_distance
@@ -813,6 +829,7 @@ int main(int argc, char** argv) {
   auto* scenarios = app.add_subcommand("scenarios", "list the scenarios");
   auto* eval = app.add_subcommand("eval", "evaluate a policy on a scenario");
   auto* train = app.add_subcommand("train", "train the A2C agent on a scenario");
+  auto* demo = app.add_subcommand("demo", "one episode in real time, for watching with rviz2 and ros2 topic");
   std::string scenario_name, policy = "oracle", out, resume;
   int episodes = 0;
   long steps = 0;
@@ -821,7 +838,13 @@ int main(int argc, char** argv) {
   int envs = 0;
   double lr = 1e-4, entropy = 0.01, reward_scale = 0.1;
   int rollout = 20, checkpoint_every = 50;
-  for (CLI::App* sub : {eval, train}) {
+  double realtime = 0.0;
+  for (CLI::App* sub : {eval, demo}) {
+    sub->add_option("--policy", policy, "oracle | vision | random | a policy file written by train")->capture_default_str();
+    sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
+        ->check(CLI::Range(0.0, 1000.0));
+  }
+  for (CLI::App* sub : {eval, train, demo}) {
     sub->add_option("scenario", scenario_name, "scenario name or file (default: test_base_square; train: train_base_square)");
     sub->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
     sub->add_option("--seed", seed, "run seed (default: the scenario's)");
@@ -832,7 +855,6 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::Range(1.0, 3600.0));
   }
-  eval->add_option("--policy", policy, "oracle | vision | random | a policy file written by train")->capture_default_str();
   train->add_option("--steps", steps, "stop after this many environment steps as well")->check(CLI::Range(1L, 1000000000L));
   train->add_option("--resume", resume, "a checkpoint (RUN/agent/latest.pt) to go on from")->check(CLI::ExistingFile);
   train->add_option("--lr", lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
@@ -895,6 +917,10 @@ int main(int argc, char** argv) {
     }
     // Everything is checked before anything is spawned.
     const bool training = train->parsed();
+    if (demo->parsed()) {
+      if (realtime == 0.0) realtime = 1.0;
+      if (episodes == 0) episodes = 1;
+    }
     if (scenario_name.empty()) scenario_name = training ? "train_base_square" : "test_base_square";
     const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
     const int n = episodes > 0 ? episodes : scenario.episodes;
@@ -932,6 +958,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
                  scenario.name.c_str(), policy.c_str(), n, envs, static_cast<unsigned long long>(s), domain, dir.c_str());
     settings.policy = policy;
+    settings.realtime = realtime;
     settings.episodes = n;
     settings.envs = envs;
     settings.seed = s;

@@ -99,7 +99,11 @@ class SimBridgeNode {
       std::this_thread::sleep_for(20ms);
     }
     problem_.clear();
+    // Nobody may ever start an episode (a demo with ROS 2 tools alone): play the
+    // scenario's first one at once. It does not count as a RESET handled, so an
+    // orchestrator's RESET of episode 0 is not taken for a repeat.
     prepare_episode(env_.scenario().seed, 0);
+    --resets_;
     start_episode();
     auto next = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration<double>(env_.scenario().control_period / options_.realtime_factor);
@@ -146,6 +150,7 @@ class SimBridgeNode {
       prepare_episode(c.seed(), c.episode());
       if (options_.realtime_factor > 0) start_episode();  // nobody steps it: it runs at once
     } else if (c.command() == control::START) {
+      if (options_.realtime_factor > 0) return;  // it started on RESET: the clock runs on its own
       if (!prepared_) reject("START without a RESET before it");
       else start_episode();
     } else if (c.command() == control::STOP) {
