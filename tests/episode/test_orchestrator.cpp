@@ -172,11 +172,54 @@ TEST_F(Orchestrator, ReplayingARunsActionsReproducesItsObservationsAndATamperedL
   EXPECT_EQ(st->code, 3) << "a replay of other actions passed the check";
 }
 
+// Fast DDS's shared-memory segments of participants (its per-port segments are shared and
+// stay by design).
+std::set<std::string> participant_segments() {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator("/dev/shm")) {
+    const std::string n = e.path().filename().string();
+    if (n.rfind("fastrtps_", 0) == 0 && n.find("port") == std::string::npos) out.insert(n);
+  }
+  return out;
+}
+
+TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
+  const auto before = participant_segments();
+  auto run = start({"eval", "--episodes", "50", "--out", dir_.string()});
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(fs::exists(dir_ / "episodes.csv") &&
+           follow::reward::read_episode_csv((dir_ / "episodes.csv").string()).episodes.size() >= 2))
+    std::this_thread::sleep_for(20ms);
+  std::vector<pid_t> nodes;
+  for (const char* n : {"sim_bridge", "actor_driver", "reward_monitor", "baseline_policy"})
+    for (pid_t p : children_named(run.pid(), n)) nodes.push_back(p);
+  ASSERT_EQ(nodes.size(), 4u);
+  run.signal(SIGINT);
+  const auto st = run.wait_for(60s);
+  ASSERT_TRUE(st.has_value()) << "the run did not stop on SIGINT";
+  EXPECT_EQ(st->code, 130) << st->describe();
+  for (pid_t p : nodes) EXPECT_NE(::kill(p, 0), 0) << "node " << p << " outlived the orchestrator";
+  std::vector<std::string> left;
+  for (const auto& s : participant_segments())
+    if (!before.count(s)) left.push_back(s);
+  EXPECT_TRUE(left.empty()) << left.size() << " shared-memory segments left, e.g. " << left.front();
+  // The report covers exactly the episodes on disk.
+  const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
+  EXPECT_TRUE(csv.problems.empty());
+  EXPECT_GE(csv.episodes.size(), 2u);
+  EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | " + std::to_string(csv.episodes.size()) + " |"),
+            std::string::npos)
+      << slurp(dir_ / "report.md");
+}
+
 TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"eval", "no_such_scenario", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "--episodes", "0", "--out", dir_.string()},
-        std::vector<std::string>{"eval", "test_base_square", "--policy", "clairvoyant", "--out", dir_.string()}}) {
+        std::vector<std::string>{"eval", "test_base_square", "--policy", "clairvoyant", "--out", dir_.string()},
+        std::vector<std::string>{"eval", "test_base_square", "--envs", "65", "--out", dir_.string()},
+        std::vector<std::string>{"train", "--resume", "/nonexistent/latest.pt", "--out", dir_.string()}}) {
     auto run = start(args);
     const auto status = run.wait_for(20s);
     ASSERT_TRUE(status.has_value());

@@ -33,17 +33,21 @@ Figure time_it(int repeats, F&& f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"a2c_bench: inference and update cost of the paper's network"};
   int threads = 2, envs = 8, rollout = 20, repeats = 30;
-  bool json = false;
+  bool json = false, glibc_defaults = false;
+  app.add_flag("--glibc-malloc-defaults", glibc_defaults,
+               "leave glibc's mmap/trim thresholds as they are (to measure what raising them buys)");
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--envs", envs, "batch of environments")->capture_default_str()->check(CLI::Range(1, 256));
   app.add_option("--rollout", rollout, "T")->capture_default_str()->check(CLI::Range(1, 1000));
   app.add_option("--repeats", repeats, "timed repetitions")->capture_default_str()->check(CLI::Range(3, 100000));
   app.add_flag("--json", json, "print JSON");
   CLI11_PARSE(app, argc, argv);
+  if (!glibc_defaults) {  // what a2c_agent does at start
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  }
   torch::set_num_threads(threads);
   torch::manual_seed(1);
   follow::a2c::A2CConfig cfg;
@@ -70,13 +74,14 @@ int main(int argc, char** argv) {
   // One environment step costs a batched forward share plus its share of the update.
   const double per_step_ms = many.median_ms / static_cast<double>(n) + update.median_ms / samples;
   if (json) {
-    std::printf("{\"threads\":%d,\"envs\":%d,\"rollout\":%d,\"inference_batch1_ms\":%.3f,\"inference_batch%d_ms\":%.3f,"
+    std::printf("{\"malloc_thresholds_raised\":%s,\"threads\":%d,\"envs\":%d,\"rollout\":%d,\"inference_batch1_ms\":%.3f,\"inference_batch%d_ms\":%.3f,"
                 "\"update_ms\":%.2f,\"update_ms_per_sample\":%.3f,\"learner_steps_per_s\":%.0f}\n",
-                threads, envs, rollout, one.median_ms, envs, many.median_ms, update.median_ms,
+                glibc_defaults ? "false" : "true", threads, envs, rollout, one.median_ms, envs, many.median_ms, update.median_ms,
                 update.median_ms / samples, 1000.0 / per_step_ms);
     return 0;
   }
-  std::printf("paper network, %d LibTorch threads, median (p90) of %d\n", threads, repeats);
+  std::printf("paper network, %d LibTorch threads, malloc thresholds %s, median (p90) of %d\n", threads,
+              glibc_defaults ? "glibc's defaults" : "raised", repeats);
   std::printf("  inference, batch 1, LSTM state:   %7.3f ms (%.3f)\n", one.median_ms, one.p90_ms);
   std::printf("  inference, batch %-3d              %7.3f ms (%.3f)\n", envs, many.median_ms, many.p90_ms);
   std::printf("  A2C update, T=%d x N=%d:          %7.1f ms (%.1f), %.3f ms a sample\n", rollout, envs,
