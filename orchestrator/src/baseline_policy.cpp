@@ -39,7 +39,6 @@ struct Env {
   std::unique_ptr<follow::node::EnvLink> link;
   std::unique_ptr<follow::orchestrator::VisionFollower> vision;
   std::mt19937_64 rng;
-  std::uint32_t resets_seen = 0;
 };
 
 class BaselinePolicy {
@@ -74,14 +73,14 @@ class BaselinePolicy {
 
  private:
   void act(Env& e, const follow::node::PolicyStep& s) {
-    if (e.resets_seen != e.link->resets_handled()) {  // a new episode: its own random stream
-      e.resets_seen = e.link->resets_handled();
+    if (!s.running) {
+      if (log_ && s.finished) log_->append(*s.finished);
+      return;
+    }
+    if (s.episode != e.link->episode() || s.attempt != e.link->attempt()) return;  // not this episode's
+    if (s.step == 0) {  // a new episode: its own random stream
       e.rng = follow::scenario::component_rng(s.seed, s.episode * 1000u + s.attempt, "policy.random");
       if (e.vision) e.vision->reset();
-    }
-    if (!s.running) {
-      if (log_) log_->append(e.link->record());
-      return;
     }
     int a = 0;
     if (kind_ == "oracle") {
@@ -97,7 +96,7 @@ class BaselinePolicy {
                      d ? "seen" : "not seen", d ? d->bearing : 0.0, d ? d->distance : 0.0, d ? d->score : 0.0, a);
     } else if (kind_ == "replay") {
       const auto it = replay_.find(s.episode);
-      const std::size_t i = e.link->record().actions.size();
+      const std::size_t i = s.step;  // the action taken at step k is the episode's k-th
       if (it == replay_.end() || i >= it->second.actions.size()) {
         // The episode went on longer than the logged one: it has diverged already (the
         // check will say so); walk on.

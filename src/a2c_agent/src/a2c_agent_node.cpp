@@ -146,7 +146,7 @@ class Agent {
       e.episode_return += step.reward;
     }
     if (!step.running) {  // the episode ended here
-      if (episode_log_) episode_log_->append(e.link->record());
+      if (episode_log_ && step.finished) episode_log_->append(*step.finished);
       ++state_.episodes;
       recent_.push_back(e.episode_return);
       if (recent_.size() > 20) recent_.pop_front();

@@ -29,6 +29,17 @@ struct PlanarPose {
   double x = 0.0, y = 0.0, yaw = 0.0;
 };
 
+/// What an episode looked like from the policy's side, for checking determinism: a hash
+/// of every frame and reward it received and the actions it took, in order.
+struct EpisodeRecord {
+  std::uint32_t episode = 0;
+  std::uint32_t attempt = 0;
+  std::uint64_t seed = 0;
+  std::uint32_t steps = 0;           ///< steps received, the initial state included
+  std::uint64_t observation_hash = 0;  ///< FNV-1a 64 over frames (bytes) and rewards (bits)
+  std::string actions;               ///< one digit an action
+};
+
 /// One complete step as a policy sees it.
 struct PolicyStep {
   std::int64_t time_ns = 0;
@@ -43,17 +54,8 @@ struct PolicyStep {
   sensor_msgs::msg::Image image;
   std::optional<PlanarPose> robot;   ///< ground truth, with EnvLinkOptions::ground_truth
   std::optional<PlanarPose> person;
-};
-
-/// What an episode looked like from the policy's side, for checking determinism: a hash
-/// of every frame and reward it received and the actions it took, in order.
-struct EpisodeRecord {
-  std::uint32_t episode = 0;
-  std::uint32_t attempt = 0;
-  std::uint64_t seed = 0;
-  std::uint32_t steps = 0;           ///< steps received, the initial state included
-  std::uint64_t observation_hash = 0;  ///< FNV-1a 64 over frames (bytes) and rewards (bits)
-  std::string actions;               ///< one digit an action
+  /// With the last step of an episode (running == false): the episode's whole record.
+  std::optional<EpisodeRecord> finished;
 };
 
 /// Appends episode records to a JSON-lines file, one line each, synced to disk.
@@ -88,12 +90,15 @@ class EnvLink {
   /// Lets `waiter` wake on any of this link's readers.
   void add_to(dds::Waiter& waiter);
   /// Takes everything that arrived and returns the steps now complete, oldest first.
-  /// A RESET (not a repeat) starts a new episode and drops what was pending.
+  /// A RESET (not a repeat) starts a new episode. The last step of the episode before it
+  /// can still complete after the RESET (topics are not ordered across writers): it is
+  /// returned then, with that episode's id and record; any other step of an older episode
+  /// is dropped.
   std::vector<PolicyStep> poll();
   /// Publishes one command on cmd_vel for the step last returned (`action`, the index
   /// of a discrete action, goes in the episode's record).
   void act(double linear, double angular, int action);
-  /// The record of the episode whose last step poll() just returned (running == false).
+  /// The record of the episode in progress so far.
   const EpisodeRecord& record() const { return record_; }
   /// The heartbeat (at its period, or at once when something changed).
   void report(const std::string& message = {});
@@ -126,6 +131,7 @@ class EnvLink {
   StatusReporter status_;
   std::map<std::int64_t, Slot> pending_;
   EpisodeRecord record_;
+  std::optional<EpisodeRecord> ending_;  ///< the episode before the last RESET, not yet ended
   std::uint32_t episode_ = 0, attempt_ = 0, steps_ = 0, resets_ = 0;
   std::uint64_t seed_ = 0;
   std::uint64_t rejected_ = 0;

@@ -142,13 +142,14 @@ std::vector<PolicyStep> EnvLink::poll() {
   while (control_.take(c)) {
     if (c.command() != control::RESET) continue;
     if (resets_ > 0 && episode_ == c.episode() && attempt_ == c.attempt()) continue;  // a repeat
-    pending_.clear();
+    // The episode so far may not have ended here yet: its last step can still come.
+    if (resets_ > 0 && record_.steps > 0) ending_ = record_;
     episode_ = c.episode();
     attempt_ = c.attempt();
     seed_ = c.seed();
-    record_ = EpisodeRecord{episode_, attempt_, seed_, 0, kFnvOffset, {}};
     steps_ = 0;
     ++resets_;
+    record_ = EpisodeRecord{episode_, attempt_, seed_, 0, kFnvOffset, {}};
   }
   sensor_msgs::msg::Image img;
   while (image_.take(img)) {
@@ -162,7 +163,10 @@ std::vector<PolicyStep> EnvLink::poll() {
   }
   follow_msgs::msg::StepReward r;
   while (reward_.take(r)) {
-    if (resets_ == 0 || r.episode() != episode_ || r.attempt() != attempt_) continue;  // another episode's
+    const bool current = resets_ > 0 && r.episode() == episode_ && r.attempt() == attempt_;
+    const bool last_of_previous = ending_ && r.episode() == ending_->episode && r.attempt() == ending_->attempt &&
+                                  r.status() != reward::RUNNING;
+    if (!current && !last_of_previous) continue;  // another episode's
     pending_[to_ns(r.header().stamp())].reward = r;
   }
   if (odom_) {
@@ -182,22 +186,26 @@ std::vector<PolicyStep> EnvLink::poll() {
       continue;
     }
     Slot& s = it->second;
+    const bool previous = s.reward->episode() != episode_ || s.reward->attempt() != attempt_;
+    EpisodeRecord& rec = previous ? *ending_ : record_;
     PolicyStep step;
     step.time_ns = it->first;
-    step.episode = episode_;
-    step.attempt = attempt_;
-    step.seed = seed_;
+    step.episode = rec.episode;
+    step.attempt = rec.attempt;
+    step.seed = rec.seed;
     step.step = s.reward->step();
     step.reward = s.reward->reward();
     step.status = s.reward->status();
     step.cause = s.reward->cause();
     step.running = s.reward->status() == reward::RUNNING;
     step.image = std::move(*s.image);
-    ++record_.steps;
-    fnv1a(record_.observation_hash, step.image.data().data(), step.image.data().size());
-    fnv1a(record_.observation_hash, &step.reward, sizeof step.reward);
     step.robot = s.robot;
     step.person = s.person;
+    ++rec.steps;
+    fnv1a(rec.observation_hash, step.image.data().data(), step.image.data().size());
+    fnv1a(rec.observation_hash, &step.reward, sizeof step.reward);
+    if (!step.running) step.finished = rec;
+    if (previous) ending_.reset();
     out.push_back(std::move(step));
     it = pending_.erase(pending_.begin(), std::next(it));  // older partial steps are stale
   }
