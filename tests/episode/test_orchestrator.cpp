@@ -9,11 +9,15 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <thread>
 
+#include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
+#include "follow_dds/topics.hpp"
+#include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "reward_monitor/episode_csv.hpp"
 
 namespace {
@@ -51,10 +55,12 @@ class Orchestrator : public ::testing::Test {
     fs::remove_all(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  follow::proc::Child start(std::vector<std::string> args) {
+  /// The orchestrator with `args`, in the DDS domain it claims, or in `domain` when given.
+  follow::proc::Child start(std::vector<std::string> args, std::optional<int> domain = std::nullopt) {
     args.insert(args.begin(), ORCHESTRATOR);
     follow::proc::SpawnOptions o;
     o.env = {"ROS_LOCALHOST_ONLY=1"};
+    if (domain) o.env.push_back("ROS_DOMAIN_ID=" + std::to_string(*domain));
     return follow::proc::Child(args, o);
   }
   fs::path dir_;
@@ -81,18 +87,30 @@ TEST_F(Orchestrator, OracleEpisodesLeaveACompleteRunDirectory) {
 }
 
 TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
-  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--out", dir_.string()});
-  // Once the first episode is on disk, kill sim_bridge: the run is in a later episode.
+  // The run in a domain of the test's choosing, whose judgements the test hears: sim_bridge
+  // is killed in the middle of episode 1, once its 20th step is judged. (Killing it when
+  // the first episode reaches the CSV could land between two episodes, where the restart
+  // interrupts none.)
+  const int domain = 140 + static_cast<int>(getpid() % 80);
+  follow::dds::ParticipantOptions po;
+  po.name = "test_listener";
+  po.domain_id = domain;
+  po.localhost_only = true;
+  follow::dds::Participant listener(po);
+  auto rewards = listener.make_reader<follow_msgs::msg::StepRewardPubSubType>(
+      "/env0/" + std::string(follow::topics::kStepReward), follow::dds::QosPreset::kDefault, 64);
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--out", dir_.string()},
+                   domain);
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   bool killed = false;
+  follow_msgs::msg::StepReward r;
   while (!killed && std::chrono::steady_clock::now() < deadline) {
-    if (fs::exists(dir_ / "episodes.csv") &&
-        follow::reward::read_episode_csv((dir_ / "episodes.csv").string()).episodes.size() >= 1) {
-      for (pid_t p : children_named(run.pid(), "sim_bridge")) killed = ::kill(p, SIGKILL) == 0;
-    }
-    std::this_thread::sleep_for(20ms);
+    while (!killed && rewards.take(r))
+      if (r.episode() == 1 && r.step() == 20)
+        for (pid_t p : children_named(run.pid(), "sim_bridge")) killed = ::kill(p, SIGKILL) == 0;
+    rewards.wait_for_data(20ms);
   }
-  ASSERT_TRUE(killed) << "never found sim_bridge to kill";
+  ASSERT_TRUE(killed) << "never heard step 20 of episode 1, or found no sim_bridge to kill";
   const auto status = run.wait_for(120s);
   ASSERT_TRUE(status.has_value() && status->ok()) << (status ? status->describe() : "did not finish");
   // Every episode is there once as a finished attempt (an abandoned attempt can also be
