@@ -140,7 +140,6 @@ struct View {
 enum class Phase { kIdle, kResetting, kRunning };
 
 struct Env {
-  int index = 0;
   std::string ns;
   std::vector<View> views;
   std::optional<dds::Writer<follow_msgs::msg::EpisodeControlPubSubType>> control;
@@ -224,7 +223,9 @@ class Run {
 
  private:
   void define_nodes() {
-    const auto robot = follow::sim::load_robot_model(FOLLOW_DEFAULT_URDF);
+    // The field of view the URDF gives the camera, for the judge and the vision follower.
+    const std::string hfov_deg =
+        std::to_string(follow::sim::load_robot_model(FOLLOW_DEFAULT_URDF).camera.horizontal_fov * 180.0 / M_PI);
     const auto& r = scenario_.reward;
     const auto& t = scenario_.termination;
     const std::vector<std::string> domain = {"--domain", std::to_string(settings_.domain)};
@@ -243,7 +244,6 @@ class Run {
       const std::string tag = settings_.envs == 1 ? "" : "_env" + std::to_string(k);
       all_namespaces += (k ? "," : "") + ns;
       Env env;
-      env.index = k;
       env.ns = ns;
       std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
                                         "--namespace", ns,
@@ -253,9 +253,7 @@ class Run {
                                         "--alpha", r.alpha,
                                         "--lost-distance", std::to_string(t.lost_distance),
                                         "--lost-steps", std::to_string(t.lost_steps),
-                                        "--max-steps", std::to_string(t.max_steps),
-                                        // the field of view the URDF gives the camera
-                                        "--hfov-deg", std::to_string(robot.camera.horizontal_fov * 180.0 / M_PI)};
+                                        "--max-steps", std::to_string(t.max_steps), "--hfov-deg", hfov_deg};
       if (!t.collisions) judge.push_back("--no-collision-failure");
       std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), scenario_.file, "--namespace", ns};
       if (settings_.realtime > 0) sim.insert(sim.end(), {"--realtime", std::to_string(settings_.realtime)});
@@ -283,8 +281,7 @@ class Run {
     } else if (!settings_.policy_file.empty()) {
       policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--policy", settings_.policy_file};
     } else {
-      policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", policy_, "--hfov-deg",
-                     std::to_string(robot.camera.horizontal_fov * 180.0 / M_PI)};
+      policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", policy_, "--hfov-deg", hfov_deg};
     }
     policy_argv.insert(policy_argv.end(), settings_.agent_args.begin(), settings_.agent_args.end());
     policy_argv.insert(policy_argv.end(),
@@ -385,6 +382,7 @@ class Run {
   }
 
   void restart(Proc& p, const std::string& why) {
+    bool interrupted = false;
     for (auto& env : envs_) {
       if (env.phase == Phase::kIdle) continue;
       bool involved = false;
@@ -399,6 +397,11 @@ class Run {
       ++env.attempt;
       env.phase = Phase::kResetting;
       env.resend = Clock::now();
+      interrupted = true;
+    }
+    if (!interrupted) {  // between episodes: nothing to run again, but the restart is on record
+      std::fprintf(stderr, "\norchestrator: %s %s between episodes: restarting it\n", p.name.c_str(), why.c_str());
+      log_ << "{\"event\":\"restart\",\"node\":\"" << p.name << "\",\"reason\":\"" << why << "\"}\n" << std::flush;
     }
     if (++p.restarts > 5) die(p.name + " failed more than 5 times; see " + p.log);
     const fs::path checkpoint = dir_ / "agent" / "latest.pt";
@@ -496,20 +499,14 @@ class Run {
 
   void progress() {
     const double s = std::chrono::duration<double>(Clock::now() - t0_).count();
-    double reward = 0;
-    int failed = 0;
-    for (const auto& e : done_) {
-      reward += e.accumulated_reward;
-      failed += e.failed ? 1 : 0;
-    }
     const int done = static_cast<int>(done_.size());
     double eta = done > 0 ? s / done * (settings_.episodes - done) : 0;
     if (settings_.step_budget > 0 && steps_ > 0)
       eta = std::min(eta, s / static_cast<double>(steps_) * static_cast<double>(settings_.step_budget - steps_));
     // Training: the failure rate and reward of the last 100 episodes, the learning curve now.
     const std::size_t window = settings_.train ? std::min<std::size_t>(100, done_.size()) : done_.size();
-    reward = 0;
-    failed = 0;
+    double reward = 0;
+    int failed = 0;
     for (std::size_t i = done_.size() - window; i < done_.size(); ++i) {
       reward += done_[i].accumulated_reward;
       failed += done_[i].failed ? 1 : 0;
@@ -803,14 +800,7 @@ void check_policy_file(const std::string& file) {
 // The episodes a checkpoint has seen, from the counters the agent writes beside it.
 std::uint32_t resumed_episodes(const std::string& checkpoint) {
   const fs::path side = fs::path(checkpoint).replace_extension(".json");
-  std::ifstream in(side);
-  if (!in) die(side.string() + ": cannot read the counters written beside the checkpoint");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string s = text.str(), key = "\"episodes\":";
-  const auto at = s.find(key);
-  if (at == std::string::npos) die(side.string() + ": no \"episodes\" in it");
-  return static_cast<std::uint32_t>(std::stoul(s.substr(at + key.size())));
+  return static_cast<std::uint32_t>(std::stoul(json_number(read_text(side), "episodes", side)));
 }
 
 int count_retries(const fs::path& log) {
@@ -892,16 +882,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*report) {
-      std::ifstream cfg(fs::path(run_dir) / "config.json");
-      std::stringstream text;
-      text << cfg.rdbuf();
-      auto field = [&](const std::string& key) {
-        const std::string s = text.str(), k = "\"" + key + "\":\"";
-        const auto at = s.find(k);
-        if (at == std::string::npos) die(run_dir + "/config.json: no \"" + key + "\" (not a run directory?)");
-        return s.substr(at + k.size(), s.find('"', at + k.size()) - at - k.size());
-      };
-      Run::summarise_run(run_dir, field("scenario"), field("policy"), count_retries(fs::path(run_dir) / "run_log.jsonl"));
+      const fs::path config = fs::path(run_dir) / "config.json";
+      const std::string text = read_text(config);
+      Run::summarise_run(run_dir, json_string(text, "scenario", config), json_string(text, "policy", config),
+                         count_retries(fs::path(run_dir) / "run_log.jsonl"));
       return 0;
     }
     if (*bench) return run_bench(episodes > 0 ? episodes : 8, bench_envs, out.empty() ? "runs/bench" : out);
