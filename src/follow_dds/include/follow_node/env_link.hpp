@@ -98,17 +98,14 @@ class EnvLink {
   /// Publishes one command on cmd_vel for the step last returned (`action`, the index
   /// of a discrete action, goes in the episode's record).
   void act(double linear, double angular, int action);
-  /// The record of the episode in progress so far.
-  const EpisodeRecord& record() const { return record_; }
   /// The heartbeat (at its period, or at once when something changed).
   void report(const std::string& message = {});
   void report_stopping();
 
   const std::string& ros_namespace() const { return namespace_; }
-  std::uint32_t episode() const { return episode_; }
-  std::uint32_t attempt() const { return attempt_; }
-  std::uint64_t seed() const { return seed_; }
-  std::uint32_t resets_handled() const { return resets_; }
+  /// The episode and attempt of the last RESET.
+  std::uint32_t episode() const { return record_.episode; }
+  std::uint32_t attempt() const { return record_.attempt; }
   bool connected() const;
 
  private:
@@ -119,6 +116,7 @@ class EnvLink {
     std::optional<PlanarPose> person;
   };
   bool complete(const Slot& s) const;
+  Progress progress() const;
 
   std::string namespace_;
   EnvLinkOptions options_;
@@ -130,10 +128,9 @@ class EnvLink {
   dds::Writer<geometry_msgs::msg::TwistPubSubType> cmd_;
   StatusReporter status_;
   std::map<std::int64_t, Slot> pending_;
-  EpisodeRecord record_;
+  EpisodeRecord record_;  ///< of the last RESET's episode: its id, and what was received and done so far
   std::optional<EpisodeRecord> ending_;  ///< the episode before the last RESET, not yet ended
-  std::uint32_t episode_ = 0, attempt_ = 0, steps_ = 0, resets_ = 0;
-  std::uint64_t seed_ = 0;
+  std::uint32_t resets_ = 0;
   std::uint64_t rejected_ = 0;
 };
 

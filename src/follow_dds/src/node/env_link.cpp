@@ -22,6 +22,10 @@ namespace reward = follow_msgs::msg::StepReward_Constants;
 
 std::string in(const std::string& ns, const char* topic) { return dds::qualify_ros_name(ns, topic); }
 
+bool is_of(const EpisodeRecord& r, std::uint32_t episode, std::uint32_t attempt) {
+  return r.episode == episode && r.attempt == attempt;
+}
+
 constexpr std::uint64_t kFnvOffset = 14695981039346656037ull;
 void fnv1a(std::uint64_t& h, const void* data, std::size_t n) {
   const auto* p = static_cast<const std::uint8_t*>(data);
@@ -141,15 +145,11 @@ std::vector<PolicyStep> EnvLink::poll() {
   follow_msgs::msg::EpisodeControl c;
   while (control_.take(c)) {
     if (c.command() != control::RESET) continue;
-    if (resets_ > 0 && episode_ == c.episode() && attempt_ == c.attempt()) continue;  // a repeat
+    if (resets_ > 0 && is_of(record_, c.episode(), c.attempt())) continue;  // a repeat
     // The episode so far may not have ended here yet: its last step can still come.
     if (resets_ > 0 && record_.steps > 0) ending_ = record_;
-    episode_ = c.episode();
-    attempt_ = c.attempt();
-    seed_ = c.seed();
-    steps_ = 0;
     ++resets_;
-    record_ = EpisodeRecord{episode_, attempt_, seed_, 0, kFnvOffset, {}};
+    record_ = EpisodeRecord{c.episode(), c.attempt(), c.seed(), 0, kFnvOffset, {}};
   }
   sensor_msgs::msg::Image img;
   while (image_.take(img)) {
@@ -163,9 +163,8 @@ std::vector<PolicyStep> EnvLink::poll() {
   }
   follow_msgs::msg::StepReward r;
   while (reward_.take(r)) {
-    const bool current = resets_ > 0 && r.episode() == episode_ && r.attempt() == attempt_;
-    const bool last_of_previous = ending_ && r.episode() == ending_->episode && r.attempt() == ending_->attempt &&
-                                  r.status() != reward::RUNNING;
+    const bool current = resets_ > 0 && is_of(record_, r.episode(), r.attempt());
+    const bool last_of_previous = ending_ && is_of(*ending_, r.episode(), r.attempt()) && r.status() != reward::RUNNING;
     if (!current && !last_of_previous) continue;  // another episode's
     pending_[to_ns(r.header().stamp())].reward = r;
   }
@@ -186,7 +185,11 @@ std::vector<PolicyStep> EnvLink::poll() {
       continue;
     }
     Slot& s = it->second;
-    const bool previous = s.reward->episode() != episode_ || s.reward->attempt() != attempt_;
+    const bool previous = !is_of(record_, s.reward->episode(), s.reward->attempt());
+    if (previous && !(ending_ && is_of(*ending_, s.reward->episode(), s.reward->attempt()))) {
+      it = pending_.erase(it);  // an episode older than the one before: nobody waits for it
+      continue;
+    }
     EpisodeRecord& rec = previous ? *ending_ : record_;
     PolicyStep step;
     step.time_ns = it->first;
@@ -218,15 +221,15 @@ void EnvLink::act(double linear, double angular, int action) {
   tw.linear().x(linear);
   tw.angular().z(angular);
   cmd_.write(tw);
-  ++steps_;
 }
 
-void EnvLink::report(const std::string& message) {
-  status_.report(NodeState::kRunning, {episode_, attempt_, steps_, resets_, rejected_, connected()}, message);
+Progress EnvLink::progress() const {
+  return {record_.episode, record_.attempt, static_cast<std::uint32_t>(record_.actions.size()), resets_, rejected_,
+          connected()};
 }
 
-void EnvLink::report_stopping() {
-  status_.report(NodeState::kStopping, {episode_, attempt_, steps_, resets_, rejected_, connected()}, "shutdown", true);
-}
+void EnvLink::report(const std::string& message) { status_.report(NodeState::kRunning, progress(), message); }
+
+void EnvLink::report_stopping() { status_.report(NodeState::kStopping, progress(), "shutdown", true); }
 
 }  // namespace follow::node

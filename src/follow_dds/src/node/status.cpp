@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <cstring>
+
 #include "follow_dds/names.hpp"
 #include "follow_dds/topics.hpp"
 
@@ -10,13 +12,11 @@ namespace follow::node {
 StatusReporter::StatusReporter(dds::Participant& participant, std::string node_name, std::string ros_namespace,
                                std::chrono::milliseconds period)
     : participant_(participant),
-      prefix_(dds::qualify_ros_name(ros_namespace.empty() ? participant.ros_namespace() : ros_namespace, "x")),
-      writer_(participant.make_writer<follow_msgs::msg::NodeStatusPubSubType>(
-          dds::qualify_ros_name(ros_namespace.empty() ? participant.ros_namespace() : ros_namespace,
-                                topics::kNodeStatus),
-          dds::QosPreset::kDefault)),
+      prefix_(dds::qualify_ros_name(ros_namespace.empty() ? participant.ros_namespace() : ros_namespace,
+                                    topics::kNodeStatus)),
+      writer_(participant.make_writer<follow_msgs::msg::NodeStatusPubSubType>(prefix_, dds::QosPreset::kDefault)),
       period_(period) {
-  prefix_.pop_back();  // "/env0/x" -> "/env0/"
+  prefix_.resize(prefix_.size() - std::strlen(topics::kNodeStatus));  // "/env0/status" -> "/env0/"
   msg_.node(std::move(node_name));
   msg_.pid(static_cast<std::uint32_t>(getpid()));
 }
