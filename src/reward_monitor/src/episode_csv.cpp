@@ -101,15 +101,18 @@ EpisodeCsv::EpisodeCsv(std::string path) : path_(std::move(path)) {
     if (content.compare(0, eol == std::string::npos ? content.size() : eol, episode_csv_header()) != 0 ||
         eol == std::string::npos)
       fail(path_, "line 1: not an episode CSV of this version (header differs); use a new run directory");
-    // A killed writer can leave a last line without its newline: drop it.
-    if (content.back() != '\n') {
-      const std::size_t keep = content.rfind('\n') + 1;
-      repaired_bytes_ = content.size() - keep;
-      if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0)
-        fail(path_, "cannot remove the unfinished last line: " + errno_text());
-    }
+    if (content.back() != '\n') drop_unfinished_line(content);
   }
   if (::lseek(fd_, 0, SEEK_END) < 0 || ::fsync(fd_) != 0) fail(path_, "cannot seek/sync: " + errno_text());
+}
+
+// A killed writer can leave a last line without its newline: cut the file back to the
+// end of the last whole line (the header always ends in one) and go on from there.
+void EpisodeCsv::drop_unfinished_line(const std::string& content) {
+  const std::size_t keep = content.rfind('\n') + 1;
+  repaired_bytes_ += content.size() - keep;
+  if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
+    fail(path_, "cannot remove an unfinished last line: " + errno_text());
 }
 
 EpisodeCsv::~EpisodeCsv() {
@@ -125,13 +128,7 @@ void EpisodeCsv::append(const EpisodeMetrics& m) {
   if (end < 0) fail(path_, "cannot seek: " + errno_text());
   char last = '\n';
   if (end > 0 && ::pread(fd_, &last, 1, end - 1) != 1) fail(path_, "cannot read: " + errno_text());
-  if (last != '\n') {
-    const std::string content = slurp(path_);
-    const std::size_t keep = content.rfind('\n') + 1;  // the header always ends in one
-    repaired_bytes_ += content.size() - keep;
-    if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0 || ::lseek(fd_, 0, SEEK_END) < 0)
-      fail(path_, "cannot remove an unfinished last line: " + errno_text());
-  }
+  if (last != '\n') drop_unfinished_line(slurp(path_));
   const ssize_t n = ::write(fd_, line.data(), line.size());
   if (n != static_cast<ssize_t>(line.size()))
     fail(path_, "cannot append episode " + std::to_string(m.id.episode) + ": " + errno_text());

@@ -29,11 +29,13 @@ class EpisodeCsv {
   /// Appends one episode with a single write and fsyncs it; throws std::runtime_error
   /// naming the file on failure.
   void append(const EpisodeMetrics& m);
-  /// Bytes of an unfinished last line removed when the file was opened (0 if none).
+  /// Bytes of unfinished last lines (of killed writers) removed so far, when the file was
+  /// opened or before an append (0 if none).
   std::size_t repaired_bytes() const { return repaired_bytes_; }
   const std::string& path() const { return path_; }
 
  private:
+  void drop_unfinished_line(const std::string& content);
   std::string path_;
   int fd_ = -1;
   std::size_t repaired_bytes_ = 0;
