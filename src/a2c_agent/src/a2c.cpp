@@ -107,8 +107,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const std::int64_t T = r.steps, N = r.envs;
   const auto& c = net_->config();
   net_->train();
-  const torch::Tensor obs =
-      r.frames.reshape({T * N, c.height, c.width, 3}).permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
+  const torch::Tensor obs = frames_to_input(r.frames.reshape({T * N, c.height, c.width, 3}));
   const torch::Tensor features = net_->encode(obs).reshape({T, N, -1});
   LstmState state = r.initial;
   std::vector<torch::Tensor> logits, values;

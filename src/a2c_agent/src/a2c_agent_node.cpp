@@ -80,6 +80,7 @@ class Agent {
         std::fprintf(stderr, "a2c_agent: resumed %s: %llu episodes, %llu steps, %llu updates\n",
                      options_.resume.c_str(), static_cast<unsigned long long>(state_.episodes),
                      static_cast<unsigned long long>(state_.env_steps), static_cast<unsigned long long>(state_.updates));
+        steps_at_start_ = state_.env_steps;  // steps/s counts this process's steps
       }
       const auto& c = net_->config();
       rollout_ = std::make_unique<a2c::Rollout>(options_.config.rollout, n, c.height, c.width);
@@ -178,7 +179,7 @@ class Agent {
     const torch::Tensor index = torch::tensor(idx, torch::kInt64);
     a2c::LstmState s{lstm_.h.index_select(0, index), lstm_.c.index_select(0, index)};
     s = a2c::mask_state(s, starts);
-    const torch::Tensor obs = frames.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
+    const torch::Tensor obs = a2c::frames_to_input(frames);
     if (learner_ && row_ == rollout_->steps) update(obs, s);
     if (learner_ && row_ == 0) rollout_->initial = {s.h.detach().clone(), s.c.detach().clone()};
     a2c::StepOutput out;
@@ -219,18 +220,20 @@ class Agent {
     ++state_.updates;
     row_ = 0;
     const double secs = std::chrono::duration<double>(Clock::now() - t0_).count();
-    const double mean_recent =
-        recent_.empty() ? 0.0 : std::accumulate(recent_.begin(), recent_.end(), 0.0) / static_cast<double>(recent_.size());
     log_ << state_.updates << "," << state_.env_steps << "," << state_.episodes << "," << st.policy_loss << ","
          << st.value_loss << "," << st.entropy << "," << st.mean_return << "," << st.grad_norm << ","
-         << (secs > 0 ? static_cast<double>(state_.env_steps - steps_at_start_) / secs : 0.0) << "," << mean_recent
-         << "\n";
+         << (secs > 0 ? static_cast<double>(state_.env_steps - steps_at_start_) / secs : 0.0) << ","
+         << mean_recent().value_or(0.0) << "\n";
     if (state_.updates % 20 == 0) log_.flush();
   }
 
+  // Mean accumulated reward of the last (up to 20) episodes that ended.
+  std::optional<double> mean_recent() const {
+    if (recent_.empty()) return std::nullopt;
+    return std::accumulate(recent_.begin(), recent_.end(), 0.0) / static_cast<double>(recent_.size());
+  }
+
   void checkpoint() {
-    const double mean_recent =
-        recent_.empty() ? -1e300 : std::accumulate(recent_.begin(), recent_.end(), 0.0) / static_cast<double>(recent_.size());
     std::ostringstream rng;
     rng << rng_;
     state_.rng = rng.str();
@@ -243,8 +246,8 @@ class Agent {
       fs::rename(dir / "latest.json.tmp", dir / "latest.json");
     }
     a2c::save_policy(learner_->net(), (dir / "policy.pt").string());
-    if (recent_.size() >= 10 && mean_recent > state_.best_score) {
-      state_.best_score = mean_recent;
+    if (recent_.size() >= 10 && *mean_recent() > state_.best_score) {
+      state_.best_score = *mean_recent();
       a2c::save_policy(learner_->net(), (dir / "best_policy.pt").string());
     }
     log_.flush();

@@ -52,9 +52,8 @@ std::string A2CNetImpl::describe() {
   return s.str();
 }
 
-torch::Tensor frames_to_tensor(const std::uint8_t* rgb, std::int64_t n, std::int64_t height, std::int64_t width) {
-  const auto bytes = torch::from_blob(const_cast<std::uint8_t*>(rgb), {n, height, width, 3}, torch::kUInt8);
-  return bytes.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f).contiguous();
+torch::Tensor frames_to_input(const torch::Tensor& frames) {
+  return frames.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
 }
 
 LstmState mask_state(const LstmState& s, const torch::Tensor& reset) {

@@ -53,8 +53,9 @@ class A2CNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(A2CNet);
 
-/// rgb8 bytes of N frames, HWC each, into [N, 3, H, W] floats in [0, 1].
-torch::Tensor frames_to_tensor(const std::uint8_t* rgb, std::int64_t n, std::int64_t height, std::int64_t width);
+/// rgb8 frames as received, [N, H, W, 3] uint8, into the network's input: [N, 3, H, W]
+/// floats in [0, 1].
+torch::Tensor frames_to_input(const torch::Tensor& frames);
 
 /// Zeroes the LSTM state rows where `reset` ([N] bool) is true (an episode starts there).
 LstmState mask_state(const LstmState& s, const torch::Tensor& reset);
