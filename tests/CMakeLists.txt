@@ -32,25 +32,27 @@ if(BUILD_TESTING)
     CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>")
   add_dependencies(test_cyclone_interop cyclone_peer)
 
-  # Nodes as their own processes over DDS.
+  # Nodes as their own processes over DDS; the orchestrator's graph check tells when a
+  # test and the nodes it spawned are matched both ways.
+  find_package(orchestrator REQUIRED)
   follow_find_node(REWARD_MONITOR_EXE reward_monitor)
   follow_add_gtest(test_reward_monitor_node
     SOURCES episode/test_reward_monitor_node.cpp
-    DEPS follow_dds::follow_node
+    DEPS follow_dds::follow_node orchestrator::orchestrator_core
     DEFINITIONS REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 120)
 
   follow_find_node(ACTOR_DRIVER_EXE actor_driver)
   follow_add_gtest(test_actor_driver_node
     SOURCES episode/test_actor_driver_node.cpp
-    DEPS follow_dds::follow_node actor_driver::actor_driver_core
+    DEPS follow_dds::follow_node actor_driver::actor_driver_core orchestrator::orchestrator_core
     DEFINITIONS ACTOR_DRIVER="${ACTOR_DRIVER_EXE}"
     TIMEOUT 120)
 
   follow_find_node(SIM_BRIDGE_EXE sim_bridge)
   follow_add_gtest(test_lockstep_graph
     SOURCES episode/test_lockstep_graph.cpp
-    DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode
+    DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode orchestrator::orchestrator_core
     DEFINITIONS SIM_BRIDGE="${SIM_BRIDGE_EXE}" ACTOR_DRIVER="${ACTOR_DRIVER_EXE}" REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 180)
 

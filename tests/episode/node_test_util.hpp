@@ -58,21 +58,4 @@ inline bool wait_for_resets(dds::Reader<follow_msgs::msg::NodeStatusPubSubType>&
   return false;
 }
 
-/// Waits until every node in `nodes` says its readers have all matched a writer (DDS
-/// drops what is written before a reader matches). False on timeout.
-inline bool wait_for_connected(dds::Reader<follow_msgs::msg::NodeStatusPubSubType>& status,
-                               const std::set<std::string>& nodes, std::chrono::duration<double> timeout) {
-  std::map<std::string, bool> connected;
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  follow_msgs::msg::NodeStatus s;
-  while (std::chrono::steady_clock::now() < deadline) {
-    while (status.take(s)) connected[s.node()] = s.connected();
-    bool all = true;
-    for (const auto& n : nodes) all = all && connected[n];
-    if (all) return true;
-    status.wait_for_data(std::chrono::milliseconds(50));
-  }
-  return false;
-}
-
 }  // namespace follow::testing

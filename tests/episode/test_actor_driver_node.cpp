@@ -13,6 +13,7 @@
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
 #include "follow_msgs/msg/PersonGaitPubSubTypes.h"
 #include "follow_node/convert.hpp"
+#include "graph_test_util.hpp"
 #include "node_test_util.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
@@ -37,6 +38,7 @@ TEST(ActorDriverProcess, PublishesThePoseOfEveryTickAtItsTime) {
   clock.wait_for_matched(1, 20s);
   control.wait_for_matched(1, 20s);
   pose.wait_for_matched(1, 20s);
+  ASSERT_EQ(follow::testing::wait_for_graph(p, node_status, {"actor_driver"}, 20s), "");
 
   follow_msgs::msg::EpisodeControl reset;
   reset.command(C::RESET);

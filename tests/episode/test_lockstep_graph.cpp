@@ -16,6 +16,7 @@
 #include "follow_msgs/msg/EpisodeMetricsPubSubTypes.h"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "follow_node/convert.hpp"
+#include "graph_test_util.hpp"
 #include "node_test_util.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "geometry_msgs/msg/TwistPubSubTypes.h"
@@ -52,7 +53,7 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
   cmd.wait_for_matched(1, 30s);
   image.wait_for_matched(1, 30s);
   reward.wait_for_matched(1, 30s);
-  ASSERT_TRUE(follow::testing::wait_for_connected(status, {"sim_bridge", "actor_driver", "reward_monitor"}, 30s));
+  ASSERT_EQ(follow::testing::wait_for_graph(p, status, {"sim_bridge", "actor_driver", "reward_monitor"}, 30s), "");
 
   follow_msgs::msg::EpisodeControl reset;
   reset.command(C::RESET);

@@ -17,6 +17,7 @@
 #include "follow_msgs/msg/NodeStatusPubSubTypes.h"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "follow_node/convert.hpp"
+#include "graph_test_util.hpp"
 #include "node_test_util.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
@@ -56,6 +57,7 @@ class RewardMonitorProcess : public ::testing::Test {
     contacts_->wait_for_matched(1, 20s);
     reward_->wait_for_matched(1, 20s);
     metrics_->wait_for_matched(1, 20s);
+    ASSERT_EQ(follow::testing::wait_for_graph(p, *status_, {"reward_monitor"}, 20s), "");
   }
   void TearDown() override {
     if (node_) {
