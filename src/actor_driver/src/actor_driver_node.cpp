@@ -28,8 +28,8 @@ class ActorDriverNode {
  public:
   ActorDriverNode(dds::Participant& p, const scenario::Scenario& s)
       : scenario_(s),
-        player_(s.script, s.stride_length),
-        episode_(player_),
+        players_(script_players(s)),
+        episode_(players_.front()),
         // The lockstep clock is read reliably: a lost tick would stall the graph.
         clock_(p.make_reader<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16)),
         control_(p.make_reader<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl,
@@ -63,7 +63,7 @@ class ActorDriverNode {
       if (resets_ > 0 && episode_index_ == c.episode() && attempt_ == c.attempt()) return;  // a repeat
       episode_index_ = c.episode();
       attempt_ = c.attempt();
-      variation_ = draw_variation(scenario_.randomize, c.seed(), c.episode());
+      variation_ = draw_variation(scenario_.randomize, c.seed(), c.episode(), players_.size());
       reset_pending_ = true;  // the episode's clock origin is its next tick
       steps_ = 0;
       ++resets_;
@@ -84,7 +84,7 @@ class ActorDriverNode {
       // Time within the episode, from integer nanoseconds: an episode plays the same
       // whatever the absolute clock (which runs on across episodes) says.
       origin_ns_ = ns;
-      episode_.reset(0.0, variation_);
+      episode_.reset(players_.at(variation_.script), 0.0, variation_);
       reset_pending_ = false;
     }
     if (ns < origin_ns_) {  // a late tick from before this episode
@@ -121,7 +121,7 @@ class ActorDriverNode {
   }
 
   const scenario::Scenario& scenario_;
-  ScriptPlayer player_;
+  const std::vector<ScriptPlayer> players_;
   ActorEpisode episode_;
   EpisodeVariation variation_;
   bool reset_pending_ = false;

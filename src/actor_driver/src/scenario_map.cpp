@@ -16,12 +16,14 @@ cv::Scalar bgr(const scenario::Colour& c) { return {c.b * 255, c.g * 255, c.r * 
 }  // namespace
 
 cv::Mat draw_scenario_map(const scenario::Scenario& s, const MapOptions& o) {
-  const ScriptPlayer player(s.script, s.stride_length);
+  const std::vector<ScriptPlayer> players = script_players(s);
+  const ScriptPlayer& player = players.front();
   Eigen::Vector4d e = s.world.extent_xy();
-  for (double t = 0; t < player.duration(); t += 0.25) {
-    const Eigen::Vector3d p = player.at(t).X_WH.translation();
-    e = {std::min(e[0], p.x()), std::min(e[1], p.y()), std::max(e[2], p.x()), std::max(e[3], p.y())};
-  }
+  for (const auto& pl : players)
+    for (double t = 0; t < pl.duration(); t += 0.25) {
+      const Eigen::Vector3d p = pl.at(t).X_WH.translation();
+      e = {std::min(e[0], p.x()), std::min(e[1], p.y()), std::max(e[2], p.x()), std::max(e[3], p.y())};
+    }
   const double x0 = e[0] - o.margin, y1 = e[3] + o.margin;
   const double ppm = o.pixels_per_metre;
   const int width = static_cast<int>(std::ceil((e[2] - e[0] + 2 * o.margin) * ppm - 1e-3));
@@ -49,10 +51,13 @@ cv::Mat draw_scenario_map(const scenario::Scenario& s, const MapOptions& o) {
       corners.push_back(px(solid.X_WS * Eigen::Vector3d(cx * solid.size.x() / 2, cy * solid.size.y() / 2, 0)));
     cv::fillConvexPoly(img, corners, fill, cv::LINE_AA);
   }
-  // The trajectory, one pass.
-  std::vector<cv::Point> path;
-  for (double t = 0; t <= player.duration(); t += 0.1) path.push_back(px(player.at(t).X_WH.translation()));
-  cv::polylines(img, path, s.script.loop, cv::Scalar(200, 120, 30), 2, cv::LINE_AA);
+  // The trajectories, one pass each: the first in full colour, its alternatives paler.
+  for (std::size_t i = players.size(); i-- > 0;) {
+    std::vector<cv::Point> path;
+    for (double t = 0; t <= players[i].duration(); t += 0.1) path.push_back(px(players[i].at(t).X_WH.translation()));
+    cv::polylines(img, path, players[i].script().loop, i == 0 ? cv::Scalar(200, 120, 30) : cv::Scalar(225, 190, 150),
+                  i == 0 ? 2 : 1, cv::LINE_AA);
+  }
   // Person and robot at the first episode's start.
   ActorEpisode episode(player);
   episode.reset(0.0, draw_variation(s.randomize, s.seed, 0));
@@ -67,8 +72,12 @@ cv::Mat draw_scenario_map(const scenario::Scenario& s, const MapOptions& o) {
   cv::circle(img, px(X_WR.translation()), static_cast<int>(0.27 * ppm), cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
   arrow(X_WR, cv::Scalar(60, 160, 60));
   char title[256];
-  std::snprintf(title, sizeof title, "%s: %.1f m loop, %.0f s at %.2f m/s", s.name.c_str(), player.length(),
-                player.duration(), s.person_speed);
+  if (players.size() > 1)
+    std::snprintf(title, sizeof title, "%s: %zu loops, one per episode", s.name.c_str(),
+                  players.size());
+  else
+    std::snprintf(title, sizeof title, "%s: %.1f m loop, %.0f s at %.2f m/s", s.name.c_str(), player.length(),
+                  player.duration(), s.person_speed);
   cv::putText(img, title, {8, 26}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(30, 30, 30), 1, cv::LINE_AA);
   return img;
 }

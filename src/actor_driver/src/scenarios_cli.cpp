@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
     if (*validate) {
       for (const auto& t : targets) {
         const sc::Scenario s = sc::load_scenario(sc::resolve_scenario(t));
-        follow::actor::ScriptPlayer player(s.script, s.stride_length);
+        (void)follow::actor::script_players(s);  // every script plays
         std::printf("ok  %s\n", s.file.c_str());
       }
       return 0;

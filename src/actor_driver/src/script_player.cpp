@@ -109,12 +109,23 @@ PersonState ScriptPlayer::at(double script_time) const {
   return st;
 }
 
-EpisodeVariation draw_variation(const scenario::Randomization& r, std::uint64_t seed, std::uint32_t episode) {
+EpisodeVariation draw_variation(const scenario::Randomization& r, std::uint64_t seed, std::uint32_t episode,
+                                std::size_t scripts) {
   auto rng = scenario::component_rng(seed, episode, "actor_driver");
   EpisodeVariation v;
   v.speed_scale = scenario::uniform(rng, r.person_speed_scale.lo, r.person_speed_scale.hi);
   v.start_phase = scenario::uniform(rng, r.start_phase.lo, r.start_phase.hi);
+  if (scripts > 1)  // drawn last: a scenario of one script sees the same draws as before
+    v.script = std::min(scripts - 1, static_cast<std::size_t>(scenario::uniform(rng, 0.0, static_cast<double>(scripts))));
   return v;
+}
+
+std::vector<ScriptPlayer> script_players(const scenario::Scenario& s) {
+  std::vector<ScriptPlayer> players;
+  players.reserve(s.scripts.size());
+  for (const auto& script : s.scripts) players.emplace_back(script, s.stride_length);
+  if (players.empty()) players.emplace_back(s.script, s.stride_length);
+  return players;
 }
 
 void ActorEpisode::reset(double t_reset, const EpisodeVariation& variation) {

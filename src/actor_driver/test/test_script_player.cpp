@@ -165,6 +165,30 @@ TEST(ActorEpisode, VariationIsSeededPerEpisode) {
   const EpisodeVariation fixed = draw_variation({}, 7, 3);
   EXPECT_EQ(fixed.speed_scale, 1.0);
   EXPECT_EQ(fixed.start_phase, 0.0);
+  EXPECT_EQ(fixed.script, 0u);
+}
+
+TEST(ActorEpisode, EachEpisodeDrawsOneOfTheScriptsAndTheOtherDrawsStay) {
+  scenario::Randomization r;
+  r.person_speed_scale = {0.8, 1.2};
+  r.start_phase = {0.0, 1.0};
+  std::vector<int> count(3, 0);
+  for (std::uint32_t e = 0; e < 300; ++e) {
+    const EpisodeVariation v = draw_variation(r, 7, e, 3), again = draw_variation(r, 7, e, 3);
+    const EpisodeVariation one = draw_variation(r, 7, e);
+    ASSERT_LT(v.script, 3u);
+    EXPECT_EQ(v.script, again.script);
+    EXPECT_EQ(v.speed_scale, one.speed_scale);  // a single-script scenario draws as before
+    EXPECT_EQ(v.start_phase, one.start_phase);
+    ++count[v.script];
+  }
+  for (int c : count) EXPECT_GT(c, 70);  // about 100 each
+  // An episode plays the drawn script; the robot starts behind the person on it.
+  const ScriptPlayer a(square(), 1.3), b(corridor(0.0), 1.3);
+  ActorEpisode e(a);
+  e.reset(b, 0.0, {});
+  EXPECT_EQ(&e.player(), &b);
+  EXPECT_NEAR((e.state_at(0.0).X_WH.translation() - b.at(0.0).X_WH.translation()).norm(), 0.0, 1e-12);
 }
 
 TEST(ActorEpisode, RobotStartsTwoMetresBackAlongThePath) {

@@ -168,7 +168,7 @@ Scenario load_scenario(const std::string& path) {
   const Reader r(path);
   if (!root.IsMap()) r.fail(root, "scenario", "expected a mapping of keys");
   r.only(root, "", {"name", "description", "world", "actor", "episodes", "seed", "control_period", "person",
-                    "trajectory", "robot_start", "randomize", "reward", "termination"});
+                    "trajectory", "trajectories", "robot_start", "randomize", "reward", "termination"});
   Scenario s;
   s.file = path;
   s.name = r.get<std::string>(root, "name", "name", fs::path(path).stem().string());
@@ -192,8 +192,18 @@ Scenario load_scenario(const std::string& path) {
   s.person_speed = r.number(person, "speed", "person.speed", 0.55, 0.01, 5.0);
   s.stride_length = r.number(person, "stride_length", "person.stride_length", 1.3, 0.1, 5.0);
 
-  s.script = root["trajectory"].IsDefined() ? read_trajectory(r, root["trajectory"], actor.script, s.person_speed)
-                                            : actor.script;
+  const YAML::Node list = root["trajectories"];
+  if (list.IsDefined()) {
+    if (root["trajectory"].IsDefined()) r.fail(list, "trajectories", "give trajectory or trajectories, not both");
+    if (!list.IsSequence() || list.size() == 0) r.fail(list, "trajectories", "expected a non-empty list of trajectories");
+    for (std::size_t i = 0; i < list.size(); ++i)
+      s.scripts.push_back(read_trajectory(r, list[i], actor.script, s.person_speed));
+  } else {
+    s.scripts.push_back(root["trajectory"].IsDefined()
+                            ? read_trajectory(r, root["trajectory"], actor.script, s.person_speed)
+                            : actor.script);
+  }
+  s.script = s.scripts.front();
 
   const YAML::Node start = root["robot_start"];
   r.only(start, "robot_start", {"behind", "lateral", "yaw_offset_deg"});

@@ -17,7 +17,7 @@ void expect_error(const std::string& file, std::initializer_list<const char*> pa
 
 TEST(Scenario, EveryWorkspaceScenarioLoadsAndValidates) {
   const auto files = list_scenario_files(FOLLOW_SCENARIOS_DIR);
-  ASSERT_EQ(files.size(), 6u);
+  ASSERT_EQ(files.size(), 7u);
   for (const auto& f : files) {
     SCOPED_TRACE(f);
     const Scenario s = load_scenario(f);
@@ -25,6 +25,8 @@ TEST(Scenario, EveryWorkspaceScenarioLoadsAndValidates) {
     EXPECT_FALSE(s.description.empty());
     EXPECT_TRUE(s.world.has_floor());
     EXPECT_GT(s.script.duration(), 10.0);
+    ASSERT_FALSE(s.scripts.empty());
+    EXPECT_EQ(s.scripts.front().duration(), s.script.duration());
     EXPECT_DOUBLE_EQ(s.person_speed, 0.55);
     EXPECT_DOUBLE_EQ(s.control_period, 0.5);
     EXPECT_EQ(s.termination.max_steps, 150);
@@ -35,6 +37,17 @@ TEST(Scenario, PaperEpisodeCountsAndNamesResolve) {
   EXPECT_EQ(load_scenario(resolve_scenario("test_base_square")).episodes, 50);
   EXPECT_EQ(load_scenario(resolve_scenario("test_irregular_room")).episodes, 100);
   EXPECT_THROW(resolve_scenario("no_such_scenario"), ScenarioError);
+}
+
+TEST(Scenario, ATrajectoryListGivesOneScriptEach) {
+  const Scenario one = load_scenario(resolve_scenario("test_trapezoid"));
+  EXPECT_EQ(one.scripts.size(), 1u);
+  const Scenario s = load_scenario(resolve_scenario("train_curriculum"));
+  ASSERT_EQ(s.scripts.size(), 7u);
+  const Scenario paper = load_scenario(resolve_scenario("train_base_square"));
+  EXPECT_NEAR(s.scripts[0].duration(), paper.script.duration(), 1e-9);  // the paper's loop first
+  EXPECT_NEAR(s.scripts[1].duration(), s.scripts[0].duration(), 1e-6);  // the same square, clockwise
+  EXPECT_GT(s.scripts[2].duration(), s.scripts[0].duration());  // the larger square
 }
 
 TEST(Scenario, ShapesDeriveTimesFromTheWalkingSpeed) {
@@ -56,6 +69,7 @@ TEST(Scenario, MalformedInputFailsWithFilePlaceAndReason) {
   expect_error("negative_speed.yaml", {"negative_speed.yaml:3:", "person.speed", "outside"});
   expect_error("unknown_key.yaml", {"unknown_key.yaml:3:", "randomise", "unknown key"});
   expect_error("bad_yaml.yaml", {"bad_yaml.yaml:", "not valid YAML"});
+  expect_error("both_trajectory_keys.yaml", {"both_trajectory_keys.yaml:", "trajectories", "not both"});
   expect_error("bad_waypoints.yaml", {"bad_waypoints.yaml:7:", "trajectory.waypoints[2].time", "does not increase"});
 }
 

@@ -7,16 +7,17 @@ namespace follow::sim {
 EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, const RenderOptions& render)
     : scenario_(scenario),
       robot_(robot),
-      player_(scenario.script, scenario.stride_length),
-      episode_(player_),
+      players_(actor::script_players(scenario)),
+      episode_(players_.front()),
       physics_(scenario.world, robot),
       renderer_(make_osmesa_renderer(scenario.world, render)),
       appearance_(default_appearance(scenario.world)) {}
 
 const SimStep& EpisodeSim::reset(std::uint64_t seed, std::uint32_t episode) {
-  episode_.reset(0.0, actor::draw_variation(scenario_.randomize, seed, episode));
+  const auto variation = actor::draw_variation(scenario_.randomize, seed, episode, players_.size());
+  episode_.reset(players_.at(variation.script), 0.0, variation);
   appearance_ = draw_appearance(scenario_.world, scenario_.randomize, seed, episode);
-  const Eigen::Isometry3d X_WR = actor::robot_start(player_, episode_, scenario_.robot_start, 0.0);
+  const Eigen::Isometry3d X_WR = actor::robot_start(episode_.player(), episode_, scenario_.robot_start, 0.0);
   const Eigen::Vector3d f = X_WR.linear().col(0);
   state_ = SimStep{};
   state_.robot = {X_WR.translation().x(), X_WR.translation().y(), std::atan2(f.y(), f.x())};

@@ -60,10 +60,16 @@ class ScriptPlayer {
 struct EpisodeVariation {
   double speed_scale = 1.0;   ///< script time runs this much faster than simulated time
   double start_phase = 0.0;   ///< fraction of the script the episode starts at
+  std::size_t script = 0;     ///< which of the scenario's scripts the episode plays
 };
 
 /// The variation of `episode`, from the scenario's ranges and the run seed.
-EpisodeVariation draw_variation(const scenario::Randomization& r, std::uint64_t seed, std::uint32_t episode);
+/// With `scripts` > 1 the episode's script is drawn too, uniformly.
+EpisodeVariation draw_variation(const scenario::Randomization& r, std::uint64_t seed, std::uint32_t episode,
+                                std::size_t scripts = 1);
+
+/// One player for each of the scenario's scripts, in order.
+std::vector<ScriptPlayer> script_players(const scenario::Scenario& s);
 
 /// One episode of the script in simulated time.
 class ActorEpisode {
@@ -71,6 +77,12 @@ class ActorEpisode {
   explicit ActorEpisode(const ScriptPlayer& player) : player_(&player) {}
   /// A new episode whose clock reads `t_reset` (s): auto_start scripts start then.
   void reset(double t_reset, const EpisodeVariation& variation);
+  /// The same, playing `player` from now on (the episode's drawn script).
+  void reset(const ScriptPlayer& player, double t_reset, const EpisodeVariation& variation) {
+    player_ = &player;
+    reset(t_reset, variation);
+  }
+  const ScriptPlayer& player() const { return *player_; }
   /// The start command: starts an auto_start=false script (no effect otherwise).
   void start(double t);
   /// The person at simulated time `t` (s).

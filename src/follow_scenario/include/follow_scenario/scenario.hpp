@@ -76,6 +76,9 @@ struct Scenario {
   World world;
   std::string actor;          ///< name of the actor followed
   ActorScript script;         ///< what it plays (the world's, or the scenario's override)
+  /// Every script an episode may play: `script` first, then the alternatives of a
+  /// `trajectories:` list, one drawn per episode (a curriculum over trajectories).
+  std::vector<ActorScript> scripts;
   double person_speed = 0.55;
   double stride_length = 1.3;
   double control_period = 0.5;

@@ -46,12 +46,13 @@ class EpisodeSim {
   const SimStep& state() const { return state_; }
   const scenario::Scenario& scenario() const { return scenario_; }
   const RobotModel& robot() const { return robot_; }
-  const actor::ScriptPlayer& player() const { return player_; }
+  /// The script the current episode plays.
+  const actor::ScriptPlayer& player() const { return episode_.player(); }
 
  private:
   const scenario::Scenario& scenario_;
   RobotModel robot_;
-  actor::ScriptPlayer player_;
+  std::vector<actor::ScriptPlayer> players_;
   actor::ActorEpisode episode_;
   PhysicsWorld physics_;
   std::unique_ptr<Renderer> renderer_;
