@@ -154,11 +154,23 @@ int choose_action(const torch::Tensor& logits, bool greedy, std::mt19937_64& rng
   return n - 1;
 }
 
-void save_policy(A2CNet& net, const std::string& path) {
+void save_policy(A2CNet& net, const std::string& path, bool half) {
   torch::serialize::OutputArchive archive, weights;
   archive.write("follow_policy_format", torch::tensor(kPolicyFormat));
   archive.write("net_config", config_tensor(net->config()));
-  net->save(weights);
+  if (half) {
+    A2CNet copy(net->config());  // the live network keeps its 32-bit weights
+    {
+      torch::NoGradGuard no_grad;
+      const auto from = net->named_parameters();
+      for (auto& p : copy->named_parameters()) p.value().copy_(from[p.key()]);
+    }
+    copy->to(torch::kHalf);
+    copy->save(weights);
+    archive.write("weights_half", torch::tensor(std::int64_t{1}));
+  } else {
+    net->save(weights);
+  }
   archive.write("net", weights);
   write_atomically(archive, path);
 }
@@ -172,8 +184,12 @@ A2CNet load_policy(const std::string& path) {
   A2CNet net(config_from(read_tensor(archive, "net_config", path), path));
   torch::serialize::InputArchive weights;
   if (!archive.try_read("net", weights)) fail(path, "no network weights in it");
+  torch::Tensor half;
+  const bool is_half = archive.try_read("weights_half", half) && half.numel() == 1 && half.item<std::int64_t>() == 1;
   try {
+    if (is_half) net->to(torch::kHalf);  // a tensor loads only into one of its own type
     load_net(net, weights, path);
+    if (is_half) net->to(torch::kFloat32);
   } catch (const c10::Error& e) {
     fail(path, "does not match the network (" + first_line(e.what_without_backtrace()) + ")");
   }

@@ -295,6 +295,9 @@ int main(int argc, char** argv) {
   app.add_option("--episode-log", o.episode_log, "append each finished episode's record (hash, actions) here");
   bool check = false;
   app.add_flag("--check", check, "eval: load the policy file, say what it holds, and exit");
+  std::string export_half;
+  app.add_option("--export-half", export_half,
+                 "eval: write the --policy file again with 16-bit weights (half the size) here, and exit");
   app.add_flag("--sample", o.sample, "eval: sample actions instead of taking the most likely");
   app.add_option("--seed", o.seed, "initial weights and action sampling")->capture_default_str();
   app.add_option("--checkpoint-every", o.checkpoint_every, "episodes between checkpoints")
@@ -322,10 +325,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "a2c_agent: --mode train needs --out DIR\n");
     return 2;
   }
-  if (check) {
+  if (check || !export_half.empty()) {
     try {
       auto net = follow::a2c::load_policy(o.policy);
       std::printf("%s: %s\n", o.policy.c_str(), net->describe().c_str());
+      if (!export_half.empty()) {
+        follow::a2c::save_policy(net, export_half, true);
+        std::printf("%s: %ju bytes, 16-bit weights\n", export_half.c_str(),
+                    static_cast<std::uintmax_t>(std::filesystem::file_size(export_half)));
+      }
       return 0;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "a2c_agent: %s\n", e.what());

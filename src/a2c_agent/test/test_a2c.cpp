@@ -156,6 +156,23 @@ TEST_F(A2C, PolicyFilesRoundTripAndActGreedily) {
   EXPECT_NEAR(counts[1] / 3000.0, 0.5, 0.05);  // softmax(0, ln 2, 0) = (1/4, 1/2, 1/4)
 }
 
+TEST_F(A2C, AHalfPrecisionPolicyFileIsSmallerAndActsAlike) {
+  torch::manual_seed(4);
+  A2CNet net(NetConfig{32, 32, 8, 2, 16, 3});
+  const std::string full = (dir_ / "full.pt").string(), half = (dir_ / "half.pt").string();
+  save_policy(net, full);
+  save_policy(net, half, true);
+  EXPECT_LT(fs::file_size(half), fs::file_size(full) * 3 / 4);
+  A2CNet loaded = load_policy(half);
+  for (const auto& p : loaded->parameters()) ASSERT_EQ(p.scalar_type(), torch::kFloat32);
+  for (const auto& p : net->parameters()) ASSERT_EQ(p.scalar_type(), torch::kFloat32);  // the source kept its own
+  torch::NoGradGuard no_grad;
+  const auto obs = torch::rand({4, 3, 32, 32});
+  const auto x = net->step(obs, net->initial_state(4)), y = loaded->step(obs, loaded->initial_state(4));
+  EXPECT_LT((x.logits - y.logits).abs().max().item<float>(), 1e-2);
+  EXPECT_TRUE(torch::equal(x.logits.argmax(1), y.logits.argmax(1)));
+}
+
 TEST_F(A2C, BadPolicyFilesGetOneLineNamingTheFile) {
   const std::string text = (dir_ / "notes.txt").string();
   std::ofstream(text) << "not a policy\n";

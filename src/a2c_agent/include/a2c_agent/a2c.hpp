@@ -80,8 +80,9 @@ struct TrainingState {
   std::string rng;              ///< the action-sampling generator, as text
 };
 
-/// Policy file: the network's configuration and weights only (what `eval` loads).
-void save_policy(A2CNet& net, const std::string& path);
+/// Policy file: the network's configuration and weights only (what `eval` loads). With
+/// `half`, the weights are stored in 16-bit floats (half the size; loaded back as 32-bit).
+void save_policy(A2CNet& net, const std::string& path, bool half = false);
 /// Loads a policy file into a new network; throws std::runtime_error with one line naming
 /// the file and what does not match (not a policy file, other shapes).
 A2CNet load_policy(const std::string& path);
