@@ -23,6 +23,7 @@
 #include <sstream>
 
 #include "a2c_agent/a2c.hpp"
+#include "a2c_agent/returns.hpp"
 #include "follow_dds/participant.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_node/env_link.hpp"
@@ -55,6 +56,13 @@ struct EnvSlot {
   bool start = true;                              // the ready frame starts an episode
   double episode_return = 0.0;
 };
+
+// The episode ended with this step, by the robot touching a wall, an obstacle or the person.
+bool collision_ended(const follow::node::PolicyStep& step) {
+  namespace R = follow_msgs::msg::StepReward_Constants;
+  return step.status == R::FAILURE && (step.cause == R::CAUSE_COLLISION_WALL || step.cause == R::CAUSE_COLLISION_OBSTACLE ||
+                                       step.cause == R::CAUSE_COLLISION_PERSON);
+}
 
 class Agent {
  public:
@@ -135,7 +143,11 @@ class Agent {
       // (a node failed): it ends there with no reward.
       const std::size_t i = *e.transition;
       if (learner_) {
-        rollout_->rewards[i] = first ? 0.0f : static_cast<float>(step.reward) * options_.config.reward_scale;
+        const auto& cfg = options_.config;
+        rollout_->rewards[i] =
+            first ? 0.0f
+                  : follow::a2c::learning_reward(step.reward, collision_ended(step), cfg.reward_floor,
+                                                 cfg.collision_penalty, cfg.reward_scale);
         rollout_->dones[i] = (first || !step.running) ? 1.0f : 0.0f;
       }
       e.transition.reset();
@@ -314,6 +326,11 @@ int main(int argc, char** argv) {
   app.add_option("--reward-scale", o.config.reward_scale, "rewards are multiplied by this for learning")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  app.add_option("--reward-floor", o.config.reward_floor, "learning only: Eq. 1 rewards below this count as this (default: none)");
+  app.add_option("--collision-penalty", o.config.collision_penalty,
+                 "learning only: subtracted on the last step of an episode a collision ended")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   if (namespaces.empty()) namespaces.push_back("/");

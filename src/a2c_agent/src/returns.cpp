@@ -1,5 +1,7 @@
 #include "a2c_agent/returns.hpp"
 
+#include <algorithm>
+
 #include <stdexcept>
 #include <string>
 
@@ -27,6 +29,11 @@ std::vector<float> advantages(const std::vector<float>& returns, const std::vect
   std::vector<float> out(returns.size());
   for (std::size_t i = 0; i < returns.size(); ++i) out[i] = returns[i] - values[i];
   return out;
+}
+
+float learning_reward(double eq1, bool collided, double floor, double collision_penalty, double scale) {
+  const double r = std::max(eq1, floor) - (collided ? collision_penalty : 0.0);
+  return static_cast<float>(r * scale);
 }
 
 }  // namespace follow::a2c

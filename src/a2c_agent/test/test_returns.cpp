@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
+
 namespace follow::a2c {
 namespace {
 
@@ -42,6 +44,15 @@ TEST(Returns, MisShapedInputIsRefusedNamingTheShapes) {
     EXPECT_NE(std::string(e.what()).find("3 x 1"), std::string::npos) << e.what();
   }
   EXPECT_THROW(advantages({1}, {1, 2}), std::invalid_argument);
+}
+
+TEST(LearningReward, ThePapersSettingIsEq1ScaledAndTheShapingIsLearningOnly) {
+  const double none = -std::numeric_limits<double>::infinity();
+  EXPECT_FLOAT_EQ(learning_reward(-35.0, true, none, 0.0, 0.1), -3.5f);  // the paper's: Eq. 1 as it is
+  EXPECT_FLOAT_EQ(learning_reward(8.0, false, -5.0, 100.0, 0.1), 0.8f);
+  EXPECT_FLOAT_EQ(learning_reward(-35.0, false, -5.0, 100.0, 0.1), -0.5f);  // raised to the floor
+  EXPECT_FLOAT_EQ(learning_reward(-35.0, true, -5.0, 100.0, 0.1), -10.5f);  // a collision's last step
+  EXPECT_FLOAT_EQ(learning_reward(6.0, true, -5.0, 100.0, 1.0), -94.0f);
 }
 
 }  // namespace

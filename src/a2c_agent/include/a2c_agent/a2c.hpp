@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -23,6 +24,11 @@ struct A2CConfig {
   double max_grad_norm = 40.0;
   std::int64_t rollout = 20;   ///< T: steps per environment between updates
   float reward_scale = 0.1f;   ///< rewards are multiplied by this for learning only
+  /// Learning only (see learning_reward): Eq. 1 rewards below this count as this...
+  double reward_floor = -std::numeric_limits<double>::infinity();
+  /// ...and the last step of an episode a collision ended costs this much more. The
+  /// paper's: none.
+  double collision_penalty = 0.0;
 };
 
 struct Losses {
