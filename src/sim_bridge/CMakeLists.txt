@@ -32,7 +32,7 @@ follow_add_library(sim_bridge_episode
 
 follow_add_executable(sim_frames
   SOURCES src/sim_frames.cpp
-  DEPS sim_bridge_episode actor_driver::actor_driver_map follow_dds::follow_node opencv_imgcodecs opencv_imgproc CLI11::CLI11)
+  DEPS sim_bridge_episode actor_driver::actor_driver_map follow_dds::follow_node opencv_imgcodecs opencv_imgproc opencv_videoio CLI11::CLI11)
 
 follow_add_executable(sim_bridge
   SOURCES src/sim_bridge_node.cpp

@@ -1,13 +1,16 @@
 // sim_frames: plays an episode of a scenario in one process and writes camera frames and
 // a top-down view of the episode as PNG files. The oracle follower drives, or the actions
 // a run logged (--actions RUN/actions.jsonl) for that episode; --strip FILE writes the
-// episode as one image: camera frames side by side, then the top-down view.
+// episode as one image: camera frames side by side, then the top-down view; --video FILE
+// writes it as a clip (Motion JPEG AVI, 4 steps a second: twice real time), every step's
+// camera frame beside the top-down view with the robot's track so far.
 //   sim_frames SCENARIO --out DIR [--steps 40] [--every 10] [--episode 0] [--width W --height H]
-//   sim_frames SCENARIO --out DIR --actions RUN/actions.jsonl --episode 3 --strip clip.png
+//   sim_frames SCENARIO --out DIR --actions RUN/actions.jsonl --episode 3 --strip clip.png --video clip.avi
 #include <CLI/CLI.hpp>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -30,12 +33,13 @@ int main(int argc, char** argv) {
   app.add_option("--width", width, "image width (default: the URDF camera's)")->check(CLI::Range(1, 640));
   app.add_option("--height", height, "image height (default: the URDF camera's)")->check(CLI::Range(1, 480));
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
-  std::string actions_file, strip;
+  std::string actions_file, strip, video;
   std::uint64_t seed_override = 0;
   app.add_option("--actions", actions_file, "play the actions this episode log holds for --episode")
       ->check(CLI::ExistingFile);
   app.add_option("--seed", seed_override, "run seed (default: the scenario's, or the log's)");
   app.add_option("--strip", strip, "also write the episode as one PNG strip here");
+  app.add_option("--video", video, "also write the episode as a clip here (Motion JPEG .avi)");
   CLI11_PARSE(app, argc, argv);
   try {
     const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(name));
@@ -64,6 +68,15 @@ int main(int argc, char** argv) {
                        static_cast<int>(((e[3] + mo.margin) - y) * mo.pixels_per_metre) + 40);
     };
     std::vector<std::uint8_t> rgb;
+    cv::VideoWriter clip;
+    auto camera_bgr = [&]() {
+      env.render(rgb);
+      const auto& o = robot.camera;
+      cv::Mat img(height > 0 ? height : o.height, width > 0 ? width : o.width, CV_8UC3, rgb.data());
+      cv::Mat bgr;
+      cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
+      return bgr;
+    };
     for (int k = 0; k <= steps; ++k) {
       if (k > 0) {
         const int a = actions.empty() ? sim::oracle_action(env.state().robot, env.state().person.X_WH.translation())
@@ -71,12 +84,30 @@ int main(int argc, char** argv) {
         env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
       }
       path.push_back(to_px(env.state().robot.x, env.state().robot.y));
+      if (!video.empty()) {
+        cv::Mat cam;
+        cv::resize(camera_bgr(), cam, {256, 256}, 0, 0, cv::INTER_NEAREST);
+        cv::putText(cam, "step " + std::to_string(k), {4, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
+                    cv::LINE_AA);
+        cv::Mat view = map.clone();
+        cv::polylines(view, path, false, cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
+        cv::circle(view, path.back(), static_cast<int>(0.27 * mo.pixels_per_metre), cv::Scalar(60, 160, 60), 2,
+                   cv::LINE_AA);
+        const Eigen::Vector3d p = env.state().person.X_WH.translation();
+        cv::circle(view, to_px(p.x(), p.y()), static_cast<int>(0.25 * mo.pixels_per_metre), cv::Scalar(40, 40, 220),
+                   cv::FILLED, cv::LINE_AA);
+        cv::Mat side;
+        cv::resize(view, side, {view.cols * 256 / view.rows, 256});
+        cv::Mat both;
+        cv::hconcat(cam, side, both);
+        if (!clip.isOpened()) {
+          clip.open(video, cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 4.0, both.size());
+          if (!clip.isOpened()) throw std::runtime_error(video + ": cannot write a Motion JPEG clip there");
+        }
+        clip.write(both);
+      }
       if (k % every == 0) {
-        env.render(rgb);
-        const auto& o = robot.camera;
-        cv::Mat img(height > 0 ? height : o.height, width > 0 ? width : o.width, CV_8UC3, rgb.data());
-        cv::Mat bgr;
-        cv::cvtColor(img, bgr, cv::COLOR_RGB2BGR);
+        const cv::Mat bgr = camera_bgr();
         char file[64];
         std::snprintf(file, sizeof file, "frame_%04d.png", k);
         cv::imwrite((std::filesystem::path(out) / file).string(), bgr);
