@@ -9,4 +9,5 @@ RUN colcon build --event-handlers console_cohesion-
 ENV LP_NUM_THREADS=0
 # Results of a run go to /results; mount a host folder there to keep them.
 VOLUME ["/results"]
-CMD ["bash", "-c", ". install/setup.bash && orchestrator eval --out /results/test_base_square-oracle"]
+# The main job: the shipped policy on the paper's five tests, report, plots and clips.
+CMD ["bash", "-c", ". install/setup.bash && orchestrator eval --out /results/suite-a2c-$(date +%Y%m%d-%H%M%S)"]

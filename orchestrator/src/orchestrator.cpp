@@ -74,6 +74,19 @@ std::string find_executable(const std::string& package, const std::string& name)
   die("cannot find the node executable '" + name + "' (build the workspace and source install/setup.bash)");
 }
 
+// An attempt the orchestrator gave up on can still have reached the CSV (the episode ended
+// as a node died): the latest attempt of each episode is the one that counts.
+std::vector<follow::reward::EpisodeMetrics> latest_attempts(const std::vector<follow::reward::EpisodeMetrics>& all) {
+  std::map<std::uint32_t, follow::reward::EpisodeMetrics> latest;
+  for (const auto& e : all) {
+    auto it = latest.find(e.id.episode);
+    if (it == latest.end() || e.id.attempt >= it->second.id.attempt) latest[e.id.episode] = e;
+  }
+  std::vector<follow::reward::EpisodeMetrics> episodes;
+  for (const auto& [index, e] : latest) episodes.push_back(e);
+  return episodes;
+}
+
 // A DDS domain of our own: ROS_DOMAIN_ID when the user set it, else the first id in
 // 100..199 whose lock file no other run holds (held until this process exits).
 int claim_domain() {
@@ -111,8 +124,13 @@ std::string git_revision() {
   }
 }
 
+// The policy file a2c_agent installs, trained by the command in docs/results.md.
+constexpr const char* kShippedPolicy = "follow_a2c.pt";
+
 std::string read_text(const fs::path& file);
-int run_bench(int episodes, const std::string& env_list, const fs::path& out);
+int count_retries(const fs::path& log);
+std::string shipped_policy();
+int run_bench(int episodes, const std::string& env_list, long train_steps, const fs::path& out);
 std::string json_string(const std::string& s, const std::string& key, const fs::path& file);
 
 // A node process: an environment's own (sim_bridge, actor_driver, reward_monitor) or the
@@ -551,15 +569,7 @@ class Run {
   static void summarise_run(const fs::path& dir, const std::string& scenario, const std::string& policy, int retried) {
     const auto csv = follow::reward::read_episode_csv((dir / "episodes.csv").string());
     for (const auto& p : csv.problems) std::fprintf(stderr, "orchestrator: %s\n", p.c_str());
-    // An attempt the orchestrator gave up on can still have reached the CSV (the episode
-    // ended as a node died): the latest attempt of each episode is the one that counts.
-    std::map<std::uint32_t, follow::reward::EpisodeMetrics> latest;
-    for (const auto& e : csv.episodes) {
-      auto it = latest.find(e.id.episode);
-      if (it == latest.end() || e.id.attempt >= it->second.id.attempt) latest[e.id.episode] = e;
-    }
-    std::vector<follow::reward::EpisodeMetrics> episodes;
-    for (const auto& [index, e] : latest) episodes.push_back(e);
+    const auto episodes = latest_attempts(csv.episodes);
     const auto summary = follow::orchestrator::summarise(scenario, policy, episodes, retried);
     std::ofstream(dir / "summary.json") << follow::orchestrator::to_json(summary) << "\n";
     const std::string report = follow::orchestrator::to_markdown(summary, "Run directory: " + dir.string() + ".");
@@ -619,8 +629,9 @@ class Run {
                   {o::Series{"mean of 50", steps, o::moving_average(failed, 50), 214, 39, 40}}}});
   }
 
-  // plots/clip_episode_N.png: the first logged episode played again in one process with
-  // its actions, camera frames every 5 steps beside the top-down map.
+  // plots/clip_episode_N.png and .avi: the first logged episode played again in one process
+  // with its actions: camera frames every 5 steps beside the top-down map, and a clip of
+  // every step.
   static void write_clip(const fs::path& dir) {
     if (!fs::exists(dir / "actions.jsonl") || !fs::exists(dir / "config.json")) return;
     const auto log = follow::node::read_episode_log((dir / "actions.jsonl").string());
@@ -629,11 +640,12 @@ class Run {
     const auto& [episode, record] = *log.begin();
     const fs::path frames = dir / "plots" / ("clip_episode_" + std::to_string(episode));
     const fs::path strip = dir / "plots" / ("clip_episode_" + std::to_string(episode) + ".png");
+    const fs::path video = dir / "plots" / ("clip_episode_" + std::to_string(episode) + ".avi");
     follow::proc::SpawnOptions o;
     o.log_file = (dir / "logs" / "sim_frames.log").string();
     follow::proc::Child clip({find_executable("sim_bridge", "sim_frames"), json_string(config, "scenario_file", dir / "config.json"),
                               "--out", frames.string(), "--actions", (dir / "actions.jsonl").string(), "--episode",
-                              std::to_string(episode), "--every", "5", "--strip", strip.string()},
+                              std::to_string(episode), "--every", "5", "--strip", strip.string(), "--video", video.string()},
                              o);
     const auto st = clip.wait_for(120s);
     if (!st || !st->ok()) throw std::runtime_error("the episode clip failed; see " + o.log_file);
@@ -717,7 +729,7 @@ double number_after(const std::string& s, const std::string& key, std::size_t fr
 }
 
 // orchestrator bench: the figures of every layer on this machine, in one table.
-int run_bench(int episodes, const std::string& env_list, const fs::path& out) {
+int run_bench(int episodes, const std::string& env_list, long train_steps, const fs::path& out) {
   fs::create_directories(out);
   std::vector<int> counts;
   std::stringstream list(env_list);
@@ -750,6 +762,22 @@ int run_bench(int episodes, const std::string& env_list, const fs::path& out) {
              std::chrono::seconds(600));
     graph.emplace_back(n, number_after(read_text(dir / "throughput.json"), "steps_per_second"));
   }
+  // The learned policy through the graph, and training: the learner and 8 environments
+  // sharing the machine's cores.
+  std::fprintf(stderr, "bench: the shipped policy through DDS, 4 env(s), %d episodes...\n", episodes);
+  const fs::path policy_dir = out / "policy";
+  fs::remove_all(policy_dir);
+  run_tool({find_executable("orchestrator", "orchestrator"), "eval", "test_base_square", "--policy", shipped_policy(),
+            "--episodes", std::to_string(episodes), "--envs", "4", "--out", policy_dir.string()},
+           std::chrono::seconds(600));
+  const double policy_rate = number_after(read_text(policy_dir / "throughput.json"), "steps_per_second");
+  std::fprintf(stderr, "bench: training through DDS, 8 env(s), %ld steps...\n", train_steps);
+  const fs::path train_dir = out / "train";
+  fs::remove_all(train_dir);
+  run_tool({find_executable("orchestrator", "orchestrator"), "train", "--steps", std::to_string(train_steps),
+            "--episodes", "1000000", "--envs", "8", "--out", train_dir.string()},
+           std::chrono::seconds(600));
+  const double train_rate = number_after(read_text(train_dir / "throughput.json"), "steps_per_second");
   struct rusage children {};
   getrusage(RUSAGE_CHILDREN, &children);
   const double in_process = 1000.0 / number_after(sim_json, "median", sim_json.find("env_step_ms"));
@@ -768,6 +796,9 @@ int run_bench(int episodes, const std::string& env_list, const fs::path& out) {
   for (const auto& [n, rate] : graph)
     std::printf("| environment steps/s through the DDS graph, oracle, %d env(s) | %.0f (%.1fx below one process, %.0fx the paper's 4.6) |\n",
                 n, rate, in_process / rate, rate / 4.6);
+  std::printf("| environment steps/s through the DDS graph, the shipped policy, 4 env(s) | %.0f |\n", policy_rate);
+  std::printf("| training steps/s through the DDS graph, A2C, 8 env(s) | %.0f (%.0f min for the shipped policy's 250k steps) |\n",
+              train_rate, 250000.0 / train_rate / 60.0);
   std::printf("| policy inference, batch 1 / batch 8, with LSTM state | %.2f / %.2f ms |\n",
               number_after(learner, "inference_batch1_ms"), number_after(learner, "inference_batch8_ms"));
   std::printf("| A2C update, T=20 x N=8 | %.0f ms (%.2f ms a sample) |\n", number_after(learner, "update_ms"),
@@ -780,10 +811,74 @@ int run_bench(int episodes, const std::string& env_list, const fs::path& out) {
      << ",\"in_process_steps_per_s\":" << in_process << ",\"graph\":[";
   for (std::size_t i = 0; i < graph.size(); ++i)
     js << (i ? "," : "") << "{\"envs\":" << graph[i].first << ",\"steps_per_s\":" << graph[i].second << "}";
-  js << "],\"paper_steps_per_s\":4.6,\"peak_rss_mib\":" << children.ru_maxrss / 1024.0 << "}";
+  js << "],\"policy_graph_steps_per_s\":" << policy_rate << ",\"training_steps_per_s\":" << train_rate
+     << ",\"paper_steps_per_s\":4.6,\"peak_rss_mib\":" << children.ru_maxrss / 1024.0 << "}";
   std::ofstream(out / "bench.json") << js.str() << "\n";
   std::printf("\n%s\n", js.str().c_str());
   return 0;
+}
+
+// The five tests of the paper, in its order.
+constexpr const char* kPaperTests[] = {"test_base_square", "test_rotated_rectangle", "test_trapezoid", "test_eight",
+                                       "test_irregular_room"};
+
+// The policy `eval` runs when none is named: the one shipped with a2c_agent.
+std::string shipped_policy() {
+  const fs::path p = fs::path(follow::proc::executable_dir()) / ".." / ".." / "a2c_agent" / "share" / "a2c_agent" /
+                     "policy" / kShippedPolicy;
+  if (!fs::is_regular_file(p))
+    die("the shipped policy " + p.string() + " is not installed (build a2c_agent), or name one with --policy");
+  return fs::weakly_canonical(p).string();
+}
+
+// The suite's report: the paper's table over its tests, beside the paper's failure rates,
+// and plots/suite.png.
+void write_suite_report(const fs::path& dir, const std::vector<fs::path>& runs, const std::string& policy) {
+  namespace o = follow::orchestrator;
+  std::vector<o::RunSummary> rows;
+  for (const auto& run : runs) {
+    const std::string config = read_text(run / "config.json");
+    const auto csv = follow::reward::read_episode_csv((run / "episodes.csv").string());
+    rows.push_back(o::summarise(json_string(config, "scenario", run / "config.json"), policy,
+                                latest_attempts(csv.episodes), count_retries(run / "run_log.jsonl")));
+  }
+  const std::string report = o::suite_markdown(rows, "Run directory: " + dir.string() + "; one folder a test.");
+  std::ofstream(dir / "report.md") << report;
+  std::ofstream js(dir / "summary.json");
+  js << "[";
+  for (std::size_t i = 0; i < rows.size(); ++i) js << (i ? ",\n" : "") << o::to_json(rows[i]);
+  js << "]\n";
+  std::printf("\n%s", report.c_str());
+  try {
+    std::vector<double> x, ours, paper;
+    std::vector<o::Series> series;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      x.push_back(static_cast<double>(i + 1));
+      ours.push_back(rows[i].failure_rate);
+      series.push_back(o::Series{i == 0 ? "95% interval" : "", {i + 1.0, i + 1.0},
+                                 {rows[i].failure_rate_95.low, rows[i].failure_rate_95.high}, 150, 150, 150});
+      if (const auto pr = o::paper_failure_rate(rows[i].scenario)) paper.push_back(*pr);
+    }
+    o::Series ours_s{"this policy", x, ours, 31, 119, 180};
+    ours_s.points = true;
+    series.push_back(ours_s);
+    if (paper.size() == x.size()) {
+      o::Series paper_s{"the paper", x, paper, 214, 39, 40};
+      paper_s.points = true;
+      series.push_back(paper_s);
+    }
+    fs::create_directories(dir / "plots");
+    std::string tests;
+    for (std::size_t i = 0; i < rows.size(); ++i) {  // test_rotated_rectangle: "2 rotated"
+      std::string name = rows[i].scenario;
+      if (name.rfind("test_", 0) == 0) name = name.substr(5);
+      tests += (i ? ", " : "") + std::to_string(i + 1) + " " + name.substr(0, name.find('_'));
+    }
+    o::write_plot((dir / "plots" / "suite.png").string(),
+                  {o::Panel{policy + ": failure rate per test", "test (" + tests + ")", "failure rate", series}});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orchestrator: %s\n", e.what());  // the report stands without it
+  }
 }
 
 // A learned policy file is loaded once before anything is spawned: a file that is not a
@@ -820,7 +915,9 @@ int main(int argc, char** argv) {
   auto* eval = app.add_subcommand("eval", "evaluate a policy on a scenario");
   auto* train = app.add_subcommand("train", "train the A2C agent on a scenario");
   auto* demo = app.add_subcommand("demo", "one episode in real time, for watching with rviz2 and ros2 topic");
-  std::string scenario_name, policy = "oracle", out, resume;
+  std::vector<std::string> scenario_names;
+  std::string policy, out, resume;
+  bool sample = false;
   int episodes = 0;
   long steps = 0;
   std::optional<std::uint64_t> seed;
@@ -830,12 +927,19 @@ int main(int argc, char** argv) {
   int rollout = 20, checkpoint_every = 50;
   double realtime = 0.0;
   for (CLI::App* sub : {eval, demo}) {
-    sub->add_option("--policy", policy, "oracle | vision | random | a policy file written by train")->capture_default_str();
+    sub->add_option("--policy", policy,
+                    "oracle | vision | random | a policy file written by train (default: the shipped policy, " +
+                        std::string(kShippedPolicy) + ")");
+    sub->add_flag("--sample", sample, "a learned policy draws its actions from its distribution (default: greedy)");
     sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
         ->check(CLI::Range(0.0, 1000.0));
   }
+  eval->add_option("scenarios", scenario_names,
+                   "scenario names or files, or 'paper' for the paper's five tests (default: paper)");
+  for (CLI::App* sub : {train, demo})
+    sub->add_option("scenario", scenario_names, "scenario name or file (default: train: train_base_square; demo: test_base_square)")
+        ->expected(0, 1);
   for (CLI::App* sub : {eval, train, demo}) {
-    sub->add_option("scenario", scenario_name, "scenario name or file (default: test_base_square; train: train_base_square)");
     sub->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
     sub->add_option("--seed", seed, "run seed (default: the scenario's)");
     sub->add_option("--out", out, "run directory (default: runs/SCENARIO-POLICY-seedS)");
@@ -853,6 +957,14 @@ int main(int argc, char** argv) {
   train->add_option("--reward-scale", reward_scale, "rewards are multiplied by this for learning")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  std::optional<double> reward_floor;
+  double collision_penalty = 0.0;
+  train->add_option("--reward-floor", reward_floor,
+                    "learning only: Eq. 1 rewards below this count as this (default: none, the paper's)");
+  train->add_option("--collision-penalty", collision_penalty,
+                    "learning only: subtracted on the last step of an episode a collision ended")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e6));
   train->add_option("--checkpoint-every", checkpoint_every, "episodes between checkpoints")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -867,9 +979,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100000));
   bench->add_option("--envs", bench_envs, "environment counts to step through DDS")->capture_default_str();
   bench->add_option("--out", out, "folder for the runs and bench.json (default: runs/bench)");
+  long bench_train_steps = 4000;
+  bench->add_option("--train-steps", bench_train_steps, "environment steps of the training it times")
+      ->capture_default_str()
+      ->check(CLI::Range(100L, 10000000L));
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
   std::string run_dir;
-  report->add_option("run_dir", run_dir, "run directory")->required()->check(CLI::ExistingDirectory);
+  report->add_option("run_dir", run_dir, "run directory, or a suite's folder of them")->required()->check(CLI::ExistingDirectory);
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -882,19 +998,36 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*report) {
+      if (!fs::exists(fs::path(run_dir) / "config.json")) {  // a suite: one run directory a test
+        std::vector<fs::path> runs;
+        for (const auto& e : fs::directory_iterator(run_dir))
+          if (fs::exists(e.path() / "config.json") && fs::exists(e.path() / "episodes.csv")) runs.push_back(e.path());
+        if (runs.empty()) die(run_dir + ": neither a run directory (config.json) nor a folder of them");
+        auto rank = [](const fs::path& d) {
+          const auto it = std::find(std::begin(kPaperTests), std::end(kPaperTests), d.filename().string());
+          return std::pair(static_cast<int>(it - std::begin(kPaperTests)), d.filename().string());
+        };
+        std::sort(runs.begin(), runs.end(), [&](const fs::path& x, const fs::path& y) { return rank(x) < rank(y); });
+        for (const auto& r : runs)
+          Run::summarise_run(r, json_string(read_text(r / "config.json"), "scenario", r / "config.json"),
+                             json_string(read_text(r / "config.json"), "policy", r / "config.json"),
+                             count_retries(r / "run_log.jsonl"));
+        write_suite_report(run_dir, runs, json_string(read_text(runs.front() / "config.json"), "policy", runs.front() / "config.json"));
+        return 0;
+      }
       const fs::path config = fs::path(run_dir) / "config.json";
       const std::string text = read_text(config);
       Run::summarise_run(run_dir, json_string(text, "scenario", config), json_string(text, "policy", config),
                          count_retries(fs::path(run_dir) / "run_log.jsonl"));
       return 0;
     }
-    if (*bench) return run_bench(episodes > 0 ? episodes : 8, bench_envs, out.empty() ? "runs/bench" : out);
+    if (*bench) return run_bench(episodes > 0 ? episodes : 8, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
     if (*replay) {
       const fs::path from(replay_dir);
       const std::string config = read_text(from / "config.json");
       const auto logged = follow::node::read_episode_log((from / "actions.jsonl").string());
       if (logged.empty()) die((from / "actions.jsonl").string() + ": no finished episode to replay");
-      scenario_name = json_string(config, "scenario_file", from / "config.json");
+      scenario_names = {json_string(config, "scenario_file", from / "config.json")};
       seed = std::stoull(json_number(config, "seed", from / "config.json"));
       episodes = static_cast<int>(logged.rbegin()->first) + 1;
       if (out.empty()) out = from.string() + "-replay";
@@ -905,10 +1038,17 @@ int main(int argc, char** argv) {
       if (realtime == 0.0) realtime = 1.0;
       if (episodes == 0) episodes = 1;
     }
-    if (scenario_name.empty()) scenario_name = training ? "train_base_square" : "test_base_square";
-    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
-    const int n = episodes > 0 ? episodes : scenario.episodes;
-    const std::uint64_t s = seed.value_or(scenario.seed);
+    if (scenario_names.empty()) scenario_names = {training ? "train_base_square" : eval->parsed() ? "paper" : "test_base_square"};
+    std::vector<std::string> names;
+    for (const auto& n : scenario_names) {
+      if (n == "paper") {
+        names.insert(names.end(), std::begin(kPaperTests), std::end(kPaperTests));
+      } else {
+        names.push_back(n);
+      }
+    }
+    std::vector<follow::scenario::Scenario> suite;
+    for (const auto& n : names) suite.push_back(follow::scenario::load_scenario(follow::scenario::resolve_scenario(n)));
     Settings settings;
     settings.train = training;
     settings.step_budget = steps;
@@ -916,7 +1056,9 @@ int main(int argc, char** argv) {
       policy = "a2c";
       settings.agent_args = {"--lr", std::to_string(lr), "--entropy", std::to_string(entropy),
                              "--rollout", std::to_string(rollout), "--reward-scale", std::to_string(reward_scale),
-                             "--checkpoint-every", std::to_string(checkpoint_every)};
+                             "--checkpoint-every", std::to_string(checkpoint_every),
+                             "--collision-penalty", std::to_string(collision_penalty)};
+      if (reward_floor) settings.agent_args.insert(settings.agent_args.end(), {"--reward-floor", std::to_string(*reward_floor)});
       if (!resume.empty()) {
         settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});
         settings.first_episode = resumed_episodes(resume);
@@ -925,34 +1067,54 @@ int main(int argc, char** argv) {
       policy = "replay";
       settings.replay_actions = fs::absolute(fs::path(replay_dir) / "actions.jsonl").string();
     } else if (policy != "oracle" && policy != "vision" && policy != "random") {
+      if (policy.empty()) policy = shipped_policy();
       if (!fs::is_regular_file(policy))
         die("--policy " + policy + ": no such policy file (oracle, vision, random, or a file written by train)");
       settings.policy_file = fs::absolute(policy).string();
       check_policy_file(settings.policy_file);
-      policy = "a2c:" + fs::path(policy).filename().string();
+      if (sample) settings.agent_args.push_back("--sample");
+      policy = "a2c:" + fs::path(policy).filename().string() + (sample ? " (sampled)" : "");
     }
-    const std::string label = training ? "a2c-train" : (settings.policy_file.empty() ? policy : "a2c");
-    const fs::path dir = out.empty() ? fs::path("runs") / (scenario.name + "-" + label + "-seed" + std::to_string(s))
-                                     : fs::path(out);
+    const std::string label = training ? "a2c-train" : (settings.policy_file.empty() ? policy : sample ? "a2c-sampled" : "a2c");
     if (envs == 0) envs = training ? 8 : 1;
-    if (fs::exists(dir / "episodes.csv"))
-      die((dir / "episodes.csv").string() + " exists: choose a new --out (a run directory holds one run)");
+    const bool several = suite.size() > 1;
+    // One run directory a scenario; a suite's runs lie in one folder with its own report.
+    const fs::path suite_dir = out.empty() ? fs::path("runs") / ("suite-" + label) : fs::path(out);
+    auto dir_of = [&](const follow::scenario::Scenario& sc) {
+      const std::uint64_t sd = seed.value_or(sc.seed);
+      if (several) return suite_dir / sc.name;
+      return out.empty() ? fs::path("runs") / (sc.name + "-" + label + "-seed" + std::to_string(sd)) : fs::path(out);
+    };
+    for (const auto& sc : suite)
+      if (fs::exists(dir_of(sc) / "episodes.csv"))
+        die((dir_of(sc) / "episodes.csv").string() + " exists: choose a new --out (a run directory holds one run)");
     const int domain = claim_domain();
     follow::node::install_shutdown_handlers();
-    std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
-                 scenario.name.c_str(), policy.c_str(), n, envs, static_cast<unsigned long long>(s), domain, dir.c_str());
-    settings.policy = policy;
-    settings.realtime = realtime;
-    settings.episodes = n;
-    settings.envs = envs;
-    settings.seed = s;
-    settings.dir = dir;
-    settings.domain = domain;
-    settings.heartbeat_timeout = heartbeat_timeout;
-    Run run(scenario, settings);
-    const int rc = run.execute();
+    std::vector<fs::path> done;
+    int rc = 0;
+    for (const auto& scenario : suite) {
+      const int n = episodes > 0 ? episodes : scenario.episodes;
+      const std::uint64_t sd = seed.value_or(scenario.seed);
+      const fs::path dir = dir_of(scenario);
+      std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
+                   scenario.name.c_str(), policy.c_str(), n, envs, static_cast<unsigned long long>(sd), domain, dir.c_str());
+      Settings run_settings = settings;
+      run_settings.policy = policy;
+      run_settings.realtime = realtime;
+      run_settings.episodes = n;
+      run_settings.envs = envs;
+      run_settings.seed = sd;
+      run_settings.dir = dir;
+      run_settings.domain = domain;
+      run_settings.heartbeat_timeout = heartbeat_timeout;
+      Run run(scenario, run_settings);
+      rc = run.execute();
+      if (fs::exists(dir / "summary.json")) done.push_back(dir);
+      if (rc != 0) break;
+    }
+    if (several && !done.empty()) write_suite_report(suite_dir, done, policy);
     if (rc != 0 || !*replay) return rc;
-    return compare_replay(fs::path(replay_dir) / "actions.jsonl", dir / "actions.jsonl");
+    return compare_replay(fs::path(replay_dir) / "actions.jsonl", dir_of(suite.front()) / "actions.jsonl");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());
     return 2;

@@ -76,8 +76,10 @@ void draw_panel(cv::Mat& img, const cv::Rect& area, const Panel& p) {
     }
   }
   cv::rectangle(img, plot, ink, 1);
-  cv::putText(img, p.xlabel, {plot.x + plot.width / 2 - 40, area.y + area.height - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-              ink, 1, cv::LINE_AA);
+  int baseline = 0;
+  const int label_width = cv::getTextSize(p.xlabel, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline).width;
+  cv::putText(img, p.xlabel, {std::max(area.x + 4, plot.x + plot.width / 2 - label_width / 2), area.y + area.height - 8},
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
   cv::putText(img, p.ylabel, {area.x + left, area.y + top - 2 + 14}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
               cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
   int legend_y = plot.y + 16;
@@ -88,7 +90,7 @@ void draw_panel(cv::Mat& img, const cv::Rect& area, const Panel& p) {
       if (std::isfinite(s.x[i]) && std::isfinite(s.y[i])) line.push_back(px(s.x[i], s.y[i]));
     if (line.empty()) continue;
     if (s.points)
-      for (const auto& q : line) cv::circle(img, q, 2, colour, cv::FILLED, cv::LINE_AA);
+      for (const auto& q : line) cv::circle(img, q, line.size() <= 12 ? 5 : 2, colour, cv::FILLED, cv::LINE_AA);
     else
       cv::polylines(img, line, false, colour, 2, cv::LINE_AA);
     if (!s.label.empty()) {

@@ -40,6 +40,26 @@ RunSummary summarise(const std::string& scenario, const std::string& policy,
   return s;
 }
 
+std::optional<double> paper_failure_rate(const std::string& scenario) {
+  static const std::map<std::string, double> paper = {{"test_base_square", 0.28}, {"test_rotated_rectangle", 0.38},
+                                                      {"test_trapezoid", 0.46},   {"test_eight", 0.51},
+                                                      {"test_irregular_room", 0.59}};
+  const auto it = paper.find(scenario);
+  if (it == paper.end()) return std::nullopt;
+  return it->second;
+}
+
+namespace {
+
+std::string causes_text(const RunSummary& s) {
+  if (s.causes.empty()) return "none";
+  std::string out;
+  for (const auto& [cause, n] : s.causes) out += (out.empty() ? "" : ", ") + cause + " " + std::to_string(n);
+  return out;
+}
+
+}  // namespace
+
 std::string to_json(const RunSummary& s) {
   std::ostringstream o;
   o.precision(10);
@@ -68,18 +88,46 @@ std::string to_markdown(const RunSummary& s, const std::string& config_note) {
                 s.failure_rate, s.failure_rate_95.low, s.failure_rate_95.high, s.mean_accumulated_reward,
                 s.mean_length);
   o << line << "\n";
-  o << "Failure causes: ";
-  if (s.causes.empty()) o << "none";
-  bool first = true;
-  for (const auto& [cause, n] : s.causes) {
-    o << (first ? "" : ", ") << cause << " " << n;
-    first = false;
-  }
+  o << "Failure causes: " << causes_text(s);
   std::snprintf(line, sizeof line,
                 ".\n\nMean distance error %.2f m; person in view %.0f%% of steps. Episodes retried after a node "
                 "failure: %d.\n",
                 s.mean_distance_error, 100.0 * s.mean_in_view, s.retried);
   o << line;
+  return o.str();
+}
+
+std::string suite_markdown(const std::vector<RunSummary>& rows, const std::string& config_note) {
+  char line[768];
+  std::ostringstream o;
+  o << "# " << (rows.empty() ? std::string("no tests") : "policy " + rows.front().policy) << ", " << rows.size()
+    << " tests\n\n"
+    << config_note << "\n\n";
+  o << "| test | episodes | failure rate | 95% interval (Wilson) | paper | mean accumulated reward | mean episode "
+       "length | failure causes |\n";
+  o << "|---|---|---|---|---|---|---|---|\n";
+  int episodes = 0, failures = 0, beaten = 0, compared = 0;
+  for (const auto& s : rows) {
+    const auto paper = paper_failure_rate(s.scenario);
+    char ref[16] = "-";
+    if (paper) std::snprintf(ref, sizeof ref, "%.2f", *paper);
+    std::snprintf(line, sizeof line, "| %s | %d | %.2f | %.2f-%.2f | %s | %.1f | %.1f | %s |\n", s.scenario.c_str(),
+                  s.episodes, s.failure_rate, s.failure_rate_95.low, s.failure_rate_95.high, ref,
+                  s.mean_accumulated_reward, s.mean_length, causes_text(s).c_str());
+    o << line;
+    episodes += s.episodes;
+    failures += s.failures;
+    if (paper) {
+      ++compared;
+      beaten += s.failure_rate < *paper ? 1 : 0;
+    }
+  }
+  const Interval all = wilson_interval(failures, episodes);
+  std::snprintf(line, sizeof line, "\nAll tests: %d episodes, failure rate %.2f (%.2f-%.2f).", episodes,
+                episodes > 0 ? static_cast<double>(failures) / episodes : 0.0, all.low, all.high);
+  o << line;
+  if (compared > 0) o << " Lower than the paper's on " << beaten << " of " << compared << " tests.";
+  o << "\n";
   return o.str();
 }
 

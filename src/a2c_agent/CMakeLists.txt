@@ -26,4 +26,8 @@ follow_add_executable(a2c_bench
 follow_add_gtest(test_returns SOURCES test/test_returns.cpp DEPS a2c_returns)
 follow_add_gtest(test_a2c SOURCES test/test_a2c.cpp DEPS a2c_core TIMEOUT 300)
 
+# The shipped policy, what `orchestrator eval` runs when no policy is named: how it was
+# trained and what it scores are in docs/results.md.
+install(FILES policy/follow_a2c.pt DESTINATION share/${PROJECT_NAME}/policy)
+
 follow_export_package(DEPENDENCIES Torch)

@@ -145,13 +145,13 @@ std::vector<std::string> sorted_episode_lines(const fs::path& csv) {
 
 TEST_F(Orchestrator, TwoRunsAtOnceAndTwoEnvironmentsGiveTheResultsOfOneRunAlone) {
   const auto alone = dir_ / "alone", envs = dir_ / "two_envs", beside = dir_ / "beside";
-  auto a = start({"eval", "test_base_square", "--episodes", "4", "--out", alone.string()});
+  auto a = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--out", alone.string()});
   const auto sa = a.wait_for(120s);
   ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish");
   // Two runs at once, one of them with two environment instances: each claims its own DDS
   // domain, so neither hears the other.
-  auto b = start({"eval", "test_base_square", "--episodes", "4", "--envs", "2", "--out", envs.string()});
-  auto c = start({"eval", "test_base_square", "--episodes", "4", "--out", beside.string()});
+  auto b = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--envs", "2", "--out", envs.string()});
+  auto c = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--out", beside.string()});
   const auto sb = b.wait_for(180s);
   const auto sc = c.wait_for(180s);
   ASSERT_TRUE(sb && sb->ok()) << (sb ? sb->describe() : "did not finish");
@@ -169,7 +169,7 @@ TEST_F(Orchestrator, TwoRunsAtOnceAndTwoEnvironmentsGiveTheResultsOfOneRunAlone)
 
 TEST_F(Orchestrator, ReplayingARunsActionsReproducesItsObservationsAndATamperedLogDoesNot) {
   const auto run = dir_ / "run";
-  auto a = start({"eval", "--policy", "random", "--episodes", "4", "--envs", "2", "--out", run.string()});
+  auto a = start({"eval", "test_base_square", "--policy", "random", "--episodes", "4", "--envs", "2", "--out", run.string()});
   const auto sa = a.wait_for(120s);
   ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish");
   ASSERT_TRUE(fs::exists(run / "actions.jsonl"));
@@ -203,7 +203,7 @@ std::set<std::string> participant_segments() {
 
 TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
   const auto before = participant_segments();
-  auto run = start({"eval", "--episodes", "50", "--out", dir_.string()});
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "50", "--out", dir_.string()});
   const auto deadline = std::chrono::steady_clock::now() + 60s;
   while (std::chrono::steady_clock::now() < deadline &&
          !(fs::exists(dir_ / "episodes.csv") &&
@@ -231,12 +231,34 @@ TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
       << slurp(dir_ / "report.md");
 }
 
+TEST_F(Orchestrator, PlainEvalRunsTheShippedPolicyOnThePapersFiveTests) {
+  auto run = start({"eval", "--episodes", "1", "--envs", "2", "--out", dir_.string()});
+  const auto st = run.wait_for(280s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
+  const std::string report = slurp(dir_ / "report.md");
+  const std::map<std::string, std::string> paper = {{"test_base_square", "0.28"}, {"test_rotated_rectangle", "0.38"},
+                                                    {"test_trapezoid", "0.46"},   {"test_eight", "0.51"},
+                                                    {"test_irregular_room", "0.59"}};
+  for (const auto& [test, rate] : paper) {
+    SCOPED_TRACE(test);
+    EXPECT_EQ(follow::reward::read_episode_csv((dir_ / test / "episodes.csv").string()).episodes.size(), 1u);
+    EXPECT_NE(slurp(dir_ / test / "config.json").find("\"policy\":\"a2c:follow_a2c.pt\""), std::string::npos);
+    const auto row = report.find("| " + test + " | 1 |");
+    ASSERT_NE(row, std::string::npos) << report;
+    EXPECT_NE(report.substr(row, report.find('\n', row) - row).find("| " + rate + " |"), std::string::npos) << report;
+  }
+  EXPECT_NE(report.find("All tests: 5 episodes"), std::string::npos) << report;
+  EXPECT_EQ(slurp(dir_ / "summary.json").front(), '[');
+  EXPECT_TRUE(fs::exists(dir_ / "plots" / "suite.png"));
+}
+
 TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"eval", "no_such_scenario", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "--episodes", "0", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "--policy", "clairvoyant", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "--envs", "65", "--out", dir_.string()},
+        std::vector<std::string>{"eval", "test_base_square", "no_such_scenario", "--out", dir_.string()},
         std::vector<std::string>{"train", "--resume", "/nonexistent/latest.pt", "--out", dir_.string()}}) {
     auto run = start(args);
     const auto status = run.wait_for(20s);
@@ -274,8 +296,8 @@ TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   EXPECT_GE(follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes.size(), 12u);
 
   // The policy file evaluates like any other policy.
-  auto e = start({"eval", "--policy", (run / "agent" / "policy.pt").string(), "--episodes", "2", "--out",
-                  eval.string()});
+  auto e = start({"eval", "test_base_square", "--policy", (run / "agent" / "policy.pt").string(), "--episodes", "2",
+                  "--out", eval.string()});
   const auto se = e.wait_for(120s);
   ASSERT_TRUE(se && se->ok()) << (se ? se->describe() : "did not finish");
   EXPECT_EQ(follow::reward::read_episode_csv((eval / "episodes.csv").string()).episodes.size(), 2u);

@@ -1,6 +1,7 @@
 #pragma once
 // What a run reports: the paper's Table 5/6 figures from the episodes it finished.
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,8 +34,15 @@ struct RunSummary {
 RunSummary summarise(const std::string& scenario, const std::string& policy,
                      const std::vector<reward::EpisodeMetrics>& episodes, int retried);
 
+/// The failure rate the paper reports for one of its five tests (Table 5/6), by our
+/// scenario name; nothing for any other scenario.
+std::optional<double> paper_failure_rate(const std::string& scenario);
+
 std::string to_json(const RunSummary& s);
 /// A Markdown report in the layout of the paper's Tables 5 and 6.
 std::string to_markdown(const RunSummary& s, const std::string& config_note);
+/// The same over several tests, one row each, beside the paper's failure rate where it
+/// has one, with the failure causes per test.
+std::string suite_markdown(const std::vector<RunSummary>& rows, const std::string& config_note);
 
 }  // namespace follow::orchestrator
