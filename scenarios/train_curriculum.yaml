@@ -2,9 +2,8 @@ description: >
   Training beyond the paper: the squared empty training room, with one of seven loops
   drawn per episode (the paper's base square, the same square clockwise, a larger
   square near the walls, acute triangles both ways round, a hexagon and a slanted
-  kite), and the test protocol's randomisations of person speed, lighting and colours
-  on every episode. Of the test trajectories only the base square, the paper's own
-  training loop, is among them.
+  kite), person speed and lighting varied as the paper's tests vary them. Of the test
+  trajectories only the base square, the paper's own training loop, is among them.
 world: worlds/training_room.world
 episodes: 1000
 seed: 11
@@ -24,6 +23,3 @@ randomize:
   start_phase: [0.0, 1.0]
   light_intensity: [0.6, 1.3]
   light_direction_deg: 25
-  wall_colour_jitter: 0.15
-  floor_colour_jitter: 0.15
-  clothing_colours: true
