@@ -1,7 +1,8 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|ours|shipped|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|shipped|curriculum|randomized|all] [SEEDS="1 2 3"]
+# (shipped trains the run curriculum and randomized start from).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
 # plots/ and episodes.csv. Wall times are printed per run and kept in PART.times.
 set -euo pipefail
@@ -41,33 +42,44 @@ paper() {
   done
 }
 
-# Ours, in two stages: the paper's setup for 250,000 environment steps, then the
-# curriculum over trajectories with the test randomisations, from that checkpoint, for
-# 120,000 more, learning from Eq. 1 floored at -5 with 100 more off a collision's step.
-ours() {
-  for seed in $seeds; do
-    local base="ours-s$seed-stage1" run="ours-s$seed"
-    [ -e "$out/$base/agent/latest.pt" ] ||
-      timed "$base" orchestrator train train_base_square --steps 250000 --episodes 1000000 --seed "$seed" --out "$out/$base"
-    [ -e "$out/$run/agent/policy.pt" ] ||
-      timed "$run" orchestrator train train_curriculum --resume "$out/$base/agent/latest.pt" --steps 120000 \
-        --episodes 1000000 --seed "$seed" --reward-floor -5 --collision-penalty 100 --out "$out/$run"
-    suite "$run-eval" "$out/$run/agent/policy.pt"
-    suite "$run-eval-sampled" "$out/$run/agent/policy.pt" --sample
-  done
+# The shipped policy's run: the paper's setup for 250,000 environment steps, seed 1; the
+# shipped file is its policy.pt with 16-bit weights.
+shipped() {
+  local run=paper-250k-s1
+  [ -e "$out/$run/agent/policy.pt" ] ||
+    timed "$run" orchestrator train train_base_square --steps 250000 --episodes 1000000 --seed 1 --out "$out/$run"
+  a2c_agent --mode eval --policy "$out/$run/agent/policy.pt" --export-half "$out/follow_a2c.pt"
+  suite shipped "$out/follow_a2c.pt"
+  suite shipped-sampled "$out/follow_a2c.pt" --sample
 }
 
-# The shipped policy is ours-s1's policy.pt with 16-bit weights.
-shipped() {
-  a2c_agent --mode eval --policy "$out/ours-s1/agent/policy.pt" --export-half "$out/follow_a2c.pt"
-  suite shipped "$out/follow_a2c.pt"
+# Run E of docs/results.md: that checkpoint fine-tuned on the curriculum, learning from
+# Eq. 1 floored at -5 with 100 more off a collision's step.
+curriculum() {
+  [ -e "$out/curriculum-e/agent/policy.pt" ] ||
+    timed curriculum-e orchestrator train train_curriculum --resume "$out/paper-250k-s1/agent/latest.pt" \
+      --steps 80000 --episodes 1000000 --seed 1 --reward-floor -5 --collision-penalty 100 --out "$out/curriculum-e"
+  suite curriculum-e-eval "$out/curriculum-e/agent/policy.pt"
+}
+
+# Run F of docs/results.md: that checkpoint fine-tuned with domain randomisation,
+# 100,000 then 120,000 steps.
+randomized() {
+  [ -e "$out/randomized-a/agent/latest.pt" ] ||
+    timed randomized-a orchestrator train train_randomized --steps 100000 --episodes 1000000 --seed 1 \
+      --resume "$out/paper-250k-s1/agent/latest.pt" --out "$out/randomized-a"
+  [ -e "$out/randomized-b/agent/policy.pt" ] ||
+    timed randomized-b orchestrator train train_randomized --steps 120000 --episodes 1000000 --seed 1 \
+      --resume "$out/randomized-a/agent/latest.pt" --out "$out/randomized-b"
+  suite randomized-eval "$out/randomized-b/agent/policy.pt"
 }
 
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
-  ours) ours ;;
   shipped) shipped ;;
-  all) baselines; paper; ours; shipped ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, ours, shipped or all)" >&2; exit 2 ;;
+  curriculum) curriculum ;;
+  randomized) randomized ;;
+  all) baselines; paper; shipped; curriculum; randomized ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, shipped, curriculum, randomized or all)" >&2; exit 2 ;;
 esac
