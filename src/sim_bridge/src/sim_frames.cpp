@@ -84,11 +84,18 @@ int main(int argc, char** argv) {
         env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
       }
       path.push_back(to_px(env.state().robot.x, env.state().robot.y));
-      if (!video.empty()) {
-        cv::Mat cam;
-        cv::resize(camera_bgr(), cam, {256, 256}, 0, 0, cv::INTER_NEAREST);
-        cv::putText(cam, "step " + std::to_string(k), {4, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
+      const bool keep = k % every == 0;
+      if (video.empty() && !keep) continue;
+      const cv::Mat bgr = camera_bgr();  // one render a step, for the clip and the frames both
+      auto labelled = [&](cv::Size size) {  // scaled up, with the step written on it
+        cv::Mat m;
+        cv::resize(bgr, m, size, 0, 0, cv::INTER_NEAREST);
+        cv::putText(m, "step " + std::to_string(k), {4, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
                     cv::LINE_AA);
+        return m;
+      };
+      if (!video.empty()) {
+        const cv::Mat cam = labelled({256, 256});
         cv::Mat view = map.clone();
         cv::polylines(view, path, false, cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
         cv::circle(view, path.back(), static_cast<int>(0.27 * mo.pixels_per_metre), cv::Scalar(60, 160, 60), 2,
@@ -106,16 +113,11 @@ int main(int argc, char** argv) {
         }
         clip.write(both);
       }
-      if (k % every == 0) {
-        const cv::Mat bgr = camera_bgr();
+      if (keep) {
         char file[64];
         std::snprintf(file, sizeof file, "frame_%04d.png", k);
         cv::imwrite((std::filesystem::path(out) / file).string(), bgr);
-        cv::Mat big;
-        cv::resize(bgr, big, {}, 2.0, 2.0, cv::INTER_NEAREST);
-        cv::putText(big, "step " + std::to_string(k), {4, 16}, cv::FONT_HERSHEY_SIMPLEX, 0.45, {255, 255, 255}, 1,
-                    cv::LINE_AA);
-        frames.push_back(big);
+        frames.push_back(labelled({2 * bgr.cols, 2 * bgr.rows}));
       }
     }
     cv::polylines(map, path, false, cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
