@@ -235,9 +235,12 @@ class Run {
                                             << "}\n";
     stop_all();
     const bool interrupted = follow::node::shutdown_requested();
-    write_summary();
+    summary_ = summarise_run(dir_, scenario_.name, policy_, retried_);
     return interrupted ? 130 : 0;
   }
+
+  /// What execute() reported: the run's Table 5/6 figures.
+  const follow::orchestrator::RunSummary& summary() const { return summary_; }
 
  private:
   void define_nodes() {
@@ -564,9 +567,9 @@ class Run {
   }
 
  public:
-  void write_summary() const { summarise_run(dir_, scenario_.name, policy_, retried_); }
-
-  static void summarise_run(const fs::path& dir, const std::string& scenario, const std::string& policy, int retried) {
+  // summary.json, report.md and the plots of a run directory, from its CSV; returns the summary.
+  static follow::orchestrator::RunSummary summarise_run(const fs::path& dir, const std::string& scenario,
+                                                        const std::string& policy, int retried) {
     const auto csv = follow::reward::read_episode_csv((dir / "episodes.csv").string());
     for (const auto& p : csv.problems) std::fprintf(stderr, "orchestrator: %s\n", p.c_str());
     const auto episodes = latest_attempts(csv.episodes);
@@ -581,6 +584,15 @@ class Run {
     } catch (const std::exception& e) {
       std::fprintf(stderr, "orchestrator: %s\n", e.what());  // the report stands without them
     }
+    return summary;
+  }
+
+  // The same for a run directory on disk, its scenario and policy from its config.json.
+  static follow::orchestrator::RunSummary summarise_dir(const fs::path& dir) {
+    const fs::path config = dir / "config.json";
+    const std::string text = read_text(config);
+    return summarise_run(dir, json_string(text, "scenario", config), json_string(text, "policy", config),
+                         count_retries(dir / "run_log.jsonl"));
   }
 
   // plots/episodes.png: accumulated reward and length per episode (the paper's Figures
@@ -658,6 +670,7 @@ class Run {
   fs::path dir_;
   std::string policy_;
   int retried_ = 0;
+  follow::orchestrator::RunSummary summary_;
   long steps_ = 0;
   Clock::time_point t0_;
   std::vector<follow::reward::EpisodeMetrics> done_;
@@ -728,6 +741,15 @@ double number_after(const std::string& s, const std::string& key, std::size_t fr
   return std::strtod(s.c_str() + at + key.size() + 3, nullptr);
 }
 
+// An orchestrator run of `args` into `dir` (emptied first): its environment steps per second.
+double run_steps_per_second(const fs::path& dir, std::vector<std::string> args) {
+  fs::remove_all(dir);
+  args.insert(args.begin(), find_executable("orchestrator", "orchestrator"));
+  args.insert(args.end(), {"--out", dir.string()});
+  run_tool(args, std::chrono::seconds(600));
+  return number_after(read_text(dir / "throughput.json"), "steps_per_second");
+}
+
 // orchestrator bench: the figures of every layer on this machine, in one table.
 int run_bench(int episodes, const std::string& env_list, long train_steps, const fs::path& out) {
   fs::create_directories(out);
@@ -755,29 +777,19 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
   std::vector<std::pair<int, double>> graph;
   for (int n : counts) {
     std::fprintf(stderr, "bench: %d environment(s) through DDS, oracle, %d episodes...\n", n, episodes);
-    const fs::path dir = out / ("envs" + std::to_string(n));
-    fs::remove_all(dir);
-    run_tool({find_executable("orchestrator", "orchestrator"), "eval", "test_base_square", "--policy", "oracle",
-              "--episodes", std::to_string(episodes), "--envs", std::to_string(n), "--out", dir.string()},
-             std::chrono::seconds(600));
-    graph.emplace_back(n, number_after(read_text(dir / "throughput.json"), "steps_per_second"));
+    graph.emplace_back(n, run_steps_per_second(out / ("envs" + std::to_string(n)),
+                                               {"eval", "test_base_square", "--policy", "oracle", "--episodes",
+                                                std::to_string(episodes), "--envs", std::to_string(n)}));
   }
   // The learned policy through the graph, and training: the learner and 8 environments
   // sharing the machine's cores.
   std::fprintf(stderr, "bench: the shipped policy through DDS, 4 env(s), %d episodes...\n", episodes);
-  const fs::path policy_dir = out / "policy";
-  fs::remove_all(policy_dir);
-  run_tool({find_executable("orchestrator", "orchestrator"), "eval", "test_base_square", "--policy", shipped_policy(),
-            "--episodes", std::to_string(episodes), "--envs", "4", "--out", policy_dir.string()},
-           std::chrono::seconds(600));
-  const double policy_rate = number_after(read_text(policy_dir / "throughput.json"), "steps_per_second");
+  const double policy_rate = run_steps_per_second(
+      out / "policy",
+      {"eval", "test_base_square", "--policy", shipped_policy(), "--episodes", std::to_string(episodes), "--envs", "4"});
   std::fprintf(stderr, "bench: training through DDS, 8 env(s), %ld steps...\n", train_steps);
-  const fs::path train_dir = out / "train";
-  fs::remove_all(train_dir);
-  run_tool({find_executable("orchestrator", "orchestrator"), "train", "--steps", std::to_string(train_steps),
-            "--episodes", "1000000", "--envs", "8", "--out", train_dir.string()},
-           std::chrono::seconds(600));
-  const double train_rate = number_after(read_text(train_dir / "throughput.json"), "steps_per_second");
+  const double train_rate = run_steps_per_second(
+      out / "train", {"train", "--steps", std::to_string(train_steps), "--episodes", "1000000", "--envs", "8"});
   struct rusage children {};
   getrusage(RUSAGE_CHILDREN, &children);
   const double in_process = 1000.0 / number_after(sim_json, "median", sim_json.find("env_step_ms"));
@@ -831,17 +843,11 @@ std::string shipped_policy() {
   return fs::weakly_canonical(p).string();
 }
 
-// The suite's report: the paper's table over its tests, beside the paper's failure rates,
-// and plots/suite.png.
-void write_suite_report(const fs::path& dir, const std::vector<fs::path>& runs, const std::string& policy) {
+// The suite's report: the paper's table over its tests (one summary a test), beside the
+// paper's failure rates, and plots/suite.png.
+void write_suite_report(const fs::path& dir, const std::vector<follow::orchestrator::RunSummary>& rows) {
   namespace o = follow::orchestrator;
-  std::vector<o::RunSummary> rows;
-  for (const auto& run : runs) {
-    const std::string config = read_text(run / "config.json");
-    const auto csv = follow::reward::read_episode_csv((run / "episodes.csv").string());
-    rows.push_back(o::summarise(json_string(config, "scenario", run / "config.json"), policy,
-                                latest_attempts(csv.episodes), count_retries(run / "run_log.jsonl")));
-  }
+  const std::string policy = rows.empty() ? std::string() : rows.front().policy;
   const std::string report = o::suite_markdown(rows, "Run directory: " + dir.string() + "; one folder a test.");
   std::ofstream(dir / "report.md") << report;
   std::ofstream js(dir / "summary.json");
@@ -1008,17 +1014,12 @@ int main(int argc, char** argv) {
           return std::pair(static_cast<int>(it - std::begin(kPaperTests)), d.filename().string());
         };
         std::sort(runs.begin(), runs.end(), [&](const fs::path& x, const fs::path& y) { return rank(x) < rank(y); });
-        for (const auto& r : runs)
-          Run::summarise_run(r, json_string(read_text(r / "config.json"), "scenario", r / "config.json"),
-                             json_string(read_text(r / "config.json"), "policy", r / "config.json"),
-                             count_retries(r / "run_log.jsonl"));
-        write_suite_report(run_dir, runs, json_string(read_text(runs.front() / "config.json"), "policy", runs.front() / "config.json"));
+        std::vector<follow::orchestrator::RunSummary> rows;
+        for (const auto& r : runs) rows.push_back(Run::summarise_dir(r));
+        write_suite_report(run_dir, rows);
         return 0;
       }
-      const fs::path config = fs::path(run_dir) / "config.json";
-      const std::string text = read_text(config);
-      Run::summarise_run(run_dir, json_string(text, "scenario", config), json_string(text, "policy", config),
-                         count_retries(fs::path(run_dir) / "run_log.jsonl"));
+      Run::summarise_dir(run_dir);
       return 0;
     }
     if (*bench) return run_bench(episodes > 0 ? episodes : 8, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
@@ -1081,38 +1082,36 @@ int main(int argc, char** argv) {
     // One run directory a scenario; a suite's runs lie in one folder with its own report.
     const fs::path suite_dir = out.empty() ? fs::path("runs") / ("suite-" + label) : fs::path(out);
     auto dir_of = [&](const follow::scenario::Scenario& sc) {
-      const std::uint64_t sd = seed.value_or(sc.seed);
       if (several) return suite_dir / sc.name;
-      return out.empty() ? fs::path("runs") / (sc.name + "-" + label + "-seed" + std::to_string(sd)) : fs::path(out);
+      return out.empty() ? fs::path("runs") / (sc.name + "-" + label + "-seed" + std::to_string(seed.value_or(sc.seed)))
+                         : fs::path(out);
     };
     for (const auto& sc : suite)
-      if (fs::exists(dir_of(sc) / "episodes.csv"))
-        die((dir_of(sc) / "episodes.csv").string() + " exists: choose a new --out (a run directory holds one run)");
+      if (const fs::path csv = dir_of(sc) / "episodes.csv"; fs::exists(csv))
+        die(csv.string() + " exists: choose a new --out (a run directory holds one run)");
     const int domain = claim_domain();
     follow::node::install_shutdown_handlers();
-    std::vector<fs::path> done;
+    settings.policy = policy;
+    settings.realtime = realtime;
+    settings.envs = envs;
+    settings.domain = domain;
+    settings.heartbeat_timeout = heartbeat_timeout;
+    std::vector<follow::orchestrator::RunSummary> done;
     int rc = 0;
-    for (const auto& scenario : suite) {
-      const int n = episodes > 0 ? episodes : scenario.episodes;
-      const std::uint64_t sd = seed.value_or(scenario.seed);
-      const fs::path dir = dir_of(scenario);
-      std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
-                   scenario.name.c_str(), policy.c_str(), n, envs, static_cast<unsigned long long>(sd), domain, dir.c_str());
+    for (const auto& scenario : suite) {  // what differs between a suite's runs
       Settings run_settings = settings;
-      run_settings.policy = policy;
-      run_settings.realtime = realtime;
-      run_settings.episodes = n;
-      run_settings.envs = envs;
-      run_settings.seed = sd;
-      run_settings.dir = dir;
-      run_settings.domain = domain;
-      run_settings.heartbeat_timeout = heartbeat_timeout;
+      run_settings.episodes = episodes > 0 ? episodes : scenario.episodes;
+      run_settings.seed = seed.value_or(scenario.seed);
+      run_settings.dir = dir_of(scenario);
+      std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
+                   scenario.name.c_str(), policy.c_str(), run_settings.episodes, envs,
+                   static_cast<unsigned long long>(run_settings.seed), domain, run_settings.dir.c_str());
       Run run(scenario, run_settings);
       rc = run.execute();
-      if (fs::exists(dir / "summary.json")) done.push_back(dir);
+      done.push_back(run.summary());
       if (rc != 0) break;
     }
-    if (several && !done.empty()) write_suite_report(suite_dir, done, policy);
+    if (several) write_suite_report(suite_dir, done);
     if (rc != 0 || !*replay) return rc;
     return compare_replay(fs::path(replay_dir) / "actions.jsonl", dir_of(suite.front()) / "actions.jsonl");
   } catch (const std::exception& e) {
