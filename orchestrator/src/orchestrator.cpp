@@ -150,6 +150,7 @@ struct View {
   bool reset_done = false;         // it handled a RESET (resets_handled > 0)...
   std::uint32_t episode = 0;       // ...for this episode and attempt
   std::uint32_t attempt = 0;
+  std::uint32_t step = 0;          // steps of its current episode, as last reported
   std::vector<follow::orchestrator::Endpoint> endpoints;  // as last reported
   Clock::time_point last_heartbeat = Clock::now();
   explicit View(Proc* p) : proc(p) {}
@@ -167,6 +168,9 @@ struct Env {
   std::uint32_t episode = 0;
   std::uint32_t attempt = 0;
   Clock::time_point resend{};
+  // The running episode's progress (the steps its nodes report) and when it last changed.
+  std::uint64_t progress = 0;
+  Clock::time_point progress_at{};
 };
 
 struct Settings {
@@ -177,6 +181,7 @@ struct Settings {
   fs::path dir;
   int domain = 0;
   double heartbeat_timeout = 10.0;
+  double stall_timeout = 60.0;  // s a running episode may go without a step before it runs again
   // train: the learner is the policy; episodes are handed out until the budget is spent
   bool train = false;
   long step_budget = 0;        // 0: episodes alone
@@ -216,6 +221,7 @@ class Run {
     while (!budget_spent() && !follow::node::shutdown_requested()) {
       for (auto& env : envs_) drain_status(env);
       check_nodes();
+      check_stalls();
       for (auto& env : envs_) {
         if (env.phase == Phase::kIdle && (settings_.train || next < settings_.episodes)) {
           env.episode = settings_.first_episode + static_cast<std::uint32_t>(next++);
@@ -336,6 +342,7 @@ class Run {
         v.reset_done = s.resets_handled() > 0;
         v.episode = s.episode();
         v.attempt = s.attempt();
+        v.step = s.step();
         v.endpoints.clear();
         for (const auto& e : s.endpoints())
           v.endpoints.push_back({e.topic(), e.writer(), static_cast<int>(e.matched())});
@@ -435,6 +442,36 @@ class Run {
     forget_dead(p);
     spawn(p);
     wait_for_nodes();
+    // Nothing stepped while the graph was being mended: no environment counts that as a stall.
+    for (auto& env : envs_) env.progress_at = Clock::now();
+  }
+
+  // A running episode whose nodes are all alive but that has gone stall_timeout without a
+  // step (a message lost between processes, say) runs again as its next attempt, as if a
+  // node had died: without this the whole graph would wait for it for ever.
+  void check_stalls() {
+    const auto now = Clock::now();
+    for (auto& env : envs_) {
+      if (env.phase != Phase::kRunning) continue;
+      std::uint64_t progress = 0;
+      for (const auto& v : env.views) progress += v.step;
+      if (progress != env.progress) {
+        env.progress = progress;
+        env.progress_at = now;
+        continue;
+      }
+      if (now - env.progress_at < std::chrono::duration<double>(settings_.stall_timeout)) continue;
+      char why[96];
+      std::snprintf(why, sizeof why, "no step for %.0f s", settings_.stall_timeout);
+      std::fprintf(stderr, "\norchestrator: episode %u (attempt %u) in %s stalled, %s: it runs again\n", env.episode,
+                   env.attempt, env.ns.c_str(), why);
+      log_ << "{\"event\":\"retry\",\"env\":\"" << env.ns << "\",\"episode\":" << env.episode
+           << ",\"attempt\":" << env.attempt << ",\"node\":\"\",\"reason\":\"stalled, " << why << "\"}\n"
+           << std::flush;
+      ++retried_;
+      ++env.attempt;
+      begin_reset(env);
+    }
   }
 
   // Waits until no survivor counts an endpoint of `dead` as matched (or 3 leases passed).
@@ -463,7 +500,13 @@ class Run {
             if (n.topic == e.topic && n.writer == e.writer) now = n.matched;
           gone = gone && now <= e.matched - it->second;
         }
-      if (gone || Clock::now() > deadline || follow::node::shutdown_requested()) return;
+      if (gone || follow::node::shutdown_requested()) return;
+      if (Clock::now() > deadline) {
+        // The episodes then started may lose their first messages; a stalled one runs again.
+        std::fprintf(stderr, "orchestrator: the other nodes still count %s's old endpoints after %.0f s; restarting it anyway\n",
+                     dead.name.c_str(), 3 * dds::ParticipantOptions{}.lease_seconds);
+        return;
+      }
       waiter_.wait(50ms);
     }
   }
@@ -488,6 +531,8 @@ class Run {
       c.command(C::START);
       env.control->write(c);
       env.phase = Phase::kRunning;
+      env.progress = 0;
+      env.progress_at = Clock::now();
       return;
     }
     if (Clock::now() >= env.resend) {
@@ -928,6 +973,7 @@ int main(int argc, char** argv) {
   long steps = 0;
   std::optional<std::uint64_t> seed;
   double heartbeat_timeout = 10.0;
+  double stall_timeout = 60.0;
   int envs = 0;
   double lr = 1e-4, entropy = 0.01, reward_scale = 0.1;
   int rollout = 20, checkpoint_every = 50;
@@ -952,6 +998,10 @@ int main(int argc, char** argv) {
     sub->add_option("--envs", envs, "environment instances side by side, under /env0 ... /envN-1 (default: eval 1, train 8)")
         ->check(CLI::Range(1, 64));
     sub->add_option("--heartbeat-timeout", heartbeat_timeout, "s of silence before a node is restarted")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 3600.0));
+    sub->add_option("--stall-timeout", stall_timeout,
+                    "s a running episode may go without a step (its nodes alive) before it runs again")
         ->capture_default_str()
         ->check(CLI::Range(1.0, 3600.0));
   }
@@ -1096,6 +1146,7 @@ int main(int argc, char** argv) {
     settings.envs = envs;
     settings.domain = domain;
     settings.heartbeat_timeout = heartbeat_timeout;
+    settings.stall_timeout = stall_timeout;
     std::vector<follow::orchestrator::RunSummary> done;
     int rc = 0;
     for (const auto& scenario : suite) {  // what differs between a suite's runs

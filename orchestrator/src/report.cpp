@@ -90,8 +90,8 @@ std::string to_markdown(const RunSummary& s, const std::string& config_note) {
   o << line << "\n";
   o << "Failure causes: " << causes_text(s);
   std::snprintf(line, sizeof line,
-                ".\n\nMean distance error %.2f m; person in view %.0f%% of steps. Episodes retried after a node "
-                "failure: %d.\n",
+                ".\n\nMean distance error %.2f m; person in view %.0f%% of steps. Episodes retried (a node failed, "
+                "or the episode stalled): %d.\n",
                 s.mean_distance_error, 100.0 * s.mean_in_view, s.retried);
   o << line;
   return o.str();

@@ -1,11 +1,13 @@
 // The orchestrator end to end: it spawns the four node processes, runs episodes of a
 // scenario with the oracle, and leaves a complete run directory; a sim_bridge killed with
 // SIGKILL mid-run has its environment restarted and its episode run again, none lost or
-// counted twice; bad input fails at once, before anything is spawned.
+// counted twice; a stalled episode runs again; bad input fails at once, before anything is
+// spawned.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -129,6 +131,47 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   EXPECT_TRUE(retried_attempt) << "the interrupted episode should be recorded as attempt 1";
   for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
   EXPECT_NE(slurp(dir_ / "summary.json").find("\"retried\":1"), std::string::npos);
+}
+
+TEST_F(Orchestrator, AStalledEpisodeRunsAgain) {
+  // The policy is frozen (SIGSTOP) in the middle of episode 1 for longer than the stall
+  // timeout but well inside the heartbeat timeout: every node is alive, nothing steps. The
+  // episode runs again as its next attempt, and the run ends with every episode once.
+  const int domain = 140 + static_cast<int>((getpid() + 40) % 80);
+  follow::dds::ParticipantOptions po;
+  po.name = "test_listener";
+  po.domain_id = domain;
+  po.localhost_only = true;
+  follow::dds::Participant listener(po);
+  auto rewards = listener.make_reader<follow_msgs::msg::StepRewardPubSubType>(
+      "/env0/" + std::string(follow::topics::kStepReward), follow::dds::QosPreset::kDefault, 64);
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "3", "--stall-timeout", "3",
+                    "--heartbeat-timeout", "120", "--out", dir_.string()},
+                   domain);
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  std::vector<pid_t> frozen;
+  follow_msgs::msg::StepReward r;
+  while (frozen.empty() && std::chrono::steady_clock::now() < deadline) {
+    while (frozen.empty() && rewards.take(r))
+      if (r.episode() == 1 && r.step() == 20)
+        for (pid_t p : children_named(run.pid(), "baseline_policy"))
+          if (::kill(p, SIGSTOP) == 0) frozen.push_back(p);
+    rewards.wait_for_data(20ms);
+  }
+  ASSERT_FALSE(frozen.empty()) << "never heard step 20 of episode 1, or found no policy to freeze";
+  std::this_thread::sleep_for(6s);
+  for (pid_t p : frozen) ::kill(p, SIGCONT);
+  const auto status = run.wait_for(120s);
+  ASSERT_TRUE(status.has_value() && status->ok()) << (status ? status->describe() : "did not finish");
+  const std::string log = slurp(dir_ / "run_log.jsonl");
+  EXPECT_NE(log.find("\"reason\":\"stalled"), std::string::npos) << log;
+  const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
+  std::map<std::uint32_t, std::set<std::uint32_t>> attempts;
+  for (const auto& e : csv.episodes) attempts[e.id.episode].insert(e.id.attempt);
+  ASSERT_EQ(attempts.size(), 3u);
+  EXPECT_GT(attempts[1].count(1), 0u) << "the stalled episode should be recorded as attempt 1";
+  for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
+  EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | 3 |"), std::string::npos) << slurp(dir_ / "report.md");
 }
 
 // The episodes of a run, as sorted CSV lines: what a run's results are, whatever the order
