@@ -1015,12 +1015,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   std::optional<double> reward_floor;
   double collision_penalty = 0.0;
+  long critic_warmup = 0;
   train->add_option("--reward-floor", reward_floor,
                     "learning only: Eq. 1 rewards below this count as this (default: none, the paper's)");
   train->add_option("--collision-penalty", collision_penalty,
                     "learning only: subtracted on the last step of an episode a collision ended")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
+  train->add_option("--critic-warmup", critic_warmup,
+                    "the first N updates train the critic head alone (for a fine-tune with --resume on a new task)")
+      ->capture_default_str()
+      ->check(CLI::Range(0L, 1000000L));
   train->add_option("--checkpoint-every", checkpoint_every, "episodes between checkpoints")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -1105,11 +1110,17 @@ int main(int argc, char** argv) {
     settings.step_budget = steps;
     if (training) {
       policy = "a2c";
-      settings.agent_args = {"--lr", std::to_string(lr), "--entropy", std::to_string(entropy),
-                             "--rollout", std::to_string(rollout), "--reward-scale", std::to_string(reward_scale),
+      auto exact = [](double v) {  // std::to_string would print 1e-7 as 0.000000
+        char b[32];
+        std::snprintf(b, sizeof b, "%.17g", v);
+        return std::string(b);
+      };
+      settings.agent_args = {"--lr", exact(lr), "--entropy", exact(entropy),
+                             "--rollout", std::to_string(rollout), "--reward-scale", exact(reward_scale),
                              "--checkpoint-every", std::to_string(checkpoint_every),
-                             "--collision-penalty", std::to_string(collision_penalty)};
-      if (reward_floor) settings.agent_args.insert(settings.agent_args.end(), {"--reward-floor", std::to_string(*reward_floor)});
+                             "--collision-penalty", exact(collision_penalty),
+                             "--critic-warmup", std::to_string(critic_warmup)};
+      if (reward_floor) settings.agent_args.insert(settings.agent_args.end(), {"--reward-floor", exact(*reward_floor)});
       if (!resume.empty()) {
         settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});
         settings.first_episode = resumed_episodes(resume);

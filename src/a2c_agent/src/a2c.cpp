@@ -1,5 +1,6 @@
 #include "a2c_agent/a2c.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -124,7 +125,18 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const Losses l = a2c_losses(torch::stack(logits).reshape({T * N, -1}), torch::stack(values).reshape({T * N}),
                               r.actions.reshape({T * N}), R, config_);
   optimizer_.zero_grad();
-  l.total.backward();
+  if (updates_ < config_.critic_warmup) {
+    // The critic head alone: every other gradient is dropped (Adam skips a parameter with
+    // none, so its moments do not move it either).
+    (config_.value_coef * l.value).backward();
+    std::vector<const torch::TensorImpl*> critic;
+    for (const auto& p : net_->critic_parameters()) critic.push_back(p.unsafeGetTensorImpl());
+    for (auto& p : net_->parameters())
+      if (std::find(critic.begin(), critic.end(), p.unsafeGetTensorImpl()) == critic.end()) p.mutable_grad().reset();
+  } else {
+    l.total.backward();
+  }
+  ++updates_;
   UpdateStats s;
   s.grad_norm = torch::nn::utils::clip_grad_norm_(net_->parameters(), config_.max_grad_norm);
   optimizer_.step();
@@ -229,6 +241,9 @@ TrainingState load_checkpoint(Learner& learner, const std::string& path) {
   try {
     load_net(learner.net(), weights, path);
     learner.optimizer().load(optim);
+    // The moments go on; the learning rate is this run's (the file holds the old run's).
+    for (auto& group : learner.optimizer().param_groups())
+      static_cast<torch::optim::AdamOptions&>(group.options()).lr(learner.config().learning_rate);
   } catch (const c10::Error& e) {
     fail(path, "does not match the network (" + first_line(e.what_without_backtrace()) + ")");
   }

@@ -331,6 +331,10 @@ int main(int argc, char** argv) {
                  "learning only: subtracted on the last step of an episode a collision ended")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--critic-warmup", o.config.critic_warmup,
+                 "the first N updates train the critic head alone (for a fine-tune on a new task)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   if (namespaces.empty()) namespaces.push_back("/");

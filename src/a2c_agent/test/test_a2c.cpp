@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -136,6 +137,49 @@ TEST_F(A2C, AResumedCheckpointContinuesExactlyAsTheRunItCameFrom) {
   b.update(r, {0, 0});
   const auto pa = a.net()->parameters(), pb = b.net()->parameters();
   for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+}
+
+TEST_F(A2C, ACriticWarmupMovesTheCriticHeadAloneThenEverything) {
+  torch::manual_seed(8);
+  const Rollout r = fixed_rollout(tiny(), 4, 2);
+  A2CConfig cfg;
+  cfg.critic_warmup = 2;
+  Learner learner(A2CNet(tiny()), cfg);
+  std::vector<const torch::TensorImpl*> critic;
+  for (const auto& p : learner.net()->critic_parameters()) critic.push_back(p.unsafeGetTensorImpl());
+  ASSERT_EQ(critic.size(), 2u);
+  auto snapshot = [&] {
+    std::vector<torch::Tensor> w;
+    for (const auto& p : learner.net()->parameters()) w.push_back(p.detach().clone());
+    return w;
+  };
+  for (int u = 0; u < 3; ++u) {
+    const auto before = snapshot();
+    learner.update(r, {0.3f, -0.2f});
+    const auto params = learner.net()->parameters();
+    std::size_t moved_critic = 0, moved_other = 0;
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      const bool is_critic = std::find(critic.begin(), critic.end(), params[i].unsafeGetTensorImpl()) != critic.end();
+      if (!torch::equal(before[i], params[i])) ++(is_critic ? moved_critic : moved_other);
+    }
+    EXPECT_EQ(moved_critic, 2u) << "update " << u;
+    if (u < 2) EXPECT_EQ(moved_other, 0u) << "update " << u << " is in the warm-up: only the critic head moves";
+    else EXPECT_EQ(moved_other, params.size() - 2) << "after the warm-up every parameter moves";
+  }
+  EXPECT_EQ(learner.updates(), 3);
+}
+
+TEST_F(A2C, AResumedLearnerTakesItsOwnLearningRate) {
+  const std::string path = (dir_ / "latest.pt").string();
+  Learner a(A2CNet(tiny()), A2CConfig{});
+  a.update(fixed_rollout(tiny(), 4, 2), {0, 0});
+  save_checkpoint(a, TrainingState{}, path);
+  A2CConfig faster;
+  faster.learning_rate = 5e-4;
+  Learner b(A2CNet(tiny()), faster);
+  load_checkpoint(b, path);
+  for (auto& group : b.optimizer().param_groups())
+    EXPECT_DOUBLE_EQ(static_cast<torch::optim::AdamOptions&>(group.options()).lr(), 5e-4);
 }
 
 TEST_F(A2C, PolicyFilesRoundTripAndActGreedily) {

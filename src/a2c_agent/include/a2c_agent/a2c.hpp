@@ -29,6 +29,10 @@ struct A2CConfig {
   /// ...and the last step of an episode a collision ended costs this much more. The
   /// paper's: none.
   double collision_penalty = 0.0;
+  /// The first this many updates of a learner train the critic head alone (the actor and
+  /// the shared encoder stay as they are): a fine-tune on a new task or reward lets the
+  /// critic catch up before its advantages move the policy. The paper's: none.
+  std::int64_t critic_warmup = 0;
 };
 
 struct Losses {
@@ -67,11 +71,14 @@ class Learner {
   A2CNet& net() { return net_; }
   torch::optim::Adam& optimizer() { return optimizer_; }
   const A2CConfig& config() const { return config_; }
+  /// Updates this learner has made (a resumed one counts from 0 again).
+  std::int64_t updates() const { return updates_; }
 
  private:
   A2CNet net_;
   A2CConfig config_;
   torch::optim::Adam optimizer_;
+  std::int64_t updates_ = 0;
 };
 
 /// An action from logits [A]: the arg max when greedy, else a draw from the softmax.

@@ -40,6 +40,8 @@ class A2CNetImpl : public torch::nn::Module {
   /// The LSTM and both heads on encoded features.
   StepOutput recur(const torch::Tensor& features, const LstmState& state);
   LstmState initial_state(std::int64_t batch) const;
+  /// The critic head's weight and bias (what a critic warm-up trains).
+  std::vector<torch::Tensor> critic_parameters() { return critic_->parameters(); }
   const NetConfig& config() const { return config_; }
   /// "conv 4 x 3x3/2 x 32, LSTM 256, 3 actions: 2,394,820 parameters" or the like.
   std::string describe();
