@@ -975,7 +975,7 @@ int main(int argc, char** argv) {
   double heartbeat_timeout = 10.0;
   double stall_timeout = 60.0;
   int envs = 0;
-  double lr = 1e-4, entropy = 0.01, reward_scale = 0.1;
+  double lr = 1e-4, entropy = 0.01, reward_scale = 0.1, max_grad_norm = 40.0;
   int rollout = 20, checkpoint_every = 50;
   double realtime = 0.0;
   for (CLI::App* sub : {eval, demo}) {
@@ -1009,6 +1009,9 @@ int main(int argc, char** argv) {
   train->add_option("--resume", resume, "a checkpoint (RUN/agent/latest.pt) to go on from")->check(CLI::ExistingFile);
   train->add_option("--lr", lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
   train->add_option("--entropy", entropy, "entropy bonus")->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  train->add_option("--max-grad-norm", max_grad_norm, "gradient norm clip")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   train->add_option("--rollout", rollout, "steps per environment between updates")->capture_default_str()->check(CLI::Range(1, 10000));
   train->add_option("--reward-scale", reward_scale, "rewards are multiplied by this for learning")
       ->capture_default_str()
@@ -1112,11 +1115,12 @@ int main(int argc, char** argv) {
       policy = "a2c";
       auto exact = [](double v) {  // std::to_string would print 1e-7 as 0.000000
         char b[32];
-        std::snprintf(b, sizeof b, "%.17g", v);
+        std::snprintf(b, sizeof b, "%.15g", v);
         return std::string(b);
       };
       settings.agent_args = {"--lr", exact(lr), "--entropy", exact(entropy),
                              "--rollout", std::to_string(rollout), "--reward-scale", exact(reward_scale),
+                             "--max-grad-norm", exact(max_grad_norm),
                              "--checkpoint-every", std::to_string(checkpoint_every),
                              "--collision-penalty", exact(collision_penalty),
                              "--critic-warmup", std::to_string(critic_warmup)};
