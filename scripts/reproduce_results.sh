@@ -1,8 +1,9 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|shipped|curriculum|randomized|all] [SEEDS="1 2 3"]
-# (shipped trains the run curriculum and randomized start from).
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|all] [SEEDS="1 2 3"]
+# (each part trains the runs it starts from when they are not there: shipped is
+# paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
 # plots/ and episodes.csv. Wall times are printed per run and kept in PART.times.
 set -euo pipefail
@@ -42,29 +43,31 @@ paper() {
   done
 }
 
-# The shipped policy's run: the paper's setup for 250,000 environment steps, seed 1; the
-# shipped file is its policy.pt with 16-bit weights.
-shipped() {
+# The paper's setup for 250,000 environment steps, seed 1 (the first shipped policy, and
+# where every fine-tune below starts).
+paper250k() {
   local run=paper-250k-s1
   [ -e "$out/$run/agent/policy.pt" ] ||
     timed "$run" orchestrator train train_base_square --steps 250000 --episodes 1000000 --seed 1 --out "$out/$run"
-  a2c_agent --mode eval --policy "$out/$run/agent/policy.pt" --export-half "$out/follow_a2c.pt"
-  suite shipped "$out/follow_a2c.pt"
-  suite shipped-sampled "$out/follow_a2c.pt" --sample
+  a2c_agent --mode eval --policy "$out/$run/agent/policy.pt" --export-half "$out/paper-250k-s1.pt"
+  suite paper250k "$out/paper-250k-s1.pt"
+  suite paper250k-sampled "$out/paper-250k-s1.pt" --sample
 }
 
-# Run E of docs/results.md: that checkpoint fine-tuned on the curriculum, learning from
+# Run E of docs/results.md: the 250,000-step checkpoint fine-tuned on the curriculum, learning from
 # Eq. 1 floored at -5 with 100 more off a collision's step.
 curriculum() {
+  [ -e "$out/paper-250k-s1/agent/latest.pt" ] || paper250k
   [ -e "$out/curriculum-e/agent/policy.pt" ] ||
     timed curriculum-e orchestrator train train_curriculum --resume "$out/paper-250k-s1/agent/latest.pt" \
       --steps 80000 --episodes 1000000 --seed 1 --reward-floor -5 --collision-penalty 100 --out "$out/curriculum-e"
   suite curriculum-e-eval "$out/curriculum-e/agent/policy.pt"
 }
 
-# Run F of docs/results.md: that checkpoint fine-tuned with domain randomisation,
-# 100,000 then 120,000 steps.
+# Run F of docs/results.md: the 250,000-step checkpoint fine-tuned with domain
+# randomisation, 100,000 then 120,000 steps.
 randomized() {
+  [ -e "$out/paper-250k-s1/agent/latest.pt" ] || paper250k
   [ -e "$out/randomized-a/agent/latest.pt" ] ||
     timed randomized-a orchestrator train train_randomized --steps 100000 --episodes 1000000 --seed 1 \
       --resume "$out/paper-250k-s1/agent/latest.pt" --out "$out/randomized-a"
@@ -74,12 +77,35 @@ randomized() {
   suite randomized-eval "$out/randomized-b/agent/policy.pt"
 }
 
+# The shipped policy, run L of docs/results.md: run F's checkpoint trained on with domain
+# randomisation and the gradient norm clipped at 5 for 150,000 steps; the shipped file is
+# its policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more) and L's seed 2.
+shipped() {
+  [ -e "$out/randomized-b/agent/latest.pt" ] || randomized
+  [ -e "$out/clipped-l/agent/latest.pt" ] ||
+    timed clipped-l orchestrator train train_randomized --steps 150000 --episodes 1000000 --seed 1 --max-grad-norm 5 \
+      --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l"
+  suite clipped-l-eval "$out/clipped-l/agent/policy.pt"
+  [ -e "$out/clipped-l-b/agent/policy.pt" ] ||
+    timed clipped-l-b orchestrator train train_randomized --steps 150000 --episodes 1000000 --seed 1 --max-grad-norm 5 \
+      --resume "$out/clipped-l/agent/latest.pt" --out "$out/clipped-l-b"
+  suite clipped-l-b-eval "$out/clipped-l-b/agent/policy.pt"
+  [ -e "$out/clipped-l-s2/agent/policy.pt" ] ||
+    timed clipped-l-s2 orchestrator train train_randomized --steps 150000 --episodes 1000000 --seed 2 --max-grad-norm 5 \
+      --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l-s2"
+  suite clipped-l-s2-eval "$out/clipped-l-s2/agent/policy.pt"
+  a2c_agent --mode eval --policy "$out/clipped-l/agent/policy.pt" --export-half "$out/follow_a2c.pt"
+  suite shipped "$out/follow_a2c.pt"
+  suite shipped-sampled "$out/follow_a2c.pt" --sample
+}
+
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
-  shipped) shipped ;;
+  paper250k) paper250k ;;
   curriculum) curriculum ;;
   randomized) randomized ;;
-  all) baselines; paper; shipped; curriculum; randomized ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, shipped, curriculum, randomized or all)" >&2; exit 2 ;;
+  shipped) shipped ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped or all)" >&2; exit 2 ;;
 esac
