@@ -79,7 +79,7 @@ randomized() {
 
 # The shipped policy, run L of docs/results.md: run F's checkpoint trained on with domain
 # randomisation and the gradient norm clipped at 5 for 150,000 steps; the shipped file is
-# its policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more) and L's seed 2.
+# its policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more) and L's seeds 2 and 3.
 shipped() {
   [ -e "$out/randomized-b/agent/latest.pt" ] || randomized
   [ -e "$out/clipped-l/agent/latest.pt" ] ||
@@ -94,6 +94,10 @@ shipped() {
     timed clipped-l-s2 orchestrator train train_randomized --steps 150000 --episodes 1000000 --seed 2 --max-grad-norm 5 \
       --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l-s2"
   suite clipped-l-s2-eval "$out/clipped-l-s2/agent/policy.pt"
+  [ -e "$out/clipped-l-s3/agent/policy.pt" ] ||
+    timed clipped-l-s3 orchestrator train train_randomized --steps 150000 --episodes 1000000 --seed 3 --max-grad-norm 5 \
+      --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l-s3"
+  suite clipped-l-s3-eval "$out/clipped-l-s3/agent/policy.pt"
   a2c_agent --mode eval --policy "$out/clipped-l/agent/policy.pt" --export-half "$out/follow_a2c.pt"
   suite shipped "$out/follow_a2c.pt"
   suite shipped-sampled "$out/follow_a2c.pt" --sample
