@@ -79,7 +79,8 @@ randomized() {
 
 # The shipped policy, run L of docs/results.md: run F's checkpoint trained on with domain
 # randomisation and the gradient norm clipped at 5 for 150,000 steps; the shipped file is
-# its policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more) and L's seeds 2 and 3.
+# its policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more), L's seeds 2 and
+# 3, and M (L on the acute turns).
 shipped() {
   [ -e "$out/randomized-b/agent/latest.pt" ] || randomized
   [ -e "$out/clipped-l/agent/latest.pt" ] ||
@@ -98,6 +99,10 @@ shipped() {
     timed clipped-l-s3 orchestrator train train_randomized --steps 150000 --episodes 1000000 --seed 3 --max-grad-norm 5 \
       --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l-s3"
   suite clipped-l-s3-eval "$out/clipped-l-s3/agent/policy.pt"
+  [ -e "$out/turns-m/agent/policy.pt" ] ||  # run M, again: L on the acute turns
+    timed turns-m orchestrator train scenarios/train_randomized_turns.yaml --steps 150000 --episodes 1000000 --seed 1 \
+      --max-grad-norm 5 --critic-warmup 50 --resume "$out/clipped-l/agent/latest.pt" --out "$out/turns-m"
+  suite turns-m-eval "$out/turns-m/agent/policy.pt"
   a2c_agent --mode eval --policy "$out/clipped-l/agent/policy.pt" --export-half "$out/follow_a2c.pt"
   suite shipped "$out/follow_a2c.pt"
   suite shipped-sampled "$out/follow_a2c.pt" --sample
