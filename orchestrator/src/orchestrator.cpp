@@ -418,13 +418,7 @@ class Run {
       if (!involved) continue;
       std::fprintf(stderr, "\norchestrator: %s %s during episode %u (attempt %u) in %s: restarting it, the episode runs again\n",
                    p.name.c_str(), why.c_str(), env.episode, env.attempt, env.ns.c_str());
-      log_ << "{\"event\":\"retry\",\"env\":\"" << env.ns << "\",\"episode\":" << env.episode
-           << ",\"attempt\":" << env.attempt << ",\"node\":\"" << p.name << "\",\"reason\":\"" << why << "\"}\n"
-           << std::flush;
-      ++retried_;
-      ++env.attempt;
-      env.phase = Phase::kResetting;
-      env.resend = Clock::now();
+      run_again(env, p.name, why);
       interrupted = true;
     }
     if (!interrupted) {  // between episodes: nothing to run again, but the restart is on record
@@ -465,13 +459,19 @@ class Run {
       std::snprintf(why, sizeof why, "no step for %.0f s", settings_.stall_timeout);
       std::fprintf(stderr, "\norchestrator: episode %u (attempt %u) in %s stalled, %s: it runs again\n", env.episode,
                    env.attempt, env.ns.c_str(), why);
-      log_ << "{\"event\":\"retry\",\"env\":\"" << env.ns << "\",\"episode\":" << env.episode
-           << ",\"attempt\":" << env.attempt << ",\"node\":\"\",\"reason\":\"stalled, " << why << "\"}\n"
-           << std::flush;
-      ++retried_;
-      ++env.attempt;
-      begin_reset(env);
+      run_again(env, "", std::string("stalled, ") + why);
     }
+  }
+
+  // The episode of `env` is abandoned and runs again as its next attempt, on record in
+  // run_log.jsonl with the node that failed (none for a stall) and why.
+  void run_again(Env& env, const std::string& node, const std::string& reason) {
+    log_ << "{\"event\":\"retry\",\"env\":\"" << env.ns << "\",\"episode\":" << env.episode
+         << ",\"attempt\":" << env.attempt << ",\"node\":\"" << node << "\",\"reason\":\"" << reason << "\"}\n"
+         << std::flush;
+    ++retried_;
+    ++env.attempt;
+    begin_reset(env);
   }
 
   // Waits until no survivor counts an endpoint of `dead` as matched (or 3 leases passed).
