@@ -49,6 +49,50 @@ std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {
   return out;
 }
 
+// The step rewards of /env0 in a DDS domain of the test's choosing, heard before the run
+// starts: a test acts on a run's processes at a step it names.
+class StepListener {
+ public:
+  explicit StepListener(int domain)
+      : participant_(options(domain)),
+        rewards_(participant_.make_reader<follow_msgs::msg::StepRewardPubSubType>(
+            "/env0/" + std::string(follow::topics::kStepReward), follow::dds::QosPreset::kDefault, 64)) {}
+  /// Once `step` of `episode` is judged, sends `sig` to the children of `parent` named
+  /// `comm`; the ones it reached (none if that step did not come within 60 s).
+  std::vector<pid_t> signal_at(std::uint32_t episode, std::uint32_t step, pid_t parent, const std::string& comm,
+                               int sig) {
+    const auto deadline = std::chrono::steady_clock::now() + 60s;
+    std::vector<pid_t> hit;
+    follow_msgs::msg::StepReward r;
+    while (hit.empty() && std::chrono::steady_clock::now() < deadline) {
+      while (hit.empty() && rewards_.take(r))
+        if (r.episode() == episode && r.step() == step)
+          for (pid_t p : children_named(parent, comm))
+            if (::kill(p, sig) == 0) hit.push_back(p);
+      rewards_.wait_for_data(20ms);
+    }
+    return hit;
+  }
+
+ private:
+  static follow::dds::ParticipantOptions options(int domain) {
+    follow::dds::ParticipantOptions po;
+    po.name = "test_listener";
+    po.domain_id = domain;
+    po.localhost_only = true;
+    return po;
+  }
+  follow::dds::Participant participant_;
+  follow::dds::Reader<follow_msgs::msg::StepRewardPubSubType> rewards_;
+};
+
+// The attempts on record for each episode of a run's CSV lines.
+std::map<std::uint32_t, std::set<std::uint32_t>> attempts_of(const std::vector<follow::reward::EpisodeMetrics>& episodes) {
+  std::map<std::uint32_t, std::set<std::uint32_t>> attempts;
+  for (const auto& e : episodes) attempts[e.id.episode].insert(e.id.attempt);
+  return attempts;
+}
+
 class Orchestrator : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -94,32 +138,17 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   // the first episode reaches the CSV could land between two episodes, where the restart
   // interrupts none.)
   const int domain = 140 + static_cast<int>(getpid() % 80);
-  follow::dds::ParticipantOptions po;
-  po.name = "test_listener";
-  po.domain_id = domain;
-  po.localhost_only = true;
-  follow::dds::Participant listener(po);
-  auto rewards = listener.make_reader<follow_msgs::msg::StepRewardPubSubType>(
-      "/env0/" + std::string(follow::topics::kStepReward), follow::dds::QosPreset::kDefault, 64);
+  StepListener listener(domain);
   auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--out", dir_.string()},
                    domain);
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  bool killed = false;
-  follow_msgs::msg::StepReward r;
-  while (!killed && std::chrono::steady_clock::now() < deadline) {
-    while (!killed && rewards.take(r))
-      if (r.episode() == 1 && r.step() == 20)
-        for (pid_t p : children_named(run.pid(), "sim_bridge")) killed = ::kill(p, SIGKILL) == 0;
-    rewards.wait_for_data(20ms);
-  }
-  ASSERT_TRUE(killed) << "never heard step 20 of episode 1, or found no sim_bridge to kill";
+  ASSERT_FALSE(listener.signal_at(1, 20, run.pid(), "sim_bridge", SIGKILL).empty())
+      << "never heard step 20 of episode 1, or found no sim_bridge to kill";
   const auto status = run.wait_for(120s);
   ASSERT_TRUE(status.has_value() && status->ok()) << (status ? status->describe() : "did not finish");
   // Every episode is there once as a finished attempt (an abandoned attempt can also be
   // on disk if it ended as the node died; the report keeps the latest attempt).
   const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
-  std::map<std::uint32_t, std::set<std::uint32_t>> attempts;
-  for (const auto& e : csv.episodes) attempts[e.id.episode].insert(e.id.attempt);
+  const auto attempts = attempts_of(csv.episodes);
   ASSERT_EQ(attempts.size(), 4u);
   for (std::uint32_t e = 0; e < 4; ++e) ASSERT_TRUE(attempts.count(e)) << "episode " << e << " lost";
   EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | 4 |"), std::string::npos) << slurp(dir_ / "report.md");
@@ -138,26 +167,11 @@ TEST_F(Orchestrator, AStalledEpisodeRunsAgain) {
   // timeout but well inside the heartbeat timeout: every node is alive, nothing steps. The
   // episode runs again as its next attempt, and the run ends with every episode once.
   const int domain = 140 + static_cast<int>((getpid() + 40) % 80);
-  follow::dds::ParticipantOptions po;
-  po.name = "test_listener";
-  po.domain_id = domain;
-  po.localhost_only = true;
-  follow::dds::Participant listener(po);
-  auto rewards = listener.make_reader<follow_msgs::msg::StepRewardPubSubType>(
-      "/env0/" + std::string(follow::topics::kStepReward), follow::dds::QosPreset::kDefault, 64);
+  StepListener listener(domain);
   auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "3", "--stall-timeout", "3",
                     "--heartbeat-timeout", "120", "--out", dir_.string()},
                    domain);
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  std::vector<pid_t> frozen;
-  follow_msgs::msg::StepReward r;
-  while (frozen.empty() && std::chrono::steady_clock::now() < deadline) {
-    while (frozen.empty() && rewards.take(r))
-      if (r.episode() == 1 && r.step() == 20)
-        for (pid_t p : children_named(run.pid(), "baseline_policy"))
-          if (::kill(p, SIGSTOP) == 0) frozen.push_back(p);
-    rewards.wait_for_data(20ms);
-  }
+  const std::vector<pid_t> frozen = listener.signal_at(1, 20, run.pid(), "baseline_policy", SIGSTOP);
   ASSERT_FALSE(frozen.empty()) << "never heard step 20 of episode 1, or found no policy to freeze";
   std::this_thread::sleep_for(6s);
   for (pid_t p : frozen) ::kill(p, SIGCONT);
@@ -166,8 +180,7 @@ TEST_F(Orchestrator, AStalledEpisodeRunsAgain) {
   const std::string log = slurp(dir_ / "run_log.jsonl");
   EXPECT_NE(log.find("\"reason\":\"stalled"), std::string::npos) << log;
   const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
-  std::map<std::uint32_t, std::set<std::uint32_t>> attempts;
-  for (const auto& e : csv.episodes) attempts[e.id.episode].insert(e.id.attempt);
+  auto attempts = attempts_of(csv.episodes);
   ASSERT_EQ(attempts.size(), 3u);
   EXPECT_GT(attempts[1].count(1), 0u) << "the stalled episode should be recorded as attempt 1";
   for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
