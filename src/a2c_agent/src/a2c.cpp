@@ -1,6 +1,7 @@
 #include "a2c_agent/a2c.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -90,6 +91,16 @@ Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, cons
   return l;
 }
 
+std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double robot_yaw, double person_x,
+                                          double person_y, double person_yaw) {
+  const double dx = person_x - robot_x, dy = person_y - robot_y;
+  const double c = std::cos(robot_yaw), s = std::sin(robot_yaw);
+  auto scaled = [](double v) { return static_cast<float>(std::clamp(v, -6.0, 6.0) / 4.0); };
+  const double heading = person_yaw - robot_yaw;
+  return {scaled(c * dx + s * dy), scaled(-s * dx + c * dy), static_cast<float>(std::cos(heading)),
+          static_cast<float>(std::sin(heading))};
+}
+
 Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, std::int64_t width)
     : steps(steps_),
       envs(envs_),
@@ -97,12 +108,20 @@ Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, s
       starts(torch::zeros({steps_, envs_}, torch::kBool)),
       actions(torch::zeros({steps_, envs_}, torch::kInt64)),
       rewards(static_cast<std::size_t>(steps_ * envs_)),
-      dones(static_cast<std::size_t>(steps_ * envs_)) {}
+      dones(static_cast<std::size_t>(steps_ * envs_)),
+      aux_targets(torch::zeros({steps_, envs_, kAuxTargets}, torch::kFloat32)),
+      aux_known(torch::zeros({steps_, envs_}, torch::kFloat32)) {}
 
 Learner::Learner(A2CNet net, const A2CConfig& config)
     : net_(std::move(net)),
       config_(config),
-      optimizer_(net_->parameters(), torch::optim::AdamOptions(config.learning_rate)) {}
+      optimizer_(net_->parameters(), torch::optim::AdamOptions(config.learning_rate)) {
+  if (config_.aux_coef > 0.0f) {
+    aux_ = torch::nn::Linear(net_->config().hidden, kAuxTargets);
+    aux_optimizer_ = std::make_unique<torch::optim::Adam>(aux_->parameters(),
+                                                          torch::optim::AdamOptions(config.learning_rate));
+  }
+}
 
 UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstrap) {
   const std::int64_t T = r.steps, N = r.envs;
@@ -111,13 +130,14 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const torch::Tensor obs = frames_to_input(r.frames.reshape({T * N, c.height, c.width, 3}));
   const torch::Tensor features = net_->encode(obs).reshape({T, N, -1});
   LstmState state = r.initial;
-  std::vector<torch::Tensor> logits, values;
+  std::vector<torch::Tensor> logits, values, hidden;
   for (std::int64_t t = 0; t < T; ++t) {
     state = mask_state(state, r.starts[t]);
     StepOutput out = net_->recur(features[t], state);
     state = out.state;
     logits.push_back(out.logits);
     values.push_back(out.value);
+    hidden.push_back(out.state.h);
   }
   const std::vector<float> returns =
       n_step_returns(r.rewards, r.dones, bootstrap, config_.gamma, static_cast<std::size_t>(T), static_cast<std::size_t>(N));
@@ -125,6 +145,17 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const Losses l = a2c_losses(torch::stack(logits).reshape({T * N, -1}), torch::stack(values).reshape({T * N}),
                               r.actions.reshape({T * N}), R, config_);
   optimizer_.zero_grad();
+  torch::Tensor aux_loss;
+  if (aux_) {
+    // Squared error summed over the targets, averaged over the steps that have a label.
+    aux_optimizer_->zero_grad();
+    const torch::Tensor known = r.aux_known.reshape({T * N});
+    const torch::Tensor err = (aux_->forward(torch::stack(hidden).reshape({T * N, -1})) -
+                               r.aux_targets.reshape({T * N, kAuxTargets}))
+                                  .pow(2)
+                                  .sum(-1);
+    aux_loss = (err * known).sum() / known.sum().clamp_min(1.0);
+  }
   if (updates_ < config_.critic_warmup) {
     // The critic head alone: every other gradient is dropped (Adam skips a parameter with
     // none, so its moments do not move it either).
@@ -133,6 +164,8 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
     for (const auto& p : net_->critic_parameters()) critic.push_back(p.unsafeGetTensorImpl());
     for (auto& p : net_->parameters())
       if (std::find(critic.begin(), critic.end(), p.unsafeGetTensorImpl()) == critic.end()) p.mutable_grad().reset();
+  } else if (aux_) {
+    (l.total + config_.aux_coef * aux_loss).backward();
   } else {
     l.total.backward();
   }
@@ -140,6 +173,13 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   UpdateStats s;
   s.grad_norm = torch::nn::utils::clip_grad_norm_(net_->parameters(), config_.max_grad_norm);
   optimizer_.step();
+  if (aux_) {
+    if (updates_ > config_.critic_warmup) {
+      torch::nn::utils::clip_grad_norm_(aux_->parameters(), config_.max_grad_norm);
+      aux_optimizer_->step();
+    }
+    s.aux_loss = aux_loss.item<double>();
+  }
   s.policy_loss = l.policy.item<double>();
   s.value_loss = l.value.item<double>();
   s.entropy = l.entropy.item<double>();
@@ -217,6 +257,13 @@ void save_checkpoint(Learner& learner, const TrainingState& st, const std::strin
   archive.write("net", weights);
   learner.optimizer().save(optim);
   archive.write("optimizer", optim);
+  if (learner.aux_head()) {
+    torch::serialize::OutputArchive aux, aux_optim;
+    learner.aux_head()->save(aux);
+    archive.write("aux_head", aux);
+    learner.aux_optimizer()->save(aux_optim);
+    archive.write("aux_optimizer", aux_optim);
+  }
   archive.write("counters", torch::tensor({static_cast<std::int64_t>(st.episodes),
                                            static_cast<std::int64_t>(st.env_steps),
                                            static_cast<std::int64_t>(st.updates)},
@@ -244,6 +291,13 @@ TrainingState load_checkpoint(Learner& learner, const std::string& path) {
     // The moments go on; the learning rate is this run's (the file holds the old run's).
     for (auto& group : learner.optimizer().param_groups())
       static_cast<torch::optim::AdamOptions&>(group.options()).lr(learner.config().learning_rate);
+    torch::serialize::InputArchive aux, aux_optim;
+    if (learner.aux_head() && archive.try_read("aux_head", aux) && archive.try_read("aux_optimizer", aux_optim)) {
+      learner.aux_head()->load(aux);
+      learner.aux_optimizer()->load(aux_optim);
+      for (auto& group : learner.aux_optimizer()->param_groups())
+        static_cast<torch::optim::AdamOptions&>(group.options()).lr(learner.config().learning_rate);
+    }
   } catch (const c10::Error& e) {
     fail(path, "does not match the network (" + first_line(e.what_without_backtrace()) + ")");
   }

@@ -169,6 +169,94 @@ TEST_F(A2C, ACriticWarmupMovesTheCriticHeadAloneThenEverything) {
   EXPECT_EQ(learner.updates(), 3);
 }
 
+TEST_F(A2C, TheAuxiliaryTargetIsThePersonInTheRobotFrame) {
+  // Robot at (1, 1) facing +y; the person 2 m ahead of it, walking toward it.
+  const auto t = aux_target(1.0, 1.0, M_PI / 2, 1.0, 3.0, -M_PI / 2);
+  EXPECT_NEAR(t[0], 0.5f, 1e-6);  // 2 m ahead, / 4
+  EXPECT_NEAR(t[1], 0.0f, 1e-6);
+  EXPECT_NEAR(t[2], -1.0f, 1e-6);  // heading toward the robot
+  EXPECT_NEAR(t[3], 0.0f, 1e-6);
+  // 1 m to the robot's left, walking the way it faces; far positions are clipped at 6 m.
+  const auto left = aux_target(0.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+  EXPECT_NEAR(left[1], 0.25f, 1e-6);
+  EXPECT_NEAR(left[2], 1.0f, 1e-6);
+  EXPECT_NEAR(aux_target(0.0, 0.0, 0.0, -20.0, 0.0, 0.0)[0], -1.5f, 1e-6);
+}
+
+// A rollout whose auxiliary labels depend on the frames (their mean brightness), with
+// environment 1's steps unlabelled and holding labels that would blow the loss up.
+Rollout labelled_rollout(const NetConfig& c, std::int64_t T, std::int64_t N) {
+  Rollout r = fixed_rollout(c, T, N);
+  const torch::Tensor brightness = r.frames.to(torch::kFloat32).mean({2, 3, 4}) / 255.0f;  // [T, N]
+  r.aux_targets = torch::stack({brightness, -brightness, torch::ones_like(brightness), torch::zeros_like(brightness)}, -1);
+  r.aux_known.fill_(1.0f);
+  r.aux_known.select(1, 1).fill_(0.0f);
+  r.aux_targets.select(1, 1).fill_(1000.0f);
+  return r;
+}
+
+TEST_F(A2C, TheAuxiliaryHeadLearnsItsLabelsAndShapesTheEncoder) {
+  const Rollout r = labelled_rollout(tiny(), 6, 3);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  A2CConfig cfg;
+  cfg.learning_rate = 3e-3;
+  cfg.aux_coef = 1.0f;
+  torch::manual_seed(4);
+  Learner learner(A2CNet(tiny()), cfg);
+  ASSERT_TRUE(learner.aux_head());
+  const UpdateStats first = learner.update(r, bootstrap);
+  EXPECT_LT(first.aux_loss, 100.0) << "the unlabelled environment's labels count";
+  UpdateStats last;
+  for (int i = 0; i < 200; ++i) last = learner.update(r, bootstrap);
+  EXPECT_LT(last.aux_loss, 0.05 * first.aux_loss) << first.aux_loss << " -> " << last.aux_loss;
+
+  // The same update without the auxiliary loss moves the encoder otherwise.
+  auto encoder_after_one_update = [&](float coef) {
+    A2CConfig c;
+    c.aux_coef = coef;
+    torch::manual_seed(4);
+    Learner l(A2CNet(tiny()), c);
+    l.update(r, bootstrap);
+    return l.net()->parameters().front().detach().clone();
+  };
+  EXPECT_FALSE(torch::equal(encoder_after_one_update(0.0f), encoder_after_one_update(1.0f)));
+  A2CConfig none;
+  Learner plain(A2CNet(tiny()), none);
+  EXPECT_FALSE(plain.aux_head());
+  EXPECT_EQ(plain.update(r, bootstrap).aux_loss, 0.0);
+}
+
+TEST_F(A2C, CheckpointsCarryTheAuxiliaryHeadAndLoadEitherWay) {
+  const Rollout r = labelled_rollout(tiny(), 4, 2);
+  A2CConfig aux;
+  aux.aux_coef = 0.5f;
+  torch::manual_seed(6);
+  Learner a(A2CNet(tiny()), aux);
+  a.update(r, {0, 0});
+  const std::string with = (dir_ / "with.pt").string(), without = (dir_ / "without.pt").string();
+  save_checkpoint(a, TrainingState{}, with);
+
+  torch::manual_seed(60);
+  Learner b(A2CNet(tiny()), aux);
+  load_checkpoint(b, with);
+  EXPECT_TRUE(torch::equal(a.aux_head()->weight, b.aux_head()->weight));
+  a.update(r, {0, 0});
+  b.update(r, {0, 0});
+  EXPECT_TRUE(torch::equal(a.aux_head()->weight, b.aux_head()->weight));
+  const auto pa = a.net()->parameters(), pb = b.net()->parameters();
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::equal(pa[i], pb[i])) << "parameter " << i;
+
+  // A learner without the head ignores it in the file; one with it starts it afresh from
+  // a checkpoint without one.
+  Learner plain(A2CNet(tiny()), A2CConfig{});
+  EXPECT_NO_THROW(load_checkpoint(plain, with));
+  save_checkpoint(plain, TrainingState{}, without);
+  Learner fresh(A2CNet(tiny()), aux);
+  EXPECT_NO_THROW(load_checkpoint(fresh, without));
+  EXPECT_TRUE(torch::equal(fresh.net()->parameters().front(), plain.net()->parameters().front()));
+  EXPECT_GT(fresh.update(r, {0, 0}).aux_loss, 0.0);
+}
+
 TEST_F(A2C, AResumedLearnerTakesItsOwnLearningRate) {
   const std::string path = (dir_ / "latest.pt").string();
   Learner a(A2CNet(tiny()), A2CConfig{});

@@ -6,8 +6,10 @@
 // episode starts. Every number configurable; Table 3's values are the defaults.
 #include <torch/torch.h>
 
+#include <array>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -33,7 +35,21 @@ struct A2CConfig {
   /// the shared encoder stay as they are): a fine-tune on a new task or reward lets the
   /// critic catch up before its advantages move the policy. The paper's: none.
   std::int64_t critic_warmup = 0;
+  /// Learning only: weight of an auxiliary loss in which a head on the LSTM's output
+  /// predicts the person's pose relative to the robot (aux_target) from the frames seen so
+  /// far, with the simulator's ground truth as the label. It shapes what the encoder
+  /// learns to see; the policy still acts on frames alone, and the head is not part of a
+  /// policy file. The paper's: none (0).
+  float aux_coef = 0.0f;
 };
+
+/// What the auxiliary head predicts, per step: the person's position in the robot frame
+/// (x ahead, y to the left), each clipped to +-6 m and divided by 4, and the cosine and
+/// sine of the person's heading relative to the robot's (walking away: cos 1; toward:
+/// cos -1).
+constexpr std::int64_t kAuxTargets = 4;
+std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double robot_yaw, double person_x,
+                                          double person_y, double person_yaw);
 
 struct Losses {
   torch::Tensor policy;   ///< -mean(A * log pi(a|s)), A detached
@@ -56,10 +72,13 @@ struct Rollout {
   std::vector<float> rewards;  ///< T x N, time-major, already scaled
   std::vector<float> dones;    ///< T x N: the episode ended with this step's transition
   LstmState initial;           ///< the LSTM state before step 0, detached
+  torch::Tensor aux_targets;   ///< [T, N, kAuxTargets] float: aux_target of each frame
+  torch::Tensor aux_known;     ///< [T, N] float: 1 where aux_targets holds a label
 };
 
 struct UpdateStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, grad_norm = 0, mean_return = 0;
+  double aux_loss = 0;  ///< 0 without the auxiliary head
 };
 
 class Learner {
@@ -73,11 +92,17 @@ class Learner {
   const A2CConfig& config() const { return config_; }
   /// Updates this learner has made (a resumed one counts from 0 again).
   std::int64_t updates() const { return updates_; }
+  /// The auxiliary head and its own optimizer (so that checkpoints without one still
+  /// load); null unless config().aux_coef > 0.
+  torch::nn::Linear& aux_head() { return aux_; }
+  torch::optim::Adam* aux_optimizer() { return aux_optimizer_.get(); }
 
  private:
   A2CNet net_;
   A2CConfig config_;
   torch::optim::Adam optimizer_;
+  torch::nn::Linear aux_{nullptr};
+  std::unique_ptr<torch::optim::Adam> aux_optimizer_;
   std::int64_t updates_ = 0;
 };
 
@@ -100,11 +125,14 @@ void save_policy(A2CNet& net, const std::string& path, bool half = false);
 /// the file and what does not match (not a policy file, other shapes).
 A2CNet load_policy(const std::string& path);
 
-/// Checkpoint: weights, optimizer state and training state, written to a temporary file
-/// and renamed into place, so a killed writer never leaves half a checkpoint.
+/// Checkpoint: weights, optimizer state and training state (and the auxiliary head with its
+/// optimizer, where the learner has one), written to a temporary file and renamed into
+/// place, so a killed writer never leaves half a checkpoint.
 void save_checkpoint(Learner& learner, const TrainingState& state, const std::string& path);
 /// Restores what save_checkpoint wrote into `learner` (same network shape); throws
-/// std::runtime_error with one line naming the file on any mismatch.
+/// std::runtime_error with one line naming the file on any mismatch. A learner with an
+/// auxiliary head resumed from a checkpoint without one starts that head afresh; one
+/// without ignores the head in the file.
 TrainingState load_checkpoint(Learner& learner, const std::string& path);
 
 }  // namespace follow::a2c
