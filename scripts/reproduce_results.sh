@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -77,10 +77,10 @@ randomized() {
   suite randomized-eval "$out/randomized-b/agent/policy.pt"
 }
 
-# The shipped policy, run L of docs/results.md: run F's checkpoint trained on with domain
-# randomisation and the gradient norm clipped at 5 for 150,000 steps; the shipped file is
-# its policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more), L's seeds 2 and
-# 3, and M (L on the acute turns).
+# Run L of docs/results.md (the policy shipped before N-c): run F's checkpoint trained on
+# with domain randomisation and the gradient norm clipped at 5 for 150,000 steps, and its
+# policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more), L's seeds 2 and 3,
+# and M (L on the acute turns).
 shipped() {
   [ -e "$out/randomized-b/agent/latest.pt" ] || randomized
   [ -e "$out/clipped-l/agent/latest.pt" ] ||
@@ -103,7 +103,43 @@ shipped() {
     timed turns-m orchestrator train scenarios/train_randomized_turns.yaml --steps 150000 --episodes 1000000 --seed 1 \
       --max-grad-norm 5 --critic-warmup 50 --resume "$out/clipped-l/agent/latest.pt" --out "$out/turns-m"
   suite turns-m-eval "$out/turns-m/agent/policy.pt"
-  a2c_agent --mode eval --policy "$out/clipped-l/agent/policy.pt" --export-half "$out/follow_a2c.pt"
+  a2c_agent --mode eval --policy "$out/clipped-l/agent/policy.pt" --export-half "$out/follow_a2c_l.pt"
+  suite shipped-l "$out/follow_a2c_l.pt"
+  suite shipped-l-sampled "$out/follow_a2c_l.pt" --sample
+}
+
+# The third round of docs/results.md and the shipped policy: the auxiliary loss from
+# scratch on train_randomized (run P, 350,000 steps); run L trained on with the auxiliary
+# loss in the training room with obstacles and slower people (N, N-b), then with a
+# collision penalty for learning (N-c, the shipped policy; N-d; N-e with the auxiliary
+# weight doubled), 150,000 steps each. The shipped file is N-c's policy.pt with 16-bit
+# weights.
+third() {
+  [ -e "$out/aux-p/agent/policy.pt" ] ||
+    timed aux-p orchestrator train train_randomized --steps 350000 --episodes 1000000 --seed 1 --aux-coef 1 \
+      --out "$out/aux-p"
+  suite aux-p-eval "$out/aux-p/agent/policy.pt"
+  [ -e "$out/clipped-l/agent/latest.pt" ] || shipped
+  [ -e "$out/obstacles-n/agent/latest.pt" ] ||
+    timed obstacles-n orchestrator train train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+      --aux-coef 0.5 --max-grad-norm 5 --resume "$out/clipped-l/agent/latest.pt" --out "$out/obstacles-n"
+  suite obstacles-n-eval "$out/obstacles-n/agent/policy.pt"
+  [ -e "$out/obstacles-n-b/agent/policy.pt" ] ||
+    timed obstacles-n-b orchestrator train train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+      --aux-coef 0.5 --max-grad-norm 5 --resume "$out/obstacles-n/agent/latest.pt" --out "$out/obstacles-n-b"
+  suite obstacles-n-b-eval "$out/obstacles-n-b/agent/policy.pt"
+  local from=obstacles-n-b run aux
+  for run in obstacles-n-c obstacles-n-d obstacles-n-e; do
+    aux=0.5
+    [ "$run" = obstacles-n-e ] && aux=1
+    [ -e "$out/$run/agent/latest.pt" ] ||
+      timed "$run" orchestrator train train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+        --aux-coef "$aux" --max-grad-norm 5 --collision-penalty 100 --resume "$out/$from/agent/latest.pt" \
+        --out "$out/$run"
+    suite "$run-eval" "$out/$run/agent/policy.pt"
+    from=$run
+  done
+  a2c_agent --mode eval --policy "$out/obstacles-n-c/agent/policy.pt" --export-half "$out/follow_a2c.pt"
   suite shipped "$out/follow_a2c.pt"
   suite shipped-sampled "$out/follow_a2c.pt" --sample
 }
@@ -115,6 +151,7 @@ case "$part" in
   curriculum) curriculum ;;
   randomized) randomized ;;
   shipped) shipped ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped or all)" >&2; exit 2 ;;
+  third) third ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third or all)" >&2; exit 2 ;;
 esac
