@@ -171,6 +171,7 @@ struct Env {
   // The running episode's progress (the steps its nodes report) and when it last changed.
   std::uint64_t progress = 0;
   Clock::time_point progress_at{};
+  Clock::time_point reset_since{};  // when the RESET of this episode and attempt was first sent
 };
 
 struct Settings {
@@ -436,16 +437,38 @@ class Run {
     forget_dead(p);
     spawn(p);
     wait_for_nodes();
-    // Nothing stepped while the graph was being mended: no environment counts that as a stall.
-    for (auto& env : envs_) env.progress_at = Clock::now();
+    // Nothing stepped or reset while the graph was being mended: no environment counts that
+    // as a stall.
+    for (auto& env : envs_) env.progress_at = env.reset_since = Clock::now();
   }
 
   // A running episode whose nodes are all alive but that has gone stall_timeout without a
   // step (a message lost between processes, say) runs again as its next attempt, as if a
-  // node had died: without this the whole graph would wait for it for ever.
+  // node had died; a live node that has not handled an episode's RESET within twice that
+  // is restarted. Without these the whole graph would wait for them for ever.
   void check_stalls() {
     const auto now = Clock::now();
     for (auto& env : envs_) {
+      if (env.phase == Phase::kResetting &&
+          now - env.reset_since > 2 * std::chrono::duration<double>(settings_.stall_timeout)) {
+        // A node that still sends heartbeats but has not handled the RESET (sent again every
+        // second) within twice the stall timeout is restarted, as if it had died; the episode
+        // runs again. (Twice: a node paused by the system for a stall timeout, whose episode
+        // was reset meanwhile, gets as long again to catch up.) A silent node is left to the
+        // heartbeat timeout.
+        for (const auto& v : env.views) {
+          if (v.reset_done && v.episode == env.episode && v.attempt == env.attempt) continue;
+          if (now - v.last_heartbeat > 2s) continue;
+          char why[128];
+          std::snprintf(why, sizeof why, "did not handle the RESET within %.0f s (it reports %s)", 2 * settings_.stall_timeout,
+                        v.reset_done ? ("episode " + std::to_string(v.episode) + " attempt " + std::to_string(v.attempt)).c_str()
+                                     : "no RESET handled");
+          v.proc->child->signal(SIGKILL);
+          v.proc->child->wait_for(5s);
+          restart(*v.proc, why);
+          return;  // restart() reset every environment it touched
+        }
+      }
       if (env.phase != Phase::kRunning) continue;
       std::uint64_t progress = 0;
       for (const auto& v : env.views) progress += v.step;
@@ -513,7 +536,7 @@ class Run {
 
   void begin_reset(Env& env) {
     env.phase = Phase::kResetting;
-    env.resend = Clock::now();
+    env.resend = env.reset_since = Clock::now();
   }
 
   // RESET until every node of the environment has handled this episode and attempt (a
