@@ -70,6 +70,11 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
   return archive;
 }
 
+// A loaded Adam state carries the learning rate of the run that saved it: set this run's.
+void take_learning_rate(torch::optim::Adam& optimizer, double lr) {
+  for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
+}
+
 torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path) {
   torch::Tensor t;
   if (!archive.try_read(key, t)) fail(path, "no '" + key + "' in it (not a policy file of this version?)");
@@ -289,14 +294,12 @@ TrainingState load_checkpoint(Learner& learner, const std::string& path) {
     load_net(learner.net(), weights, path);
     learner.optimizer().load(optim);
     // The moments go on; the learning rate is this run's (the file holds the old run's).
-    for (auto& group : learner.optimizer().param_groups())
-      static_cast<torch::optim::AdamOptions&>(group.options()).lr(learner.config().learning_rate);
+    take_learning_rate(learner.optimizer(), learner.config().learning_rate);
     torch::serialize::InputArchive aux, aux_optim;
     if (learner.aux_head() && archive.try_read("aux_head", aux) && archive.try_read("aux_optimizer", aux_optim)) {
       learner.aux_head()->load(aux);
       learner.aux_optimizer()->load(aux_optim);
-      for (auto& group : learner.aux_optimizer()->param_groups())
-        static_cast<torch::optim::AdamOptions&>(group.options()).lr(learner.config().learning_rate);
+      take_learning_rate(*learner.aux_optimizer(), learner.config().learning_rate);
     }
   } catch (const c10::Error& e) {
     fail(path, "does not match the network (" + first_line(e.what_without_backtrace()) + ")");
