@@ -1042,7 +1042,7 @@ int main(int argc, char** argv) {
   std::optional<double> reward_floor;
   double collision_penalty = 0.0;
   long critic_warmup = 0;
-  double aux_coef = 0.0;
+  double aux_coef = 0.0, teacher_coef = 0.0;
   train->add_option("--reward-floor", reward_floor,
                     "learning only: Eq. 1 rewards below this count as this (default: none, the paper's)");
   train->add_option("--collision-penalty", collision_penalty,
@@ -1056,6 +1056,11 @@ int main(int argc, char** argv) {
   train->add_option("--aux-coef", aux_coef,
                     "learning only: weight of an auxiliary loss predicting the person's relative pose from the "
                     "frames, labelled by the simulator (0: none, the paper's)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  train->add_option("--teacher-coef", teacher_coef,
+                    "learning only: weight of a cross-entropy to the oracle follower's action on the simulator's "
+                    "ground truth, at the steps the agent visits (0: none, the paper's)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
   train->add_option("--checkpoint-every", checkpoint_every, "episodes between checkpoints")
@@ -1153,7 +1158,7 @@ int main(int argc, char** argv) {
                              "--checkpoint-every", std::to_string(checkpoint_every),
                              "--collision-penalty", exact(collision_penalty),
                              "--critic-warmup", std::to_string(critic_warmup),
-                             "--aux-coef", exact(aux_coef)};
+                             "--aux-coef", exact(aux_coef), "--teacher-coef", exact(teacher_coef)};
       if (reward_floor) settings.agent_args.insert(settings.agent_args.end(), {"--reward-floor", exact(*reward_floor)});
       if (!resume.empty()) {
         settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});

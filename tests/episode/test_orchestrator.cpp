@@ -372,6 +372,33 @@ TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
     EXPECT_GE(ep.id.episode, counter(run / "agent" / "latest.json", "episodes")) << "episode numbers start again";
 }
 
+// The auxiliary and teacher losses learn from the ground truth the learner reads beside
+// the frames: with no labels paired with the frames their losses would be 0.
+TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--episodes", "6", "--envs", "2", "--rollout", "5", "--teacher-coef", "1", "--aux-coef",
+                  "0.5", "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  std::istringstream log(slurp(run / "agent" / "train_log.csv"));
+  std::string line;
+  std::getline(log, line);
+  ASSERT_EQ(line.substr(line.rfind(",aux_loss")), ",aux_loss,teacher_loss,teacher_agreement");
+  int rows = 0;
+  while (std::getline(log, line)) {
+    std::vector<double> v;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
+    ASSERT_EQ(v.size(), 13u) << line;
+    EXPECT_GT(v[10], 0.0) << "aux_loss: " << line;
+    EXPECT_GT(v[11], 0.0) << "teacher_loss: " << line;
+    EXPECT_GE(v[12], 0.0) << line;
+    EXPECT_LE(v[12], 1.0) << line;
+    ++rows;
+  }
+  EXPECT_GE(rows, 2);
+}
+
 TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {
   const auto run = dir_ / "train";
   auto t = start({"train", "--episodes", "30", "--envs", "2", "--rollout", "5", "--checkpoint-every", "3",

@@ -96,6 +96,12 @@ Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, cons
   return l;
 }
 
+torch::Tensor teacher_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions,
+                           const torch::Tensor& known) {
+  const torch::Tensor nll = -torch::log_softmax(logits, -1).gather(1, teacher_actions.unsqueeze(1)).squeeze(1);
+  return (nll * known).sum() / known.sum().clamp_min(1.0);
+}
+
 std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double robot_yaw, double person_x,
                                           double person_y, double person_yaw) {
   const double dx = person_x - robot_x, dy = person_y - robot_y;
@@ -115,7 +121,8 @@ Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, s
       rewards(static_cast<std::size_t>(steps_ * envs_)),
       dones(static_cast<std::size_t>(steps_ * envs_)),
       aux_targets(torch::zeros({steps_, envs_, kAuxTargets}, torch::kFloat32)),
-      aux_known(torch::zeros({steps_, envs_}, torch::kFloat32)) {}
+      aux_known(torch::zeros({steps_, envs_}, torch::kFloat32)),
+      teacher_actions(torch::zeros({steps_, envs_}, torch::kInt64)) {}
 
 Learner::Learner(A2CNet net, const A2CConfig& config)
     : net_(std::move(net)),
@@ -147,19 +154,24 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const std::vector<float> returns =
       n_step_returns(r.rewards, r.dones, bootstrap, config_.gamma, static_cast<std::size_t>(T), static_cast<std::size_t>(N));
   const torch::Tensor R = torch::from_blob(const_cast<float*>(returns.data()), {T * N}, torch::kFloat32).clone();
-  const Losses l = a2c_losses(torch::stack(logits).reshape({T * N, -1}), torch::stack(values).reshape({T * N}),
-                              r.actions.reshape({T * N}), R, config_);
+  const torch::Tensor all_logits = torch::stack(logits).reshape({T * N, -1});
+  const Losses l = a2c_losses(all_logits, torch::stack(values).reshape({T * N}), r.actions.reshape({T * N}), R, config_);
   optimizer_.zero_grad();
-  torch::Tensor aux_loss;
+  const torch::Tensor known = r.aux_known.reshape({T * N});
+  torch::Tensor total = l.total, aux_loss, imitation;
+  if (config_.teacher_coef > 0.0f) {
+    imitation = teacher_loss(all_logits, r.teacher_actions.reshape({T * N}), known);
+    total = total + config_.teacher_coef * imitation;
+  }
   if (aux_) {
     // Squared error summed over the targets, averaged over the steps that have a label.
     aux_optimizer_->zero_grad();
-    const torch::Tensor known = r.aux_known.reshape({T * N});
     const torch::Tensor err = (aux_->forward(torch::stack(hidden).reshape({T * N, -1})) -
                                r.aux_targets.reshape({T * N, kAuxTargets}))
                                   .pow(2)
                                   .sum(-1);
     aux_loss = (err * known).sum() / known.sum().clamp_min(1.0);
+    total = total + config_.aux_coef * aux_loss;
   }
   if (updates_ < config_.critic_warmup) {
     // The critic head alone: every other gradient is dropped (Adam skips a parameter with
@@ -169,10 +181,8 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
     for (const auto& p : net_->critic_parameters()) critic.push_back(p.unsafeGetTensorImpl());
     for (auto& p : net_->parameters())
       if (std::find(critic.begin(), critic.end(), p.unsafeGetTensorImpl()) == critic.end()) p.mutable_grad().reset();
-  } else if (aux_) {
-    (l.total + config_.aux_coef * aux_loss).backward();
   } else {
-    l.total.backward();
+    total.backward();
   }
   ++updates_;
   UpdateStats s;
@@ -184,6 +194,12 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
       aux_optimizer_->step();
     }
     s.aux_loss = aux_loss.item<double>();
+  }
+  if (imitation.defined()) {
+    torch::NoGradGuard no_grad;
+    s.teacher_loss = imitation.item<double>();
+    const torch::Tensor agree = (all_logits.argmax(-1) == r.teacher_actions.reshape({T * N})).to(torch::kFloat32);
+    s.teacher_agreement = ((agree * known).sum() / known.sum().clamp_min(1.0)).item<double>();
   }
   s.policy_loss = l.policy.item<double>();
   s.value_loss = l.value.item<double>();

@@ -70,10 +70,7 @@ class Agent {
       : options_(std::move(o)), rng_(options_.seed) {
     for (const auto& ns : namespaces) {
       EnvSlot e;
-      // The auxiliary loss is learnt from the simulator's ground truth (odometry and the
-      // person's pose); the policy itself sees frames only.
-      const bool ground_truth = options_.mode == "train" && options_.config.aux_coef > 0.0f;
-      e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", ground_truth});
+      e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", ground_truth()});
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
     }
@@ -99,7 +96,7 @@ class Agent {
       log_.open(fs::path(options_.out) / "train_log.csv", std::ios::app);
       if (log_.tellp() == 0)
         log_ << "update,env_steps,episodes,policy_loss,value_loss,entropy,mean_return,grad_norm,steps_per_s,"
-                "mean_episode_reward,aux_loss\n";
+                "mean_episode_reward,aux_loss,teacher_loss,teacher_agreement\n";
     }
     std::fprintf(stderr, "a2c_agent: %s, %zu environment(s), %s\n", options_.mode.c_str(), envs_.size(),
                  net_->describe().c_str());
@@ -209,20 +206,12 @@ class Agent {
       EnvSlot& e = envs_[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
       const int a = a2c::choose_action(out.logits[j], greedy, rng_);
       if (learner_) {
+        const std::int64_t i = row_ * n + j;
         rollout_->frames[row_][j].copy_(frames[j]);
         rollout_->starts[row_][j] = e.start;
         rollout_->actions[row_][j] = a;
-        if (learner_->aux_head()) {
-          const auto& robot = e.ready->robot;
-          const auto& person = e.ready->person;
-          float* target = rollout_->aux_targets.data_ptr<float>() + (row_ * n + j) * a2c::kAuxTargets;
-          rollout_->aux_known.data_ptr<float>()[row_ * n + j] = robot && person ? 1.0f : 0.0f;
-          if (robot && person) {
-            const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
-            std::copy(t.begin(), t.end(), target);
-          }
-        }
-        e.transition = static_cast<std::size_t>(row_ * n + j);
+        if (ground_truth()) label(i, *e.ready);
+        e.transition = static_cast<std::size_t>(i);
       }
       e.start = false;
       e.ready.reset();
@@ -230,6 +219,24 @@ class Agent {
       ++state_.env_steps;
     }
     if (learner_) ++row_;
+  }
+
+  // The auxiliary and teacher losses are learnt from the simulator's ground truth
+  // (odometry and the person's pose); the policy itself sees frames only.
+  bool ground_truth() const {
+    return options_.mode == "train" && (options_.config.aux_coef > 0.0f || options_.config.teacher_coef > 0.0f);
+  }
+
+  // The labels of rollout entry i (time-major), where the step came with the ground truth.
+  void label(std::int64_t i, const follow::node::PolicyStep& step) {
+    const auto& robot = step.robot;
+    const auto& person = step.person;
+    rollout_->aux_known.data_ptr<float>()[i] = robot && person ? 1.0f : 0.0f;
+    if (!robot || !person) return;
+    const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
+    std::copy(t.begin(), t.end(), rollout_->aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
+    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] = follow::sim::oracle_action(
+        {robot->x, robot->y, robot->yaw}, Eigen::Vector3d(person->x, person->y, 0.0));
   }
 
   void update(const torch::Tensor& obs, const a2c::LstmState& s) {
@@ -248,7 +255,8 @@ class Agent {
     log_ << state_.updates << "," << state_.env_steps << "," << state_.episodes << "," << st.policy_loss << ","
          << st.value_loss << "," << st.entropy << "," << st.mean_return << "," << st.grad_norm << ","
          << (secs > 0 ? static_cast<double>(state_.env_steps - steps_at_start_) / secs : 0.0) << ","
-         << mean_recent().value_or(0.0) << "," << st.aux_loss << "\n";
+         << mean_recent().value_or(0.0) << "," << st.aux_loss << "," << st.teacher_loss << ","
+         << st.teacher_agreement << "\n";
     if (state_.updates % 20 == 0) log_.flush();
   }
 
@@ -351,6 +359,11 @@ int main(int argc, char** argv) {
   app.add_option("--aux-coef", o.config.aux_coef,
                  "learning only: weight of an auxiliary loss predicting the person's relative pose from "
                  "the frames (0: none, the paper's)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--teacher-coef", o.config.teacher_coef,
+                 "learning only: weight of a cross-entropy to the oracle follower's action on the ground truth, "
+                 "at the steps the agent visits (0: none, the paper's)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));

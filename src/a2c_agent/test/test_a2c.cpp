@@ -226,6 +226,54 @@ TEST_F(A2C, TheAuxiliaryHeadLearnsItsLabelsAndShapesTheEncoder) {
   EXPECT_EQ(plain.update(r, bootstrap).aux_loss, 0.0);
 }
 
+TEST_F(A2C, TheTeacherLossIsTheCrossEntropyOverLabelledStepsOnly) {
+  // log_softmax(0, ln 3, 0) = (-ln 5, ln 3 - ln 5, -ln 5).
+  const torch::Tensor logits = torch::tensor({0.0f, std::log(3.0f), 0.0f}).repeat({3, 1});
+  const torch::Tensor teacher = torch::tensor({1, 0, 2}, torch::kInt64);
+  const double l5 = std::log(5.0), l3 = std::log(3.0);
+  EXPECT_NEAR(teacher_loss(logits, teacher, torch::ones({3})).item<double>(), (l5 - l3 + 2 * l5) / 3, 1e-5);
+  EXPECT_NEAR(teacher_loss(logits, teacher, torch::tensor({1.0f, 0.0f, 0.0f})).item<double>(), l5 - l3, 1e-5);
+  EXPECT_EQ(teacher_loss(logits, teacher, torch::zeros({3})).item<double>(), 0.0);
+}
+
+TEST_F(A2C, ALearnerWithATeacherComesToActAsTheTeacherOnTheFramesItSees) {
+  // The teacher turns left on bright frames and right on dark ones; environment 1 is
+  // unlabelled and its labels (always forward) must not count.
+  Rollout r = labelled_rollout(tiny(), 6, 3);
+  const torch::Tensor brightness = r.frames.to(torch::kFloat32).mean({2, 3, 4});
+  r.teacher_actions = torch::where(brightness > brightness.median(), 1, 2).to(torch::kInt64);
+  r.teacher_actions.select(1, 1).fill_(0);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  A2CConfig cfg;
+  cfg.learning_rate = 3e-3;
+  cfg.teacher_coef = 2.0f;
+  torch::manual_seed(5);
+  Learner learner(A2CNet(tiny()), cfg);
+  const UpdateStats first = learner.update(r, bootstrap);
+  EXPECT_GT(first.teacher_loss, 0.5);
+  UpdateStats last;
+  for (int i = 0; i < 200; ++i) last = learner.update(r, bootstrap);
+  EXPECT_LT(last.teacher_loss, 0.4 * first.teacher_loss) << first.teacher_loss << " -> " << last.teacher_loss;
+  EXPECT_EQ(last.teacher_agreement, 1.0);
+  // On the unlabelled environment the policy did not learn the label "forward".
+  {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor obs = frames_to_input(r.frames.select(1, 1));
+    const torch::Tensor features = learner.net()->encode(obs);
+    LstmState s = learner.net()->initial_state(1);
+    int forward = 0;
+    for (std::int64_t t = 0; t < r.steps; ++t) {
+      const StepOutput out = learner.net()->recur(features[t].unsqueeze(0), s);
+      s = out.state;
+      forward += out.logits[0].argmax().item<std::int64_t>() == 0;
+    }
+    EXPECT_LT(forward, r.steps) << "the unlabelled environment's teacher actions were learnt";
+  }
+  A2CConfig none;
+  Learner plain(A2CNet(tiny()), none);
+  EXPECT_EQ(plain.update(r, bootstrap).teacher_loss, 0.0);
+}
+
 TEST_F(A2C, CheckpointsCarryTheAuxiliaryHeadAndLoadEitherWay) {
   const Rollout r = labelled_rollout(tiny(), 4, 2);
   A2CConfig aux;

@@ -41,6 +41,11 @@ struct A2CConfig {
   /// learns to see; the policy still acts on frames alone, and the head is not part of a
   /// policy file. The paper's: none (0).
   float aux_coef = 0.0f;
+  /// Learning only: weight of a privileged-teacher loss, the cross-entropy between the
+  /// policy and the oracle follower's action on the simulator's ground truth at each step
+  /// the agent itself visited (DAgger's labels on the learner's own rollouts). The policy
+  /// still acts on frames alone and still learns Eq. 1 by A2C beside it. The paper's: none.
+  float teacher_coef = 0.0f;
 };
 
 /// What the auxiliary head predicts, per step: the person's position in the robot frame
@@ -73,13 +78,21 @@ struct Rollout {
   std::vector<float> dones;    ///< T x N: the episode ended with this step's transition
   LstmState initial;           ///< the LSTM state before step 0, detached
   torch::Tensor aux_targets;   ///< [T, N, kAuxTargets] float: aux_target of each frame
-  torch::Tensor aux_known;     ///< [T, N] float: 1 where aux_targets holds a label
+  torch::Tensor aux_known;     ///< [T, N] float: 1 where the ground truth is known (the labels below hold)
+  torch::Tensor teacher_actions;  ///< [T, N] int64: the teacher's action at each frame
 };
 
 struct UpdateStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, grad_norm = 0, mean_return = 0;
   double aux_loss = 0;  ///< 0 without the auxiliary head
+  double teacher_loss = 0;       ///< cross-entropy to the teacher's actions (0 without)
+  double teacher_agreement = 0;  ///< share of labelled steps where the policy's arg max is the teacher's
 };
+
+/// The teacher's cross-entropy, mean over the steps with `known` = 1, from logits [M, A],
+/// teacher actions [M] (int64) and known [M] (float); 0 where nothing is labelled.
+torch::Tensor teacher_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions,
+                           const torch::Tensor& known);
 
 class Learner {
  public:
