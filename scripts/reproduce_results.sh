@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -144,6 +144,32 @@ third() {
   suite shipped-sampled "$out/follow_a2c.pt" --sample
 }
 
+# The fourth round: the privileged teacher (the oracle's action on the ground truth as a
+# cross-entropy label at every step the learner visits) with the auxiliary loss. T from
+# scratch on train_randomized_obstacles (300,000 steps), T-c on from T both ways round
+# with a collision penalty (150,000), T-d on from T-c (150,000), and N-c-T: the shipped
+# N-c with the teacher (150,000).
+fourth() {
+  local teach="--aux-coef 0.5 --teacher-coef 1 --max-grad-norm 5"
+  [ -e "$out/teacher-t/agent/latest.pt" ] ||
+    timed teacher-t orchestrator train train_randomized_obstacles --steps 300000 --episodes 1000000 --seed 1 \
+      $teach --lr 3e-4 --out "$out/teacher-t"
+  suite teacher-t-eval "$out/teacher-t/agent/policy.pt"
+  [ -e "$out/teacher-t-c/agent/latest.pt" ] ||
+    timed teacher-t-c orchestrator train train_obstacles_both_ways --steps 150000 --episodes 1000000 --seed 1 \
+      $teach --lr 3e-4 --collision-penalty 100 --resume "$out/teacher-t/agent/latest.pt" --out "$out/teacher-t-c"
+  suite teacher-t-c-eval "$out/teacher-t-c/agent/policy.pt"
+  [ -e "$out/teacher-t-d/agent/latest.pt" ] ||
+    timed teacher-t-d orchestrator train train_obstacles_both_ways --steps 150000 --episodes 1000000 --seed 1 \
+      $teach --lr 3e-4 --collision-penalty 100 --resume "$out/teacher-t-c/agent/latest.pt" --out "$out/teacher-t-d"
+  suite teacher-t-d-eval "$out/teacher-t-d/agent/policy.pt"
+  [ -e "$out/obstacles-n-c/agent/latest.pt" ] || third
+  [ -e "$out/teacher-n-c-t/agent/latest.pt" ] ||
+    timed teacher-n-c-t orchestrator train train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+      $teach --collision-penalty 100 --resume "$out/obstacles-n-c/agent/latest.pt" --out "$out/teacher-n-c-t"
+  suite teacher-n-c-t-eval "$out/teacher-n-c-t/agent/policy.pt"
+}
+
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
@@ -152,6 +178,7 @@ case "$part" in
   randomized) randomized ;;
   shipped) shipped ;;
   third) third ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third or all)" >&2; exit 2 ;;
+  fourth) fourth ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth or all)" >&2; exit 2 ;;
 esac
