@@ -146,7 +146,7 @@ third() {
 
 # The fourth round: the privileged teacher (the oracle's action on the ground truth as a
 # cross-entropy label at every step the learner visits) with the auxiliary loss. T from
-# scratch on train_randomized_obstacles (300,000 steps), T-c on from T both ways round
+# scratch on train_randomized_obstacles (300,000 steps; seeds 1 and 2), T-c on from T both ways round
 # with a collision penalty (150,000), T-d on from T-c (150,000), and N-c-T: the shipped
 # N-c with the teacher (150,000).
 fourth() {
@@ -155,6 +155,10 @@ fourth() {
     timed teacher-t orchestrator train train_randomized_obstacles --steps 300000 --episodes 1000000 --seed 1 \
       $teach --lr 3e-4 --out "$out/teacher-t"
   suite teacher-t-eval "$out/teacher-t/agent/policy.pt"
+  [ -e "$out/teacher-t-s2/agent/latest.pt" ] ||
+    timed teacher-t-s2 orchestrator train train_randomized_obstacles --steps 300000 --episodes 1000000 --seed 2 \
+      $teach --lr 3e-4 --out "$out/teacher-t-s2"
+  suite teacher-t-s2-eval "$out/teacher-t-s2/agent/policy.pt"
   [ -e "$out/teacher-t-c/agent/latest.pt" ] ||
     timed teacher-t-c orchestrator train train_obstacles_both_ways --steps 150000 --episodes 1000000 --seed 1 \
       $teach --lr 3e-4 --collision-penalty 100 --resume "$out/teacher-t/agent/latest.pt" --out "$out/teacher-t-c"
