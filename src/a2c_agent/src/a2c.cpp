@@ -75,6 +75,11 @@ void take_learning_rate(torch::optim::Adam& optimizer, double lr) {
   for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 }
 
+// Mean of `x` over the steps where `known` is 1; 0 where none is.
+torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& known) {
+  return (x * known).sum() / known.sum().clamp_min(1.0);
+}
+
 torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path) {
   torch::Tensor t;
   if (!archive.try_read(key, t)) fail(path, "no '" + key + "' in it (not a policy file of this version?)");
@@ -98,8 +103,7 @@ Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, cons
 
 torch::Tensor teacher_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions,
                            const torch::Tensor& known) {
-  const torch::Tensor nll = -torch::log_softmax(logits, -1).gather(1, teacher_actions.unsqueeze(1)).squeeze(1);
-  return (nll * known).sum() / known.sum().clamp_min(1.0);
+  return masked_mean(-torch::log_softmax(logits, -1).gather(1, teacher_actions.unsqueeze(1)).squeeze(1), known);
 }
 
 std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double robot_yaw, double person_x,
@@ -158,9 +162,10 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const Losses l = a2c_losses(all_logits, torch::stack(values).reshape({T * N}), r.actions.reshape({T * N}), R, config_);
   optimizer_.zero_grad();
   const torch::Tensor known = r.aux_known.reshape({T * N});
+  const torch::Tensor teacher = r.teacher_actions.reshape({T * N});
   torch::Tensor total = l.total, aux_loss, imitation;
   if (config_.teacher_coef > 0.0f) {
-    imitation = teacher_loss(all_logits, r.teacher_actions.reshape({T * N}), known);
+    imitation = teacher_loss(all_logits, teacher, known);
     total = total + config_.teacher_coef * imitation;
   }
   if (aux_) {
@@ -170,7 +175,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
                                r.aux_targets.reshape({T * N, kAuxTargets}))
                                   .pow(2)
                                   .sum(-1);
-    aux_loss = (err * known).sum() / known.sum().clamp_min(1.0);
+    aux_loss = masked_mean(err, known);
     total = total + config_.aux_coef * aux_loss;
   }
   if (updates_ < config_.critic_warmup) {
@@ -198,8 +203,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   if (imitation.defined()) {
     torch::NoGradGuard no_grad;
     s.teacher_loss = imitation.item<double>();
-    const torch::Tensor agree = (all_logits.argmax(-1) == r.teacher_actions.reshape({T * N})).to(torch::kFloat32);
-    s.teacher_agreement = ((agree * known).sum() / known.sum().clamp_min(1.0)).item<double>();
+    s.teacher_agreement = masked_mean((all_logits.argmax(-1) == teacher).to(torch::kFloat32), known).item<double>();
   }
   s.policy_loss = l.policy.item<double>();
   s.value_loss = l.value.item<double>();
