@@ -213,7 +213,8 @@ Scenario load_scenario(const std::string& path) {
 
   const YAML::Node rnd = root["randomize"];
   r.only(rnd, "randomize", {"person_speed_scale", "start_phase", "light_intensity", "light_direction_deg",
-                            "wall_colour_jitter", "floor_colour_jitter", "clothing_colours"});
+                            "wall_colour_jitter", "floor_colour_jitter", "clothing_colours",
+                            "obstacle_colours"});
   auto& z = s.randomize;
   z.person_speed_scale = r.range(rnd, "person_speed_scale", "randomize.person_speed_scale", z.person_speed_scale, 0.1, 5.0);
   z.start_phase = r.range(rnd, "start_phase", "randomize.start_phase", z.start_phase, 0.0, 1.0);
@@ -222,6 +223,7 @@ Scenario load_scenario(const std::string& path) {
   z.wall_colour_jitter = r.number(rnd, "wall_colour_jitter", "randomize.wall_colour_jitter", 0.0, 0, 1);
   z.floor_colour_jitter = r.number(rnd, "floor_colour_jitter", "randomize.floor_colour_jitter", 0.0, 0, 1);
   z.clothing_colours = r.get<bool>(rnd, "clothing_colours", "randomize.clothing_colours", false);
+  z.obstacle_colours = r.get<bool>(rnd, "obstacle_colours", "randomize.obstacle_colours", false);
 
   const YAML::Node rw = root["reward"];
   r.only(rw, "reward", {"A", "B", "C", "d", "alpha"});

@@ -133,7 +133,8 @@ class OsmesaRenderer final : public Renderer {
     const GLfloat no_ambient[4] = {0, 0, 0, 1};
     glLightModelfv(GL_LIGHT_MODEL_AMBIENT, no_ambient);
 
-    for (const auto& solid : solids_) draw_solid(solid, a);
+    for (std::size_t i = 0; i < solids_.size(); ++i)
+      draw_solid(solids_[i], i < a.solid_colours.size() ? a.solid_colours[i] : solids_[i].colour, a);
     if (s.person_visible) draw_person(s.X_WH, s.walk_phase, a);
     glFinish();
     const std::size_t pixels = static_cast<std::size_t>(options_.width) * options_.height;
@@ -150,11 +151,11 @@ class OsmesaRenderer final : public Renderer {
       throw std::runtime_error("OSMesa: cannot make the rendering context current");
   }
 
-  void draw_solid(const scenario::Solid& solid, const Appearance& a) {
+  void draw_solid(const scenario::Solid& solid, const scenario::Colour& own, const Appearance& a) {
     glPushMatrix();
     multiply(solid.X_WS);
     if (solid.shape == scenario::SolidShape::kPlane) {
-      colour(solid.colour, a.floor_tint);
+      colour(own, a.floor_tint);
       const double hx = std::min(solid.size.x(), 60.0) / 2, hy = std::min(solid.size.y(), 60.0) / 2;
       glBegin(GL_QUADS);
       glNormal3d(0, 0, 1);
@@ -167,7 +168,7 @@ class OsmesaRenderer final : public Renderer {
       const scenario::Colour tint = solid.role == scenario::SolidRole::kWall    ? a.wall_tint
                                     : solid.role == scenario::SolidRole::kFloor ? a.floor_tint
                                                                                 : scenario::Colour{1, 1, 1, 1};
-      colour(solid.colour, tint);
+      colour(own, tint);
       glScaled(solid.size.x(), solid.size.y(), solid.size.z());
       glCallList(solid.shape == scenario::SolidShape::kCylinder ? cylinder_ : box_);
     }

@@ -41,6 +41,13 @@ Appearance draw_appearance(const scenario::World& world, const scenario::Randomi
     a.shirt = colour();
     a.trousers = colour();
   }
+  if (r.obstacle_colours) {  // drawn last: the draws above stay those of scenarios without it
+    for (const auto& s : world.solids)
+      a.solid_colours.push_back(s.role != scenario::SolidRole::kObstacle
+                                    ? s.colour
+                                    : scenario::Colour{scenario::uniform(rng, 0.05, 0.95), scenario::uniform(rng, 0.05, 0.95),
+                                                       scenario::uniform(rng, 0.05, 0.95), 1});
+  }
   return a;
 }
 

@@ -130,5 +130,35 @@ TEST(Appearance, SeededPerEpisodeWithinTheScenarioRanges) {
   EXPECT_EQ(plain.wall_tint.g, 1.0);
 }
 
+TEST(Appearance, ObstacleColoursAreDrawnPerEpisodeAfterEverythingElse) {
+  const auto world = scenario::load_world(FOLLOW_SCENARIOS_WORLDS "/training_room_obstacles.world");
+  scenario::Randomization r;
+  r.light_intensity = {0.6, 1.3};
+  r.clothing_colours = true;
+  const Appearance without = draw_appearance(world, r, 9, 2);
+  EXPECT_TRUE(without.solid_colours.empty());
+  r.obstacle_colours = true;
+  const Appearance a = draw_appearance(world, r, 9, 2), b = draw_appearance(world, r, 9, 3);
+  // The other draws are those of the scenario without obstacle colours.
+  EXPECT_EQ(a.light_scale, without.light_scale);
+  EXPECT_EQ(a.shirt.r, without.shirt.r);
+  EXPECT_EQ(a.trousers.b, without.trousers.b);
+  ASSERT_EQ(a.solid_colours.size(), world.solids.size());
+  int obstacles = 0;
+  for (std::size_t i = 0; i < world.solids.size(); ++i) {
+    const auto& s = world.solids[i];
+    if (s.role != scenario::SolidRole::kObstacle) {
+      EXPECT_EQ(a.solid_colours[i].r, s.colour.r) << s.name;  // walls and floor as the world has them
+      continue;
+    }
+    ++obstacles;
+    EXPECT_NE(a.solid_colours[i].r, s.colour.r) << s.name;
+    EXPECT_NE(a.solid_colours[i].g, b.solid_colours[i].g) << s.name << ": the same in two episodes";
+    EXPECT_GE(a.solid_colours[i].b, 0.05);
+    EXPECT_LE(a.solid_colours[i].b, 0.95);
+  }
+  EXPECT_EQ(obstacles, 4);
+}
+
 }  // namespace
 }  // namespace follow::sim

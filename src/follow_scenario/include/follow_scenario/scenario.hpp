@@ -26,6 +26,7 @@
 //     wall_colour_jitter: 0.1
 //     floor_colour_jitter: 0.1
 //     clothing_colours: true
+//     obstacle_colours: false      # every obstacle a colour drawn per episode
 //   reward: {A: 10, B: 5, C: 10, d: 2.0, alpha: bearing}
 //   termination: {lost_distance: 5.0, lost_steps: 10, max_steps: 150, collisions: true}
 #include <cstdint>
@@ -55,6 +56,7 @@ struct Randomization {
   double wall_colour_jitter = 0.0;
   double floor_colour_jitter = 0.0;
   bool clothing_colours = false;
+  bool obstacle_colours = false;  ///< every obstacle a colour of its own, drawn per episode
 };
 
 struct RewardConfig {

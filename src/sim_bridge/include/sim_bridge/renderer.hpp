@@ -25,6 +25,9 @@ struct Appearance {
   scenario::Colour shirt{0.80, 0.15, 0.12, 1};
   scenario::Colour trousers{0.15, 0.18, 0.35, 1};
   scenario::Colour skin{0.85, 0.65, 0.52, 1};
+  /// Empty: every solid in the world's colour. Otherwise one colour per solid of the
+  /// world, in its order (obstacles drawn anew, walls and floor as the world has them).
+  std::vector<scenario::Colour> solid_colours;
 };
 
 /// The world's own appearance (its first directional light), unvaried.
