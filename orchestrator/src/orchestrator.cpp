@@ -160,6 +160,7 @@ enum class Phase { kIdle, kResetting, kRunning };
 
 struct Env {
   std::string ns;
+  const follow::scenario::Scenario* scenario = nullptr;  // what its sim_bridge and actor_driver run
   std::vector<View> views;
   std::optional<dds::Writer<follow_msgs::msg::EpisodeControlPubSubType>> control;
   std::optional<dds::Reader<follow_msgs::msg::NodeStatusPubSubType>> status;
@@ -195,8 +196,18 @@ struct Settings {
 
 class Run {
  public:
-  Run(const follow::scenario::Scenario& scenario, Settings settings)
-      : scenario_(scenario), settings_(std::move(settings)), dir_(settings_.dir), policy_(settings_.policy) {}
+  /// A run of one scenario, or a training run of several (a mix): environment k runs
+  /// scenarios[k % n]; they share the first one's reward, termination and control period.
+  Run(std::vector<const follow::scenario::Scenario*> scenarios, Settings settings)
+      : scenarios_(std::move(scenarios)), scenario_(*scenarios_.front()), name_(mix_name(scenarios_)),
+        settings_(std::move(settings)), dir_(settings_.dir), policy_(settings_.policy) {}
+
+  /// "a+b" for a mix, the scenario's own name alone.
+  static std::string mix_name(const std::vector<const follow::scenario::Scenario*>& scenarios) {
+    std::string n;
+    for (const auto* s : scenarios) n += (n.empty() ? "" : "+") + s->name;
+    return n;
+  }
 
   int execute() {
     fs::create_directories(dir_ / "logs");
@@ -242,7 +253,7 @@ class Run {
                                             << "}\n";
     stop_all();
     const bool interrupted = follow::node::shutdown_requested();
-    summary_ = summarise_run(dir_, scenario_.name, policy_, retried_);
+    summary_ = summarise_run(dir_, name_, policy_, retried_);
     return interrupted ? 130 : 0;
   }
 
@@ -273,6 +284,7 @@ class Run {
       all_namespaces += (k ? "," : "") + ns;
       Env env;
       env.ns = ns;
+      env.scenario = scenarios_[static_cast<std::size_t>(k) % scenarios_.size()];
       std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
                                         "--namespace", ns,
                                         "--csv", (dir_ / "episodes.csv").string(),
@@ -283,11 +295,11 @@ class Run {
                                         "--lost-steps", std::to_string(t.lost_steps),
                                         "--max-steps", std::to_string(t.max_steps), "--hfov-deg", hfov_deg};
       if (!t.collisions) judge.push_back("--no-collision-failure");
-      std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), scenario_.file, "--namespace", ns};
+      std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), env.scenario->file, "--namespace", ns};
       if (settings_.realtime > 0) sim.insert(sim.end(), {"--realtime", std::to_string(settings_.realtime)});
       for (Proc* p : {add("sim_bridge", "sim_bridge" + tag, sim),
                       add("actor_driver", "actor_driver" + tag,
-                          {find_executable("actor_driver", "actor_driver"), scenario_.file, "--namespace", ns}),
+                          {find_executable("actor_driver", "actor_driver"), env.scenario->file, "--namespace", ns}),
                       add("reward_monitor", "reward_monitor" + tag, judge)}) {
         env.views.push_back(View(p));
       }
@@ -547,7 +559,7 @@ class Run {
     c.episode(env.episode);
     c.attempt(env.attempt);
     c.seed(settings_.seed);
-    c.scenario(scenario_.name);
+    c.scenario(env.scenario->name);
     bool all = true;
     for (const auto& v : env.views) all = all && v.reset_done && v.episode == env.episode && v.attempt == env.attempt;
     if (all) {
@@ -602,7 +614,7 @@ class Run {
     }
     const int n = static_cast<int>(window);
     std::fprintf(stderr, "\r%s %s: episode %d/%d, step %ld%s, mean reward %.1f, failure rate %.2f%s, %.0f steps/s, %d retried, %.0f s left   ",
-                 scenario_.name.c_str(), policy_.c_str(), done, settings_.episodes, steps_,
+                 name_.c_str(), policy_.c_str(), done, settings_.episodes, steps_,
                  settings_.step_budget > 0 ? ("/" + std::to_string(settings_.step_budget)).c_str() : "",
                  n ? reward / n : 0.0, n ? static_cast<double>(failed) / n : 0.0,
                  settings_.train ? " (last 100)" : "", s > 0 ? static_cast<double>(steps_) / s : 0.0, retried_, eta);
@@ -619,7 +631,9 @@ class Run {
 
   void write_config() {
     std::ofstream o(dir_ / "config.json");
-    o << "{\"scenario\":\"" << scenario_.name << "\",\"scenario_file\":\"" << scenario_.file << "\",\"world\":\""
+    // A mix: "scenario" is its name, "scenario_file" and "world" the first scenario's (the
+    // clip's episode ran in it), "mix" every file in the order environments were dealt.
+    o << "{\"scenario\":\"" << name_ << "\",\"scenario_file\":\"" << scenario_.file << "\",\"world\":\""
       << scenario_.world.file << "\",\"policy\":\"" << policy_ << "\",\"episodes\":" << settings_.episodes
       << ",\"envs\":" << settings_.envs << ",\"seed\":" << settings_.seed
       << ",\"control_period\":" << scenario_.control_period << ",\"realtime\":" << settings_.realtime
@@ -628,7 +642,9 @@ class Run {
       << scenario_.reward.C << ",\"d\":" << scenario_.reward.d << ",\"alpha\":\"" << scenario_.reward.alpha
       << "\"},\"termination\":{\"lost_distance\":" << scenario_.termination.lost_distance
       << ",\"lost_steps\":" << scenario_.termination.lost_steps << ",\"max_steps\":" << scenario_.termination.max_steps
-      << "},\"agent_args\":[";
+      << "},\"mix\":[";
+    for (std::size_t i = 0; i < scenarios_.size(); ++i) o << (i ? "," : "") << "\"" << scenarios_[i]->file << "\"";
+    o << "],\"agent_args\":[";
     for (std::size_t i = 0; i < settings_.agent_args.size(); ++i)
       o << (i ? "," : "") << "\"" << settings_.agent_args[i] << "\"";
     o << "],\"git_revision\":\"" << git_revision() << "\",\"version\":\"0.1.0\"}\n";
@@ -733,7 +749,9 @@ class Run {
   }
 
  private:
-  const follow::scenario::Scenario& scenario_;
+  std::vector<const follow::scenario::Scenario*> scenarios_;
+  const follow::scenario::Scenario& scenario_;  // the first: reward, termination, control period
+  std::string name_;
   Settings settings_;
   fs::path dir_;
   std::string policy_;
@@ -750,6 +768,22 @@ class Run {
   std::vector<Env> envs_;
   dds::Waiter waiter_;
 };
+
+// Why scenario `b` cannot train in one mix with `a` ("" when it can): the environments of a
+// run share one judge's settings, one learner's control period.
+std::string mix_mismatch(const follow::scenario::Scenario& a, const follow::scenario::Scenario& b) {
+  const auto &ra = a.reward, &rb = b.reward;
+  const auto &ta = a.termination, &tb = b.termination;
+  if (a.control_period != b.control_period)
+    return b.name + "'s control period differs (" + std::to_string(b.control_period) + " s, not " +
+           std::to_string(a.control_period) + " s)";
+  if (ra.A != rb.A || ra.B != rb.B || ra.C != rb.C || ra.d != rb.d || ra.alpha != rb.alpha)
+    return b.name + "'s reward differs";
+  if (ta.lost_distance != tb.lost_distance || ta.lost_steps != tb.lost_steps || ta.max_steps != tb.max_steps ||
+      ta.collisions != tb.collisions)
+    return b.name + "'s termination differs";
+  return "";
+}
 
 std::string read_text(const fs::path& file) {
   std::ifstream in(file);
@@ -1011,9 +1045,10 @@ int main(int argc, char** argv) {
   }
   eval->add_option("scenarios", scenario_names,
                    "scenario names or files, or 'paper' for the paper's five tests (default: paper)");
-  for (CLI::App* sub : {train, demo})
-    sub->add_option("scenario", scenario_names, "scenario name or file (default: train: train_base_square; demo: test_base_square)")
-        ->expected(0, 1);
+  train->add_option("scenarios", scenario_names,
+                    "scenario name or file (default: train_base_square); several train on a mix, environment k "
+                    "running the (k mod n)th, with the first one's reward and termination");
+  demo->add_option("scenario", scenario_names, "scenario name or file (default: test_base_square)")->expected(0, 1);
   for (CLI::App* sub : {eval, train, demo}) {
     sub->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
     sub->add_option("--seed", seed, "run seed (default: the scenario's)");
@@ -1118,6 +1153,8 @@ int main(int argc, char** argv) {
     if (*replay) {
       const fs::path from(replay_dir);
       const std::string config = read_text(from / "config.json");
+      if (json_string(config, "scenario", from / "config.json").find('+') != std::string::npos)
+        die((from / "config.json").string() + ": a run of several scenarios; replay plays one scenario's runs only");
       const auto logged = follow::node::read_episode_log((from / "actions.jsonl").string());
       if (logged.empty()) die((from / "actions.jsonl").string() + ": no finished episode to replay");
       scenario_names = {json_string(config, "scenario_file", from / "config.json")};
@@ -1142,6 +1179,14 @@ int main(int argc, char** argv) {
     }
     std::vector<follow::scenario::Scenario> suite;
     for (const auto& n : names) suite.push_back(follow::scenario::load_scenario(follow::scenario::resolve_scenario(n)));
+    // Training on several scenarios is one run of their mix; an evaluation of several, a suite.
+    std::vector<const follow::scenario::Scenario*> mix;
+    if (training)
+      for (const auto& sc : suite) {
+        if (const std::string why = mix_mismatch(suite.front(), sc); !why.empty())
+          die("train " + suite.front().name + " " + sc.name + ": a mix shares one reward, termination and control period, and " + why);
+        mix.push_back(&sc);
+      }
     Settings settings;
     settings.train = training;
     settings.step_budget = steps;
@@ -1178,16 +1223,26 @@ int main(int argc, char** argv) {
     }
     const std::string label = training ? "a2c-train" : (settings.policy_file.empty() ? policy : sample ? "a2c-sampled" : "a2c");
     if (envs == 0) envs = training ? 8 : 1;
-    const bool several = suite.size() > 1;
+    if (mix.size() > static_cast<std::size_t>(envs))
+      die("train: " + std::to_string(mix.size()) + " scenarios need at least as many environments (--envs " +
+          std::to_string(envs) + ")");
+    const bool several = !training && suite.size() > 1;
     // One run directory a scenario; a suite's runs lie in one folder with its own report.
     const fs::path suite_dir = out.empty() ? fs::path("runs") / ("suite-" + label) : fs::path(out);
-    auto dir_of = [&](const follow::scenario::Scenario& sc) {
-      if (several) return suite_dir / sc.name;
-      return out.empty() ? fs::path("runs") / (sc.name + "-" + label + "-seed" + std::to_string(seed.value_or(sc.seed)))
+    auto dir_of = [&](const std::string& name, std::uint64_t scenario_seed) {
+      if (several) return suite_dir / name;
+      return out.empty() ? fs::path("runs") / (name + "-" + label + "-seed" + std::to_string(seed.value_or(scenario_seed)))
                          : fs::path(out);
     };
-    for (const auto& sc : suite)
-      if (const fs::path csv = dir_of(sc) / "episodes.csv"; fs::exists(csv))
+    // The runs to make: a scenario each, or a training run of them all.
+    std::vector<std::vector<const follow::scenario::Scenario*>> runs;
+    if (training) {
+      runs.push_back(mix);
+    } else {
+      for (const auto& sc : suite) runs.push_back({&sc});
+    }
+    for (const auto& r : runs)
+      if (const fs::path csv = dir_of(Run::mix_name(r), r.front()->seed) / "episodes.csv"; fs::exists(csv))
         die(csv.string() + " exists: choose a new --out (a run directory holds one run)");
     const int domain = claim_domain();
     follow::node::install_shutdown_handlers();
@@ -1199,22 +1254,24 @@ int main(int argc, char** argv) {
     settings.stall_timeout = stall_timeout;
     std::vector<follow::orchestrator::RunSummary> done;
     int rc = 0;
-    for (const auto& scenario : suite) {  // what differs between a suite's runs
+    for (const auto& members : runs) {  // what differs between a suite's runs
+      const auto& scenario = *members.front();
+      const std::string name = Run::mix_name(members);
       Settings run_settings = settings;
       run_settings.episodes = episodes > 0 ? episodes : scenario.episodes;
       run_settings.seed = seed.value_or(scenario.seed);
-      run_settings.dir = dir_of(scenario);
+      run_settings.dir = dir_of(name, scenario.seed);
       std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
-                   scenario.name.c_str(), policy.c_str(), run_settings.episodes, envs,
+                   name.c_str(), policy.c_str(), run_settings.episodes, envs,
                    static_cast<unsigned long long>(run_settings.seed), domain, run_settings.dir.c_str());
-      Run run(scenario, run_settings);
+      Run run(members, run_settings);
       rc = run.execute();
       done.push_back(run.summary());
       if (rc != 0) break;
     }
     if (several) write_suite_report(suite_dir, done);
     if (rc != 0 || !*replay) return rc;
-    return compare_replay(fs::path(replay_dir) / "actions.jsonl", dir_of(suite.front()) / "actions.jsonl");
+    return compare_replay(fs::path(replay_dir) / "actions.jsonl", dir_of(suite.front().name, suite.front().seed) / "actions.jsonl");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());
     return 2;

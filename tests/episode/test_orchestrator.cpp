@@ -315,7 +315,9 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
         std::vector<std::string>{"eval", "test_base_square", "--policy", "clairvoyant", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "--envs", "65", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "no_such_scenario", "--out", dir_.string()},
-        std::vector<std::string>{"train", "--resume", "/nonexistent/latest.pt", "--out", dir_.string()}}) {
+        std::vector<std::string>{"train", "--resume", "/nonexistent/latest.pt", "--out", dir_.string()},
+        std::vector<std::string>{"train", "train_base_square", "train_l_room_both_ways", "--envs", "1", "--out",
+                                 dir_.string()}}) {
     auto run = start(args);
     const auto status = run.wait_for(20s);
     ASSERT_TRUE(status.has_value());
@@ -397,6 +399,25 @@ TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
     ++rows;
   }
   EXPECT_GE(rows, 2);
+}
+
+// Several scenarios named together train one run on their mix: environment k runs the
+// (k mod n)th, each episode's CSV line names its own, and the run is named after them all.
+TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "train_base_square", "train_l_room_both_ways", "--episodes", "6", "--envs", "2",
+                  "--rollout", "5", "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  std::map<std::string, int> per_scenario;
+  for (const auto& e : follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes)
+    ++per_scenario[e.id.scenario];
+  EXPECT_GE(per_scenario["train_base_square"], 1) << "no episode of the first scenario";
+  EXPECT_GE(per_scenario["train_l_room_both_ways"], 1) << "no episode of the second scenario";
+  EXPECT_EQ(per_scenario.size(), 2u);
+  const std::string config = slurp(run / "config.json");
+  EXPECT_NE(config.find("\"scenario\":\"train_base_square+train_l_room_both_ways\""), std::string::npos) << config;
+  EXPECT_NE(config.find("train_l_room_both_ways.yaml\"]"), std::string::npos) << config;
 }
 
 TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {
