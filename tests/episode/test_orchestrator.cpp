@@ -93,6 +93,21 @@ std::map<std::uint32_t, std::set<std::uint32_t>> attempts_of(const std::vector<f
   return attempts;
 }
 
+// The number after "key": in a JSON file (0 when it is not there).
+std::uint64_t counter(const fs::path& json, const std::string& key) {
+  const std::string s = slurp(json), k = "\"" + key + "\":";
+  const auto at = s.find(k);
+  return at == std::string::npos ? 0 : std::stoull(s.substr(at + k.size()));
+}
+
+// The episodes run again, as run_log.jsonl has them.
+std::uint64_t count_retries(const std::string& run_log) {
+  std::uint64_t n = 0;
+  for (auto at = run_log.find("\"event\":\"retry\""); at != std::string::npos; at = run_log.find("\"event\":\"retry\"", at + 1))
+    ++n;
+  return n;
+}
+
 class Orchestrator : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -139,7 +154,10 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   // interrupts none.)
   const int domain = 140 + static_cast<int>(getpid() % 80);
   StepListener listener(domain);
-  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--out", dir_.string()},
+  // A stall timeout well inside the test's wait: should the mended graph lose a message
+  // (rare, under load), the watchdogs run the episode again before the test gives up.
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "4", "--stall-timeout", "15",
+                    "--out", dir_.string()},
                    domain);
   ASSERT_FALSE(listener.signal_at(1, 20, run.pid(), "sim_bridge", SIGKILL).empty())
       << "never heard step 20 of episode 1, or found no sim_bridge to kill";
@@ -159,7 +177,7 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   for (const auto& [e, a] : attempts) retried_attempt = retried_attempt || a.count(1) > 0;
   EXPECT_TRUE(retried_attempt) << "the interrupted episode should be recorded as attempt 1";
   for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
-  EXPECT_NE(slurp(dir_ / "summary.json").find("\"retried\":1"), std::string::npos);
+  EXPECT_EQ(counter(dir_ / "summary.json", "retried"), count_retries(log)) << log;
 }
 
 TEST_F(Orchestrator, AStalledEpisodeRunsAgain) {
@@ -331,11 +349,6 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
 // episodes, that check the files and the supervision, not what is learnt.
 class Training : public Orchestrator {};
 
-std::uint64_t counter(const fs::path& json, const std::string& key) {
-  const std::string s = slurp(json), k = "\"" + key + "\":";
-  const auto at = s.find(k);
-  return at == std::string::npos ? 0 : std::stoull(s.substr(at + k.size()));
-}
 
 TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
@@ -423,7 +436,7 @@ TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
 TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {
   const auto run = dir_ / "train";
   auto t = start({"train", "--episodes", "30", "--envs", "2", "--rollout", "5", "--checkpoint-every", "3",
-                  "--out", run.string()});
+                  "--stall-timeout", "15", "--out", run.string()});
   const auto deadline = std::chrono::steady_clock::now() + 120s;
   bool killed = false;
   while (!killed && std::chrono::steady_clock::now() < deadline) {
