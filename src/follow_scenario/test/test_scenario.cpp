@@ -17,7 +17,7 @@ void expect_error(const std::string& file, std::initializer_list<const char*> pa
 
 TEST(Scenario, EveryWorkspaceScenarioLoadsAndValidates) {
   const auto files = list_scenario_files(FOLLOW_SCENARIOS_DIR);
-  ASSERT_EQ(files.size(), 13u);
+  ASSERT_EQ(files.size(), 14u);
   for (const auto& f : files) {
     SCOPED_TRACE(f);
     const Scenario s = load_scenario(f);
