@@ -446,6 +446,14 @@ class Run {
       if (it != p.argv.end()) p.argv.erase(it, it + 2);
       p.argv.insert(p.argv.end(), {"--resume", checkpoint.string()});
     }
+    if (p.name == "sim_bridge") {
+      // The clock of a new sim_bridge starts 10^8 s (over 3 years of simulated time) past
+      // its predecessor's: a survivor still holding a message of the dead process's, stamped
+      // with a time the new one would reach again, would pair it with the new one's.
+      auto it = std::find(p.argv.begin(), p.argv.end(), "--clock-start");
+      if (it != p.argv.end()) p.argv.erase(it, it + 2);
+      p.argv.insert(p.argv.begin() + 1, {"--clock-start", std::to_string(100000000LL * p.restarts)});
+    }
     forget_dead(p);
     spawn(p);
     wait_for_nodes();

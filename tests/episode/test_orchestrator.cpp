@@ -19,6 +19,7 @@
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
 #include "follow_dds/topics.hpp"
+#include "follow_node/convert.hpp"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "reward_monitor/episode_csv.hpp"
 
@@ -72,6 +73,13 @@ class StepListener {
       rewards_.wait_for_data(20ms);
     }
     return hit;
+  }
+  /// The latest stamp among the step rewards heard since (ns; -1 when none).
+  std::int64_t latest_stamp_ns() {
+    std::int64_t latest = -1;
+    follow_msgs::msg::StepReward r;
+    while (rewards_.take(r)) latest = std::max(latest, follow::node::to_ns(r.header().stamp()));
+    return latest;
   }
 
  private:
@@ -178,6 +186,9 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   EXPECT_TRUE(retried_attempt) << "the interrupted episode should be recorded as attempt 1";
   for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
   EXPECT_EQ(counter(dir_ / "summary.json", "retried"), count_retries(log)) << log;
+  // The new sim_bridge's clock started past its predecessor's: no survivor can pair a
+  // message of the dead process with one of the new at the same stamp.
+  EXPECT_GE(listener.latest_stamp_ns(), 100000000LL * 1000000000LL);
 }
 
 TEST_F(Orchestrator, AStalledEpisodeRunsAgain) {

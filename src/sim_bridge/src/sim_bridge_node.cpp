@@ -40,6 +40,7 @@ namespace control = follow_msgs::msg::EpisodeControl_Constants;
 struct NodeOptions {
   double realtime_factor = 0.0;  ///< 0: lockstep
   double person_timeout = 10.0;  ///< s to wait for the person's pose of a step
+  std::int64_t clock_start_ns = 0;  ///< the clock of the first episode
 };
 
 class SimBridgeNode {
@@ -184,7 +185,7 @@ class SimBridgeNode {
     episode_active_ = true;
     // The clock runs on across episodes: a new episode starts one period after the last
     // step, so a late message of the last episode can never pair with one of this.
-    const std::int64_t t0 = started_once_ ? now_ns_ + period_ns() : 0;
+    const std::int64_t t0 = started_once_ ? now_ns_ + period_ns() : options_.clock_start_ns;
     started_once_ = true;
     publish_clock(t0);
     const auto person = wait_person(t0);
@@ -384,7 +385,13 @@ int main(int argc, char** argv) {
   app.add_option("--person-timeout", options.person_timeout, "s before reporting a missing person pose")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  std::int64_t clock_start = 0;
+  app.add_option("--clock-start", clock_start,
+                 "s on the clock of the first episode (a restarted sim_bridge starts past its predecessor's)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{2000000000}));
   CLI11_PARSE(app, argc, argv);
+  options.clock_start_ns = clock_start * 1000000000LL;
   try {
     const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
     const auto robot = sim::load_robot_model(urdf);
