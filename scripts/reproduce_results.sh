@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -174,6 +174,26 @@ fourth() {
   suite teacher-n-c-t-eval "$out/teacher-n-c-t/agent/policy.pt"
 }
 
+# The fifth round: a mix of rooms, and obstacles in drawn colours. TM, from scratch on
+# three environments of train_randomized_obstacles to one of train_l_room_both_ways
+# (300,000 steps), TM-b on from TM (150,000), and TO, T's run on train_obstacle_colours.
+fifth() {
+  local teach="--aux-coef 0.5 --teacher-coef 1 --max-grad-norm 5 --lr 3e-4"
+  local a=train_randomized_obstacles
+  [ -e "$out/teacher-mix/agent/latest.pt" ] ||
+    timed teacher-mix orchestrator train $a $a $a train_l_room_both_ways --steps 300000 --episodes 1000000 --seed 1 \
+      $teach --out "$out/teacher-mix"
+  suite teacher-mix-eval "$out/teacher-mix/agent/policy.pt"
+  [ -e "$out/teacher-mix-b/agent/latest.pt" ] ||
+    timed teacher-mix-b orchestrator train $a $a $a train_l_room_both_ways --steps 150000 --episodes 1000000 --seed 1 \
+      $teach --resume "$out/teacher-mix/agent/latest.pt" --out "$out/teacher-mix-b"
+  suite teacher-mix-b-eval "$out/teacher-mix-b/agent/policy.pt"
+  [ -e "$out/teacher-colours/agent/latest.pt" ] ||
+    timed teacher-colours orchestrator train train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+      $teach --out "$out/teacher-colours"
+  suite teacher-colours-eval "$out/teacher-colours/agent/policy.pt"
+}
+
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
@@ -183,6 +203,7 @@ case "$part" in
   shipped) shipped ;;
   third) third ;;
   fourth) fourth ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth or all)" >&2; exit 2 ;;
+  fifth) fifth ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth or all)" >&2; exit 2 ;;
 esac
