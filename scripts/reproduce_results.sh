@@ -176,7 +176,8 @@ fourth() {
 
 # The fifth round: a mix of rooms, and obstacles in drawn colours. TM, from scratch on
 # three environments of train_randomized_obstacles to one of train_l_room_both_ways
-# (300,000 steps), TM-b on from TM (150,000), and TO, T's run on train_obstacle_colours.
+# (300,000 steps), TM-b on from TM (150,000), and TO, T's run on train_obstacle_colours
+# (seeds 1 and 2).
 fifth() {
   local teach="--aux-coef 0.5 --teacher-coef 1 --max-grad-norm 5 --lr 3e-4"
   local a=train_randomized_obstacles
@@ -192,6 +193,10 @@ fifth() {
     timed teacher-colours orchestrator train train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
       $teach --out "$out/teacher-colours"
   suite teacher-colours-eval "$out/teacher-colours/agent/policy.pt"
+  [ -e "$out/teacher-colours-s2/agent/latest.pt" ] ||
+    timed teacher-colours-s2 orchestrator train train_obstacle_colours --steps 300000 --episodes 1000000 --seed 2 \
+      $teach --out "$out/teacher-colours-s2"
+  suite teacher-colours-s2-eval "$out/teacher-colours-s2/agent/policy.pt"
 }
 
 case "$part" in
