@@ -60,6 +60,7 @@ if(BUILD_TESTING)
   follow_add_gtest(test_orchestrator
     SOURCES episode/test_orchestrator.cpp
     DEPS follow_dds::follow_dds follow_dds::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
+         orchestrator::orchestrator_core
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
     TIMEOUT 300)
 endif()

@@ -128,7 +128,6 @@ std::string git_revision() {
 constexpr const char* kShippedPolicy = "follow_a2c.pt";
 
 std::string read_text(const fs::path& file);
-int count_retries(const fs::path& log);
 std::string shipped_policy();
 int run_bench(int episodes, const std::string& env_list, long train_steps, const fs::path& out);
 std::string json_string(const std::string& s, const std::string& key, const fs::path& file);
@@ -684,7 +683,7 @@ class Run {
     const fs::path config = dir / "config.json";
     const std::string text = read_text(config);
     return summarise_run(dir, json_string(text, "scenario", config), json_string(text, "policy", config),
-                         count_retries(dir / "run_log.jsonl"));
+                         follow::orchestrator::count_retries((dir / "run_log.jsonl").string()));
   }
 
   // plots/episodes.png: accumulated reward and length per episode (the paper's Figures
@@ -1012,14 +1011,6 @@ void check_policy_file(const std::string& file) {
 std::uint32_t resumed_episodes(const std::string& checkpoint) {
   const fs::path side = fs::path(checkpoint).replace_extension(".json");
   return static_cast<std::uint32_t>(std::stoul(json_number(read_text(side), "episodes", side)));
-}
-
-int count_retries(const fs::path& log) {
-  std::ifstream in(log);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) n += line.find("\"event\":\"retry\"") != std::string::npos;
-  return n;
 }
 
 }  // namespace

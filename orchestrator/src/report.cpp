@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <sstream>
 
 namespace follow::orchestrator {
@@ -12,6 +13,14 @@ Interval wilson_interval(int successes, int trials, double z) {
   const double centre = (p + z2 / (2 * n)) / (1 + z2 / n);
   const double half = z * std::sqrt(p * (1 - p) / n + z2 / (4 * n * n)) / (1 + z2 / n);
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+int count_retries(const std::string& run_log) {
+  std::ifstream in(run_log);
+  std::string line;
+  int n = 0;
+  while (std::getline(in, line)) n += line.find("\"event\":\"retry\"") != std::string::npos;
+  return n;
 }
 
 RunSummary summarise(const std::string& scenario, const std::string& policy,

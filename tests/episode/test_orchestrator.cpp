@@ -21,6 +21,7 @@
 #include "follow_dds/topics.hpp"
 #include "follow_node/convert.hpp"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
+#include "orchestrator/report.hpp"
 #include "reward_monitor/episode_csv.hpp"
 
 namespace {
@@ -108,14 +109,6 @@ std::uint64_t counter(const fs::path& json, const std::string& key) {
   return at == std::string::npos ? 0 : std::stoull(s.substr(at + k.size()));
 }
 
-// The episodes run again, as run_log.jsonl has them.
-std::uint64_t count_retries(const std::string& run_log) {
-  std::uint64_t n = 0;
-  for (auto at = run_log.find("\"event\":\"retry\""); at != std::string::npos; at = run_log.find("\"event\":\"retry\"", at + 1))
-    ++n;
-  return n;
-}
-
 class Orchestrator : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -185,7 +178,9 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   for (const auto& [e, a] : attempts) retried_attempt = retried_attempt || a.count(1) > 0;
   EXPECT_TRUE(retried_attempt) << "the interrupted episode should be recorded as attempt 1";
   for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
-  EXPECT_EQ(counter(dir_ / "summary.json", "retried"), count_retries(log)) << log;
+  EXPECT_EQ(counter(dir_ / "summary.json", "retried"),
+            static_cast<std::uint64_t>(follow::orchestrator::count_retries((dir_ / "run_log.jsonl").string())))
+      << log;
   // The new sim_bridge's clock started past its predecessor's: no survivor can pair a
   // message of the dead process with one of the new at the same stamp.
   EXPECT_GE(listener.latest_stamp_ns(), 100000000LL * 1000000000LL);
@@ -359,7 +354,6 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
 // Training over DDS with the A2C agent as the policy process: short runs, counted in
 // episodes, that check the files and the supervision, not what is learnt.
 class Training : public Orchestrator {};
-
 
 TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
