@@ -155,6 +155,12 @@ struct View {
   explicit View(Proc* p) : proc(p) {}
 };
 
+// `flag value` at the end of a command line, in place of any earlier value of `flag`.
+void set_option(std::vector<std::string>& argv, const std::string& flag, const std::string& value) {
+  if (auto it = std::find(argv.begin(), argv.end(), flag); it != argv.end()) argv.erase(it, it + 2);
+  argv.insert(argv.end(), {flag, value});
+}
+
 enum class Phase { kIdle, kResetting, kRunning };
 
 struct Env {
@@ -441,17 +447,13 @@ class Run {
     const fs::path checkpoint = dir_ / "agent" / "latest.pt";
     if (settings_.train && &p == procs_.back().get() && fs::exists(checkpoint)) {
       // A learner goes on from its last checkpoint: at most the episodes since are lost.
-      auto it = std::find(p.argv.begin(), p.argv.end(), "--resume");
-      if (it != p.argv.end()) p.argv.erase(it, it + 2);
-      p.argv.insert(p.argv.end(), {"--resume", checkpoint.string()});
+      set_option(p.argv, "--resume", checkpoint.string());
     }
     if (p.name == "sim_bridge") {
       // The clock of a new sim_bridge starts 10^8 s (over 3 years of simulated time) past
       // its predecessor's: a survivor still holding a message of the dead process's, stamped
       // with a time the new one would reach again, would pair it with the new one's.
-      auto it = std::find(p.argv.begin(), p.argv.end(), "--clock-start");
-      if (it != p.argv.end()) p.argv.erase(it, it + 2);
-      p.argv.insert(p.argv.begin() + 1, {"--clock-start", std::to_string(100000000LL * p.restarts)});
+      set_option(p.argv, "--clock-start", std::to_string(100000000LL * p.restarts));
     }
     forget_dead(p);
     spawn(p);
