@@ -142,6 +142,13 @@ struct Proc {
   int restarts = 0;
 };
 
+// "sim_bridge and policy".
+std::string names_of(const std::vector<Proc*>& procs) {
+  std::string names;
+  for (const Proc* p : procs) names += (names.empty() ? "" : " and ") + p->name;
+  return names;
+}
+
 // What one environment hears of one node: its heartbeats on that environment's status topic.
 struct View {
   Proc* proc = nullptr;
@@ -178,7 +185,11 @@ struct Env {
   std::uint64_t progress = 0;
   Clock::time_point progress_at{};
   Clock::time_point reset_since{};  // when the RESET of this episode and attempt was first sent
+  int stalls = 0;                   // attempts of this episode that stalled
 };
+
+// Attempts of one episode that stall before the environment's nodes are restarted.
+constexpr int kStallsBeforeRestart = 3;
 
 struct Settings {
   std::string policy;
@@ -243,6 +254,7 @@ class Run {
         if (env.phase == Phase::kIdle && (settings_.train || next < settings_.episodes)) {
           env.episode = settings_.first_episode + static_cast<std::uint32_t>(next++);
           env.attempt = 0;
+          env.stalls = 0;
           begin_reset(env);
         }
         if (env.phase == Phase::kResetting) advance_reset(env);
@@ -342,6 +354,9 @@ class Run {
   void spawn(Proc& p) {
     follow::proc::SpawnOptions o;
     o.env = {"LP_NUM_THREADS=0", "FOLLOW_PARENT_PID=" + std::to_string(getpid())};
+    // LibTorch's OpenMP threads otherwise spin for a while after each parallel region,
+    // taking a core from the simulation of the environments the learner is waiting for.
+    if (!std::getenv("OMP_WAIT_POLICY")) o.env.push_back("OMP_WAIT_POLICY=PASSIVE");
     o.log_file = p.log;
     p.child = std::make_unique<follow::proc::Child>(p.argv, o);
     for (auto& env : envs_)
@@ -427,36 +442,43 @@ class Run {
     }
   }
 
-  void restart(Proc& p, const std::string& why) {
+  void restart(Proc& p, const std::string& why) { restart(std::vector<Proc*>{&p}, why); }
+
+  // Several dead (or killed) nodes at once: each episode any of them was part of runs again
+  // once, and the graph is mended once.
+  void restart(const std::vector<Proc*>& dead, const std::string& why) {
+    const std::string names = names_of(dead);
     bool interrupted = false;
     for (auto& env : envs_) {
       if (env.phase == Phase::kIdle) continue;
       bool involved = false;
-      for (const auto& v : env.views) involved = involved || v.proc == &p;
+      for (const auto& v : env.views) involved = involved || std::find(dead.begin(), dead.end(), v.proc) != dead.end();
       if (!involved) continue;
-      std::fprintf(stderr, "\norchestrator: %s %s during episode %u (attempt %u) in %s: restarting it, the episode runs again\n",
-                   p.name.c_str(), why.c_str(), env.episode, env.attempt, env.ns.c_str());
-      run_again(env, p.name, why);
+      std::fprintf(stderr, "\norchestrator: %s %s during episode %u (attempt %u) in %s: restarting, the episode runs again\n",
+                   names.c_str(), why.c_str(), env.episode, env.attempt, env.ns.c_str());
+      run_again(env, names, why);
       interrupted = true;
     }
     if (!interrupted) {  // between episodes: nothing to run again, but the restart is on record
-      std::fprintf(stderr, "\norchestrator: %s %s between episodes: restarting it\n", p.name.c_str(), why.c_str());
-      log_ << "{\"event\":\"restart\",\"node\":\"" << p.name << "\",\"reason\":\"" << why << "\"}\n" << std::flush;
+      std::fprintf(stderr, "\norchestrator: %s %s between episodes: restarting\n", names.c_str(), why.c_str());
+      log_ << "{\"event\":\"restart\",\"node\":\"" << names << "\",\"reason\":\"" << why << "\"}\n" << std::flush;
     }
-    if (++p.restarts > 5) die(p.name + " failed more than 5 times; see " + p.log);
-    const fs::path checkpoint = dir_ / "agent" / "latest.pt";
-    if (settings_.train && &p == procs_.back().get() && fs::exists(checkpoint)) {
-      // A learner goes on from its last checkpoint: at most the episodes since are lost.
-      set_option(p.argv, "--resume", checkpoint.string());
+    for (Proc* p : dead) {
+      if (++p->restarts > 5) die(p->name + " failed more than 5 times; see " + p->log);
+      const fs::path checkpoint = dir_ / "agent" / "latest.pt";
+      if (settings_.train && p == procs_.back().get() && fs::exists(checkpoint)) {
+        // A learner goes on from its last checkpoint: at most the episodes since are lost.
+        set_option(p->argv, "--resume", checkpoint.string());
+      }
+      if (p->name == "sim_bridge") {
+        // The clock of a new sim_bridge starts 10^8 s (over 3 years of simulated time) past
+        // its predecessor's: a survivor still holding a message of the dead process's, stamped
+        // with a time the new one would reach again, would pair it with the new one's.
+        set_option(p->argv, "--clock-start", std::to_string(100000000LL * p->restarts));
+      }
     }
-    if (p.name == "sim_bridge") {
-      // The clock of a new sim_bridge starts 10^8 s (over 3 years of simulated time) past
-      // its predecessor's: a survivor still holding a message of the dead process's, stamped
-      // with a time the new one would reach again, would pair it with the new one's.
-      set_option(p.argv, "--clock-start", std::to_string(100000000LL * p.restarts));
-    }
-    forget_dead(p);
-    spawn(p);
+    forget_dead(dead);
+    for (Proc* p : dead) spawn(*p);
     wait_for_nodes();
     // Nothing stepped or reset while the graph was being mended: no environment counts that
     // as a stall.
@@ -499,11 +521,28 @@ class Run {
         continue;
       }
       if (now - env.progress_at < std::chrono::duration<double>(settings_.stall_timeout)) continue;
-      char why[96];
-      std::snprintf(why, sizeof why, "no step for %.0f s", settings_.stall_timeout);
+      // Where each node stands names the one the others wait for.
+      std::string why = "no step for " + std::to_string(static_cast<int>(std::lround(settings_.stall_timeout))) + " s (steps:";
+      for (const auto& v : env.views) why += " " + v.proc->name + " " + std::to_string(v.step);
+      why += ")";
+      if (++env.stalls >= kStallsBeforeRestart) {
+        // Retries that stall as well: the nodes are alive and handle RESETs, but their
+        // messages no longer reach each other (a participant that DDS dropped and found
+        // again, say). Every node of the environment is restarted, as if it had died.
+        std::vector<Proc*> nodes;
+        for (const auto& v : env.views)
+          if (std::find(nodes.begin(), nodes.end(), v.proc) == nodes.end()) nodes.push_back(v.proc);
+        for (Proc* p : nodes) {
+          p->child->signal(SIGKILL);
+          p->child->wait_for(5s);
+        }
+        env.stalls = 0;
+        restart(nodes, "stalled " + std::to_string(kStallsBeforeRestart) + " times in a row, " + why);
+        return;  // restart() reset every environment it touched
+      }
       std::fprintf(stderr, "\norchestrator: episode %u (attempt %u) in %s stalled, %s: it runs again\n", env.episode,
-                   env.attempt, env.ns.c_str(), why);
-      run_again(env, "", std::string("stalled, ") + why);
+                   env.attempt, env.ns.c_str(), why.c_str());
+      run_again(env, "", "stalled, " + why);
     }
   }
 
@@ -518,19 +557,21 @@ class Run {
     begin_reset(env);
   }
 
-  // Waits until no survivor counts an endpoint of `dead` as matched (or 3 leases passed).
-  void forget_dead(const Proc& dead) {
+  // Waits until no survivor counts an endpoint of the dead nodes as matched (or 3 leases
+  // passed).
+  void forget_dead(const std::vector<Proc*>& dead) {
+    const auto is_dead = [&](const Proc* p) { return std::find(dead.begin(), dead.end(), p) != dead.end(); };
     std::map<std::pair<std::string, bool>, int> dead_endpoints;  // (topic, writer) -> count
     std::vector<std::pair<View*, std::vector<follow::orchestrator::Endpoint>>> before;
     for (auto& env : envs_)
       for (auto& v : env.views) {
-        if (v.proc == &dead) {
+        if (is_dead(v.proc)) {
           for (const auto& e : v.endpoints) ++dead_endpoints[{e.topic, e.writer}];
         }
       }
     for (auto& env : envs_)
       for (auto& v : env.views)
-        if (v.proc != &dead) before.emplace_back(&v, v.endpoints);
+        if (!is_dead(v.proc)) before.emplace_back(&v, v.endpoints);
     const auto deadline = Clock::now() + 3 * std::chrono::duration<double>(dds::ParticipantOptions{}.lease_seconds);
     for (;;) {
       for (auto& env : envs_) drain_status(env);
@@ -547,8 +588,8 @@ class Run {
       if (gone || follow::node::shutdown_requested()) return;
       if (Clock::now() > deadline) {
         // The episodes then started may lose their first messages; a stalled one runs again.
-        std::fprintf(stderr, "orchestrator: the other nodes still count %s's old endpoints after %.0f s; restarting it anyway\n",
-                     dead.name.c_str(), 3 * dds::ParticipantOptions{}.lease_seconds);
+        std::fprintf(stderr, "orchestrator: the other nodes still count %s's old endpoints after %.0f s; restarting anyway\n",
+                     names_of(dead).c_str(), 3 * dds::ParticipantOptions{}.lease_seconds);
         return;
       }
       waiter_.wait(50ms);
