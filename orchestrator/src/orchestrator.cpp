@@ -1140,6 +1140,12 @@ int main(int argc, char** argv) {
                     "ground truth, at the steps the agent visits (0: none, the paper's)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  std::vector<long> teacher_decay;
+  train->add_option("--teacher-decay", teacher_decay,
+                    "learning only: START END, environment steps over which the teacher's weight falls linearly "
+                    "to 0 (default: constant)")
+      ->expected(2)
+      ->check(CLI::Range(0L, 1000000000L));
   train->add_option("--checkpoint-every", checkpoint_every, "episodes between checkpoints")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -1247,6 +1253,14 @@ int main(int argc, char** argv) {
                              "--critic-warmup", std::to_string(critic_warmup),
                              "--aux-coef", exact(aux_coef), "--teacher-coef", exact(teacher_coef)};
       if (reward_floor) settings.agent_args.insert(settings.agent_args.end(), {"--reward-floor", exact(*reward_floor)});
+      if (!teacher_decay.empty()) {
+        if (teacher_decay[1] <= teacher_decay[0])
+          die("--teacher-decay " + std::to_string(teacher_decay[0]) + " " + std::to_string(teacher_decay[1]) +
+              ": END must be past START");
+        if (teacher_coef <= 0.0) die("--teacher-decay needs a teacher (--teacher-coef > 0)");
+        settings.agent_args.insert(settings.agent_args.end(), {"--teacher-decay", std::to_string(teacher_decay[0]),
+                                                               std::to_string(teacher_decay[1])});
+      }
       if (!resume.empty()) {
         settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});
         settings.first_episode = resumed_episodes(resume);

@@ -365,7 +365,9 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
         std::vector<std::string>{"eval", "test_base_square", "no_such_scenario", "--out", dir_.string()},
         std::vector<std::string>{"train", "--resume", "/nonexistent/latest.pt", "--out", dir_.string()},
         std::vector<std::string>{"train", "train_base_square", "train_l_room_both_ways", "--envs", "1", "--out",
-                                 dir_.string()}}) {
+                                 dir_.string()},
+        std::vector<std::string>{"train", "--teacher-coef", "1", "--teacher-decay", "200", "100", "--out", dir_.string()},
+        std::vector<std::string>{"train", "--teacher-decay", "100", "200", "--out", dir_.string()}}) {
     auto run = start(args);
     const auto status = run.wait_for(20s);
     ASSERT_TRUE(status.has_value());

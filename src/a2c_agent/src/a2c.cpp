@@ -139,7 +139,14 @@ Learner::Learner(A2CNet net, const A2CConfig& config)
   }
 }
 
-UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstrap) {
+float teacher_weight(const A2CConfig& config, std::uint64_t env_steps) {
+  const std::uint64_t a = config.teacher_decay_start, b = config.teacher_decay_end;
+  if (b <= a || env_steps <= a) return config.teacher_coef;
+  if (env_steps >= b) return 0.0f;
+  return config.teacher_coef * static_cast<float>(static_cast<double>(b - env_steps) / static_cast<double>(b - a));
+}
+
+UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstrap, std::uint64_t env_steps) {
   const std::int64_t T = r.steps, N = r.envs;
   const auto& c = net_->config();
   net_->train();
@@ -164,9 +171,10 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const torch::Tensor known = r.aux_known.reshape({T * N});
   const torch::Tensor teacher = r.teacher_actions.reshape({T * N});
   torch::Tensor total = l.total, aux_loss, imitation;
-  if (config_.teacher_coef > 0.0f) {
+  const float w_teacher = teacher_weight(config_, env_steps);
+  if (config_.teacher_coef > 0.0f) {  // measured to the end of a decay, learnt while its weight lasts
     imitation = teacher_loss(all_logits, teacher, known);
-    total = total + config_.teacher_coef * imitation;
+    if (w_teacher > 0.0f) total = total + w_teacher * imitation;
   }
   if (aux_) {
     // Squared error summed over the targets, averaged over the steps that have a label.
@@ -203,6 +211,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   if (imitation.defined()) {
     torch::NoGradGuard no_grad;
     s.teacher_loss = imitation.item<double>();
+    s.teacher_weight = w_teacher;
     s.teacher_agreement = masked_mean((all_logits.argmax(-1) == teacher).to(torch::kFloat32), known).item<double>();
   }
   s.policy_loss = l.policy.item<double>();

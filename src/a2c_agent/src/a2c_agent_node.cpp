@@ -247,7 +247,7 @@ class Agent {
       bootstrap.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
     }
     const auto t0 = Clock::now();
-    const a2c::UpdateStats st = learner_->update(*rollout_, bootstrap);
+    const a2c::UpdateStats st = learner_->update(*rollout_, bootstrap, state_.env_steps);
     updating_ += Clock::now() - t0;
     ++state_.updates;
     row_ = 0;
@@ -366,8 +366,23 @@ int main(int argc, char** argv) {
                  "at the steps the agent visits (0: none, the paper's)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 100.0));
+  std::vector<std::uint64_t> decay;
+  app.add_option("--teacher-decay", decay,
+                 "learning only: START END, environment steps over which the teacher's weight falls "
+                 "linearly to 0 (default: constant)")
+      ->expected(2)
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
+  if (!decay.empty()) {
+    if (decay[1] <= decay[0]) {
+      std::fprintf(stderr, "a2c_agent: --teacher-decay %ju %ju: END must be past START\n",
+                   static_cast<std::uintmax_t>(decay[0]), static_cast<std::uintmax_t>(decay[1]));
+      return 2;
+    }
+    o.config.teacher_decay_start = decay[0];
+    o.config.teacher_decay_end = decay[1];
+  }
   if (namespaces.empty()) namespaces.push_back("/");
   if (o.mode == "eval" && o.policy.empty()) {
     std::fprintf(stderr, "a2c_agent: --mode eval needs --policy FILE\n");

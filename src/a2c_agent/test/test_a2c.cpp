@@ -274,6 +274,50 @@ TEST_F(A2C, ALearnerWithATeacherComesToActAsTheTeacherOnTheFramesItSees) {
   EXPECT_EQ(plain.update(r, bootstrap).teacher_loss, 0.0);
 }
 
+TEST_F(A2C, ADecayedTeacherWeighsLessAndThenNothing) {
+  A2CConfig cfg;
+  cfg.teacher_coef = 2.0f;
+  EXPECT_EQ(teacher_weight(cfg, 5000000), 2.0f) << "no decay: constant";
+  cfg.teacher_decay_start = 1000;
+  cfg.teacher_decay_end = 3000;
+  EXPECT_EQ(teacher_weight(cfg, 0), 2.0f);
+  EXPECT_EQ(teacher_weight(cfg, 1000), 2.0f);
+  EXPECT_NEAR(teacher_weight(cfg, 1500), 1.5f, 1e-6);
+  EXPECT_NEAR(teacher_weight(cfg, 2999), 0.001f, 1e-6);
+  EXPECT_EQ(teacher_weight(cfg, 3000), 0.0f);
+  EXPECT_EQ(teacher_weight(cfg, 9000), 0.0f);
+  // Past the decay the labels are still measured, but an update is the very update of a
+  // learner without a teacher; during the decay it is not.
+  const Rollout r = labelled_rollout(tiny(), 6, 3);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  A2CConfig none = cfg;
+  none.teacher_coef = 0.0f;
+  auto weights_after_one_update = [&](const A2CConfig& c, std::uint64_t env_steps, UpdateStats* stats) {
+    torch::manual_seed(6);
+    Learner learner(A2CNet(tiny()), c);
+    const UpdateStats st = learner.update(r, bootstrap, env_steps);
+    if (stats) *stats = st;
+    std::vector<torch::Tensor> w;
+    for (const auto& p : learner.net()->parameters()) w.push_back(p.detach().clone());
+    return w;
+  };
+  UpdateStats after, during;
+  const auto plain = weights_after_one_update(none, 3000, nullptr);
+  const auto decayed = weights_after_one_update(cfg, 3000, &after);
+  const auto teaching = weights_after_one_update(cfg, 1500, &during);
+  EXPECT_GT(after.teacher_loss, 0.0) << "measured after the decay";
+  EXPECT_EQ(after.teacher_weight, 0.0);
+  EXPECT_NEAR(during.teacher_weight, 1.5, 1e-6);
+  ASSERT_EQ(plain.size(), decayed.size());
+  bool same = true, moved = false;
+  for (std::size_t i = 0; i < plain.size(); ++i) {
+    same = same && torch::equal(plain[i], decayed[i]);
+    moved = moved || !torch::equal(plain[i], teaching[i]);
+  }
+  EXPECT_TRUE(same) << "a decayed teacher still taught";
+  EXPECT_TRUE(moved) << "the teacher did not teach during its decay";
+}
+
 TEST_F(A2C, CheckpointsCarryTheAuxiliaryHeadAndLoadEitherWay) {
   const Rollout r = labelled_rollout(tiny(), 4, 2);
   A2CConfig aux;

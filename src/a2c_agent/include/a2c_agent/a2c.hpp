@@ -46,7 +46,16 @@ struct A2CConfig {
   /// the agent itself visited (DAgger's labels on the learner's own rollouts). The policy
   /// still acts on frames alone and still learns Eq. 1 by A2C beside it. The paper's: none.
   float teacher_coef = 0.0f;
+  /// ...constant where both are 0; else it falls linearly from teacher_coef at
+  /// teacher_decay_start environment steps to 0 at teacher_decay_end, as in kickstarting:
+  /// the teacher gets the learner to see and follow the person, then Eq. 1 (and any
+  /// collision penalty) alone refine what the obstacle-blind teacher cannot teach.
+  std::uint64_t teacher_decay_start = 0;
+  std::uint64_t teacher_decay_end = 0;
 };
+
+/// The teacher loss's weight after `env_steps` environment steps (see teacher_decay_start).
+float teacher_weight(const A2CConfig& config, std::uint64_t env_steps);
 
 /// What the auxiliary head predicts, per step: the person's position in the robot frame
 /// (x ahead, y to the left), each clipped to +-6 m and divided by 4, and the cosine and
@@ -86,6 +95,7 @@ struct UpdateStats {
   double policy_loss = 0, value_loss = 0, entropy = 0, grad_norm = 0, mean_return = 0;
   double aux_loss = 0;  ///< 0 without the auxiliary head
   double teacher_loss = 0;       ///< cross-entropy to the teacher's actions (0 without)
+  double teacher_weight = 0;     ///< its weight in this update (teacher_weight())
   double teacher_agreement = 0;  ///< share of labelled steps where the policy's arg max is the teacher's
 };
 
@@ -98,8 +108,8 @@ class Learner {
  public:
   Learner(A2CNet net, const A2CConfig& config);
   /// One A2C update from `rollout` and the critic's values of the states after its last
-  /// step (`bootstrap`, [N]).
-  UpdateStats update(const Rollout& rollout, const std::vector<float>& bootstrap);
+  /// step (`bootstrap`, [N]), `env_steps` into the training (for the teacher's schedule).
+  UpdateStats update(const Rollout& rollout, const std::vector<float>& bootstrap, std::uint64_t env_steps = 0);
   A2CNet& net() { return net_; }
   torch::optim::Adam& optimizer() { return optimizer_; }
   const A2CConfig& config() const { return config_; }
