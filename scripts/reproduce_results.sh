@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -199,6 +199,25 @@ fifth() {
   suite teacher-colours-s2-eval "$out/teacher-colours-s2/agent/policy.pt"
 }
 
+# The sixth round: the teacher knows nothing of obstacles. TO-rl goes on from TO (fifth
+# round) without the teacher and with a collision penalty (60,000 steps, the fifth test
+# alone); KS, from scratch, has the teacher's weight fall from 1 at 150,000 steps to 0 at
+# 350,000 (kickstarting), with the collision penalty throughout.
+sixth() {
+  local learn="--aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --collision-penalty 100"
+  [ -e "$out/teacher-colours/agent/latest.pt" ] || fifth
+  [ -e "$out/teacher-colours-rl/agent/latest.pt" ] ||
+    timed teacher-colours-rl orchestrator train train_obstacle_colours --steps 60000 --episodes 1000000 --seed 1 \
+      $learn --resume "$out/teacher-colours/agent/latest.pt" --out "$out/teacher-colours-rl"
+  [ -e "$out/teacher-colours-rl-irregular/report.md" ] ||
+    timed teacher-colours-rl-irregular orchestrator eval test_irregular_room \
+      --policy "$out/teacher-colours-rl/agent/policy.pt" --envs 2 --out "$out/teacher-colours-rl-irregular"
+  [ -e "$out/kickstart/agent/latest.pt" ] ||
+    timed kickstart orchestrator train train_obstacle_colours --steps 350000 --episodes 1000000 --seed 1 \
+      $learn --teacher-coef 1 --teacher-decay 150000 350000 --out "$out/kickstart"
+  suite kickstart-eval "$out/kickstart/agent/policy.pt"
+}
+
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
@@ -209,6 +228,7 @@ case "$part" in
   third) third ;;
   fourth) fourth ;;
   fifth) fifth ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth or all)" >&2; exit 2 ;;
+  sixth) sixth ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth or all)" >&2; exit 2 ;;
 esac

@@ -6,6 +6,8 @@
 // clock runs on across episodes, so a late part of the last episode pairs with nothing.
 //   oracle: turns toward the ground-truth person, walks when farther than 2 m (the upper
 //           bound, and the check that a scenario is feasible at all);
+//   safe-oracle: the same, keeping clear of the walls and obstacles of each environment's
+//           world (--world FILE[,FILE...]): the teacher of `orchestrator train --safe-teacher`;
 //   vision: OpenCV's HOG person detector on the camera frame and the oracle's rule on its
 //           estimate of bearing and distance (what a user without learning would run);
 //   random: a uniformly random action each step, seeded per episode (the floor);
@@ -20,6 +22,7 @@
 #include <cstdlib>
 #include <map>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "follow_dds/participant.hpp"
@@ -29,6 +32,7 @@
 #include "follow_scenario/random.hpp"
 #include "orchestrator/vision.hpp"
 #include "sim_bridge/episode_sim.hpp"
+#include "sim_bridge/teacher.hpp"
 
 namespace {
 
@@ -38,20 +42,29 @@ using namespace std::chrono_literals;
 struct Env {
   std::unique_ptr<follow::node::EnvLink> link;
   std::unique_ptr<follow::orchestrator::VisionFollower> vision;
+  std::optional<follow::sim::ClearanceMap> map;  // safe-oracle: its world's walls and obstacles
   std::mt19937_64 rng;
 };
 
 class BaselinePolicy {
  public:
   BaselinePolicy(dds::Participant& p, std::string kind, const std::vector<std::string>& namespaces,
-                 double hfov, const std::string& episode_log, const std::string& actions)
+                 double hfov, const std::string& episode_log, const std::string& actions,
+                 const std::vector<std::string>& worlds)
       : kind_(std::move(kind)) {
     if (!episode_log.empty()) log_ = std::make_unique<follow::node::EpisodeLog>(episode_log);
     if (kind_ == "replay") replay_ = follow::node::read_episode_log(actions);
     for (const auto& ns : namespaces) {
       Env e;
       // The vision follower sees the camera alone; the oracle reads the ground truth.
-      e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", kind_ == "oracle"});
+      const bool truth = kind_ == "oracle" || kind_ == "safe-oracle";
+      e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", truth});
+      if (kind_ == "safe-oracle") {
+        if (worlds.size() != 1 && worlds.size() != namespaces.size())
+          throw std::runtime_error("--world: " + std::to_string(worlds.size()) + " files for " +
+                                   std::to_string(namespaces.size()) + " environments (give one, or one per namespace)");
+        e.map.emplace(follow::scenario::load_world(worlds[worlds.size() == 1 ? 0 : envs_.size()]));
+      }
       if (kind_ == "vision")
         e.vision = std::make_unique<follow::orchestrator::VisionFollower>(follow::orchestrator::VisionOptions{hfov});
       e.link->add_to(waiter_);
@@ -86,6 +99,9 @@ class BaselinePolicy {
     if (kind_ == "oracle") {
       a = follow::sim::oracle_action({s.robot->x, s.robot->y, s.robot->yaw},
                                      Eigen::Vector3d(s.person->x, s.person->y, 0.0));
+    } else if (e.map) {
+      a = follow::sim::safe_oracle_action({s.robot->x, s.robot->y, s.robot->yaw},
+                                          Eigen::Vector3d(s.person->x, s.person->y, 0.0), *e.map);
     } else if (e.vision) {
       const auto d = e.vision->detect(s.image.data().data(), static_cast<int>(s.image.width()),
                                       static_cast<int>(s.image.height()));
@@ -134,9 +150,13 @@ int main(int argc, char** argv) {
   std::optional<int> domain;
   double hfov_deg = 58.0;
   std::string episode_log, actions;
-  app.add_option("--kind", kind, "oracle | vision | random | replay")
+  std::vector<std::string> worlds;
+  app.add_option("--world", worlds, "safe-oracle: the world file of each environment (one for all, or one per namespace)")
+      ->delimiter(',')
+      ->check(CLI::ExistingFile);
+  app.add_option("--kind", kind, "oracle | safe-oracle | vision | random | replay")
       ->capture_default_str()
-      ->check(CLI::IsMember({"oracle", "vision", "random", "replay"}));
+      ->check(CLI::IsMember({"oracle", "safe-oracle", "vision", "random", "replay"}));
   app.add_option("--episode-log", episode_log, "append each finished episode's record (hash, actions) here");
   app.add_option("--actions", actions, "replay: the episode log whose actions to play")->check(CLI::ExistingFile);
   app.add_option("--hfov-deg", hfov_deg, "vision: the camera's horizontal field of view")
@@ -154,7 +174,8 @@ int main(int argc, char** argv) {
     follow::node::install_shutdown_handlers();
     follow::dds::Participant p(participant);
     if (kind == "replay" && actions.empty()) throw std::runtime_error("--kind replay needs --actions FILE");
-    BaselinePolicy node(p, kind, namespaces, hfov_deg * M_PI / 180.0, episode_log, actions);
+    if (kind == "safe-oracle" && worlds.empty()) throw std::runtime_error("--kind safe-oracle needs --world FILE");
+    BaselinePolicy node(p, kind, namespaces, hfov_deg * M_PI / 180.0, episode_log, actions, worlds);
     return node.spin();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "baseline_policy: %s\n", e.what());

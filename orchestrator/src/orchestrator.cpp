@@ -339,6 +339,11 @@ class Run {
       policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--policy", settings_.policy_file};
     } else {
       policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", policy_, "--hfov-deg", hfov_deg};
+      if (policy_ == "safe-oracle") {
+        std::string worlds;
+        for (const auto& env : envs_) worlds += (worlds.empty() ? "" : ",") + env.scenario->world.file;
+        policy_argv.insert(policy_argv.end(), {"--world", worlds});
+      }
     }
     policy_argv.insert(policy_argv.end(), settings_.agent_args.begin(), settings_.agent_args.end());
     policy_argv.insert(policy_argv.end(),
@@ -1079,7 +1084,7 @@ int main(int argc, char** argv) {
   double realtime = 0.0;
   for (CLI::App* sub : {eval, demo}) {
     sub->add_option("--policy", policy,
-                    "oracle | vision | random | a policy file written by train (default: the shipped policy, " +
+                    "oracle | safe-oracle | vision | random | a policy file written by train (default: the shipped policy, " +
                         std::string(kShippedPolicy) + ")");
     sub->add_flag("--sample", sample, "a learned policy draws its actions from its distribution (default: greedy)");
     sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
@@ -1146,6 +1151,10 @@ int main(int argc, char** argv) {
                     "to 0 (default: constant)")
       ->expected(2)
       ->check(CLI::Range(0L, 1000000000L));
+  bool safe_teacher = false;
+  train->add_flag("--safe-teacher", safe_teacher,
+                  "learning only: the teacher keeps clear of the walls and obstacles of each environment's world "
+                  "(the plain oracle knows nothing of them)");
   train->add_option("--checkpoint-every", checkpoint_every, "episodes between checkpoints")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000000));
@@ -1268,10 +1277,10 @@ int main(int argc, char** argv) {
     } else if (*replay) {
       policy = "replay";
       settings.replay_actions = fs::absolute(fs::path(replay_dir) / "actions.jsonl").string();
-    } else if (policy != "oracle" && policy != "vision" && policy != "random") {
+    } else if (policy != "oracle" && policy != "safe-oracle" && policy != "vision" && policy != "random") {
       if (policy.empty()) policy = shipped_policy();
       if (!fs::is_regular_file(policy))
-        die("--policy " + policy + ": no such policy file (oracle, vision, random, or a file written by train)");
+        die("--policy " + policy + ": no such policy file (oracle, safe-oracle, vision, random, or a file written by train)");
       settings.policy_file = fs::absolute(policy).string();
       check_policy_file(settings.policy_file);
       if (sample) settings.agent_args.push_back("--sample");
@@ -1282,6 +1291,13 @@ int main(int argc, char** argv) {
     if (mix.size() > static_cast<std::size_t>(envs))
       die("train: " + std::to_string(mix.size()) + " scenarios need at least as many environments (--envs " +
           std::to_string(envs) + ")");
+    if (safe_teacher) {
+      if (teacher_coef <= 0.0) die("--safe-teacher needs a teacher (--teacher-coef > 0)");
+      std::string worlds;  // environment k runs the (k mod n)th scenario of the mix
+      for (int k = 0; k < envs; ++k)
+        worlds += (k ? "," : "") + mix[static_cast<std::size_t>(k) % mix.size()]->world.file;
+      settings.agent_args.insert(settings.agent_args.end(), {"--teacher-world", worlds});
+    }
     const bool several = !training && suite.size() > 1;
     // One run directory a scenario; a suite's runs lie in one folder with its own report.
     const fs::path suite_dir = out.empty() ? fs::path("runs") / ("suite-" + label) : fs::path(out);

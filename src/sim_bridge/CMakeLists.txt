@@ -27,7 +27,7 @@ add_compile_definitions(FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds"
 
 # One environment in one process (node, tools and benchmarks share it).
 follow_add_library(sim_bridge_episode
-  SOURCES src/episode_sim.cpp
+  SOURCES src/episode_sim.cpp src/teacher.cpp
   PUBLIC_DEPS sim_bridge_core actor_driver::actor_driver_core)
 
 follow_add_executable(sim_frames
@@ -46,5 +46,7 @@ foreach(t robot_model physics renderer)
   follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS sim_bridge_core
     DEFINITIONS FOLLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 endforeach()
+
+follow_add_gtest(test_teacher SOURCES test/test_teacher.cpp DEPS sim_bridge_episode)
 
 follow_export_package(DEPENDENCIES follow_scenario actor_driver)

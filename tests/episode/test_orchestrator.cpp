@@ -148,6 +148,19 @@ TEST_F(Orchestrator, OracleEpisodesLeaveACompleteRunDirectory) {
   EXPECT_NE(slurp(dir_ / "config.json").find("\"git_revision\""), std::string::npos);
 }
 
+TEST_F(Orchestrator, TheSafeOracleFollowsThroughARoomWithObstacles) {
+  // The teacher of --safe-teacher as a policy: each environment's baseline_policy gets the
+  // world of its scenario, and it follows the person past the fifth test's obstacles.
+  auto run = start({"eval", "test_irregular_room", "--policy", "safe-oracle", "--episodes", "2", "--envs", "2",
+                    "--out", dir_.string()});
+  const auto status = run.wait_for(120s);
+  ASSERT_TRUE(status && status->ok()) << (status ? status->describe() : "did not finish");
+  const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
+  ASSERT_EQ(csv.episodes.size(), 2u);
+  for (const auto& e : csv.episodes) EXPECT_EQ(e.length, 150) << "episode " << e.id.episode << " failed";
+  EXPECT_NE(slurp(dir_ / "config.json").find("\"policy\":\"safe-oracle\""), std::string::npos);
+}
+
 TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   // The run in a domain of the test's choosing, whose judgements the test hears: sim_bridge
   // is killed in the middle of episode 1, once its 20th step is judged. (Killing it when
@@ -367,7 +380,8 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
         std::vector<std::string>{"train", "train_base_square", "train_l_room_both_ways", "--envs", "1", "--out",
                                  dir_.string()},
         std::vector<std::string>{"train", "--teacher-coef", "1", "--teacher-decay", "200", "100", "--out", dir_.string()},
-        std::vector<std::string>{"train", "--teacher-decay", "100", "200", "--out", dir_.string()}}) {
+        std::vector<std::string>{"train", "--teacher-decay", "100", "200", "--out", dir_.string()},
+        std::vector<std::string>{"train", "--safe-teacher", "--out", dir_.string()}}) {
     auto run = start(args);
     const auto status = run.wait_for(20s);
     ASSERT_TRUE(status.has_value());
@@ -449,8 +463,9 @@ TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
 // (k mod n)th, each episode's CSV line names its own, and the run is named after them all.
 TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
   const auto run = dir_ / "train";
+  // With the teacher that keeps clear: each environment's learner gets its own world.
   auto t = start({"train", "train_base_square", "train_l_room_both_ways", "--episodes", "6", "--envs", "2",
-                  "--rollout", "5", "--out", run.string()});
+                  "--rollout", "5", "--teacher-coef", "1", "--safe-teacher", "--out", run.string()});
   const auto st = t.wait_for(240s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
   std::map<std::string, int> per_scenario;
@@ -462,6 +477,10 @@ TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
   const std::string config = slurp(run / "config.json");
   EXPECT_NE(config.find("\"scenario\":\"train_base_square+train_l_room_both_ways\""), std::string::npos) << config;
   EXPECT_NE(config.find("train_l_room_both_ways.yaml\"]"), std::string::npos) << config;
+  const auto worlds = config.find("\"--teacher-world\",\"");
+  ASSERT_NE(worlds, std::string::npos) << config;
+  const std::string list = config.substr(worlds, config.find('"', worlds + 19) - worlds);
+  EXPECT_LT(list.find("/training_room.world,"), list.find("/training_l_room.world")) << list;
 }
 
 TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {

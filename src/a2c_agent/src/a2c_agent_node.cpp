@@ -29,6 +29,7 @@
 #include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
 #include "sim_bridge/episode_sim.hpp"
+#include "sim_bridge/teacher.hpp"
 
 namespace {
 
@@ -47,6 +48,10 @@ struct Options {
   std::uint64_t seed = 1;
   int checkpoint_every = 50;
   a2c::A2CConfig config;
+  // train: the world of each environment (one for all, or one per namespace); with them
+  // the teacher keeps clear of their walls and obstacles
+  std::vector<std::string> teacher_worlds;
+  double teacher_clearance = follow::sim::SafeTeacherOptions{}.clearance;
 };
 
 struct EnvSlot {
@@ -55,6 +60,7 @@ struct EnvSlot {
   std::optional<std::size_t> transition;          // rollout index awaiting its reward
   bool start = true;                              // the ready frame starts an episode
   double episode_return = 0.0;
+  std::optional<follow::sim::ClearanceMap> map;   // its world, for a teacher that keeps clear
 };
 
 // The episode ended with this step, by the robot touching a wall, an obstacle or the person.
@@ -73,6 +79,14 @@ class Agent {
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", ground_truth()});
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
+    }
+    const auto& worlds = options_.teacher_worlds;
+    if (!worlds.empty()) {
+      if (worlds.size() != 1 && worlds.size() != envs_.size())
+        throw std::runtime_error("--teacher-world: " + std::to_string(worlds.size()) + " files for " +
+                                 std::to_string(envs_.size()) + " environments (give one, or one per namespace)");
+      for (std::size_t k = 0; k < envs_.size(); ++k)
+        envs_[k].map.emplace(follow::scenario::load_world(worlds[worlds.size() == 1 ? 0 : k]));
     }
     const auto n = static_cast<std::int64_t>(envs_.size());
     if (!options_.episode_log.empty()) episode_log_ = std::make_unique<follow::node::EpisodeLog>(options_.episode_log);
@@ -210,7 +224,7 @@ class Agent {
         rollout_->frames[row_][j].copy_(frames[j]);
         rollout_->starts[row_][j] = e.start;
         rollout_->actions[row_][j] = a;
-        if (ground_truth()) label(i, *e.ready);
+        if (ground_truth()) label(i, *e.ready, e.map ? &*e.map : nullptr);
         e.transition = static_cast<std::size_t>(i);
       }
       e.start = false;
@@ -228,15 +242,19 @@ class Agent {
   }
 
   // The labels of rollout entry i (time-major), where the step came with the ground truth.
-  void label(std::int64_t i, const follow::node::PolicyStep& step) {
+  void label(std::int64_t i, const follow::node::PolicyStep& step, const follow::sim::ClearanceMap* map) {
     const auto& robot = step.robot;
     const auto& person = step.person;
     rollout_->aux_known.data_ptr<float>()[i] = robot && person ? 1.0f : 0.0f;
     if (!robot || !person) return;
     const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
     std::copy(t.begin(), t.end(), rollout_->aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
-    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] = follow::sim::oracle_action(
-        {robot->x, robot->y, robot->yaw}, Eigen::Vector3d(person->x, person->y, 0.0));
+    const follow::sim::BasePose pose{robot->x, robot->y, robot->yaw};
+    const Eigen::Vector3d at(person->x, person->y, 0.0);
+    follow::sim::SafeTeacherOptions safe;
+    safe.clearance = options_.teacher_clearance;
+    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] =
+        map ? follow::sim::safe_oracle_action(pose, at, *map, safe) : follow::sim::oracle_action(pose, at);
   }
 
   void update(const torch::Tensor& obs, const a2c::LstmState& s) {
@@ -372,6 +390,15 @@ int main(int argc, char** argv) {
                  "linearly to 0 (default: constant)")
       ->expected(2)
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--teacher-world", o.teacher_worlds,
+                 "learning only: the world file of each environment (one for all, or one per namespace); the "
+                 "teacher then keeps clear of its walls and obstacles")
+      ->delimiter(',')
+      ->check(CLI::ExistingFile);
+  app.add_option("--teacher-clearance", o.teacher_clearance,
+                 "m from the robot's centre the teacher keeps from walls and obstacles")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5.0));
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   if (!decay.empty()) {

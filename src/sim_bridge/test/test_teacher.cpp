@@ -1,0 +1,95 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "sim_bridge/teacher.hpp"
+
+namespace follow::sim {
+namespace {
+
+scenario::Solid box(double x, double y, double sx, double sy, double yaw = 0.0) {
+  scenario::Solid s;
+  s.role = scenario::SolidRole::kObstacle;
+  s.shape = scenario::SolidShape::kBox;
+  s.X_WS = Eigen::Translation3d(x, y, 0.5) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  s.size = {sx, sy, 1.0};
+  return s;
+}
+
+scenario::Solid cylinder(double x, double y, double r) {
+  scenario::Solid s;
+  s.role = scenario::SolidRole::kObstacle;
+  s.shape = scenario::SolidShape::kCylinder;
+  s.X_WS = Eigen::Isometry3d(Eigen::Translation3d(x, y, 0.5));
+  s.size = {2 * r, 2 * r, 1.0};
+  return s;
+}
+
+scenario::World world_of(std::vector<scenario::Solid> solids) {
+  scenario::World w;
+  w.solids = std::move(solids);
+  return w;
+}
+
+TEST(ClearanceMap, IsTheDistanceToTheNearestWallOrObstacleInThePlane) {
+  scenario::Solid floor = box(0, 0, 20, 20);
+  floor.role = scenario::SolidRole::kFloor;
+  const ClearanceMap map(world_of({floor, box(2, 0, 1, 1), cylinder(0, 3, 0.5), box(-3, 0, 2, 0.2, M_PI / 4)}));
+  EXPECT_EQ(map.size(), 3u) << "the floor is not in the way";
+  EXPECT_NEAR(map.clearance({0, 0}), 1.5, 1e-9);     // to the box's near face
+  EXPECT_NEAR(map.clearance({2, 0.2}), 0.0, 1e-9);   // inside it
+  EXPECT_NEAR(map.clearance({3, 1}), std::hypot(0.5, 0.5), 1e-9);  // to its corner
+  EXPECT_NEAR(map.clearance({0.4, 3}), 0.0, 1e-9);   // inside the cylinder
+  EXPECT_NEAR(map.clearance({0, 4}), 0.5, 1e-9);
+  // The turned box: its long axis runs along x = y through (-3, 0); a point on that axis
+  // 2 m from the centre is 1 m past its end.
+  EXPECT_NEAR(map.clearance({-3 + std::sqrt(2.0), std::sqrt(2.0)}), 1.0, 1e-9);
+  EXPECT_GT(ClearanceMap(world_of({})).clearance({0, 0}), 1e6);
+}
+
+TEST(SafeTeacher, IsTheOracleWhereNothingIsInTheWay) {
+  const ClearanceMap empty(world_of({}));
+  const ClearanceMap far(world_of({box(50, 50, 1, 1)}));
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-5, 5), a(-M_PI, M_PI);
+  for (int i = 0; i < 2000; ++i) {
+    const BasePose robot{u(rng), u(rng), a(rng)};
+    const Eigen::Vector3d person(u(rng), u(rng), 0);
+    EXPECT_EQ(safe_oracle_action(robot, person, empty), oracle_action(robot, person));
+    EXPECT_EQ(safe_oracle_action(robot, person, far), oracle_action(robot, person));
+  }
+}
+
+TEST(SafeTeacher, TurnsAwayFromAnObstacleAheadTheShorterWayRound) {
+  // The person 4 m ahead; a box 0.6 m ahead, mostly right of the way.
+  const BasePose robot{0, 0, 0};
+  const Eigen::Vector3d person(4, 0, 0);
+  ASSERT_EQ(oracle_action(robot, person), 0) << "the oracle walks into it";
+  EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(1.0, -0.3, 0.4, 0.8)}))), 1);
+  EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(1.0, 0.3, 0.4, 0.8)}))), 2);
+  // Straight ahead: a tie, turned toward the person's side (here left, bearing 0).
+  EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({cylinder(1.0, 0, 0.3)}))), 1);
+  // 2 m ahead is beyond the check: walk.
+  EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({cylinder(2.0, 0, 0.3)}))), 0);
+}
+
+TEST(SafeTeacher, WalksOnPastAnObstacleThatBlocksTheWayToThePerson) {
+  // Heading 0.5 rad left of the person, whose way is blocked by a box; the way ahead is clear.
+  const BasePose robot{0, 0, 0.5};
+  const Eigen::Vector3d person(4, 0, 0);
+  ASSERT_EQ(oracle_action(robot, person), 2) << "the oracle turns back toward the box";
+  EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(1.2, -0.2, 0.4, 0.4)}))), 0);
+  // Unblocked, it turns toward the person as the oracle does.
+  EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(0.9, 3, 0.4, 0.4)}))), 2);
+}
+
+TEST(SafeTeacher, MovingAwayFromAWallItIsAlreadyTooCloseToIsAllowed) {
+  // 0.3 m in front of a wall behind the robot, walking away from it toward the person.
+  const BasePose robot{0, 0, 0};
+  const Eigen::Vector3d person(4, 0, 0);
+  EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(-0.4, 0, 0.2, 4)}))), 0);
+}
+
+}  // namespace
+}  // namespace follow::sim
