@@ -199,22 +199,30 @@ TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
   EXPECT_GE(listener.latest_stamp_ns(), 100000000LL * 1000000000LL);
 }
 
-TEST_F(Orchestrator, AStalledEpisodeRunsAgain) {
-  // The policy is frozen (SIGSTOP) in the middle of episode 1 for longer than the stall
-  // timeout but well inside the heartbeat timeout and the DDS lease (5 s): every node is
-  // alive, nothing steps. The episode runs again as a later attempt, and the run ends with
-  // every episode once.
-  const int domain = 140 + static_cast<int>((getpid() + 40) % 80);
-  StepListener listener(domain);
-  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "3", "--stall-timeout", "2",
-                    "--heartbeat-timeout", "120", "--out", dir_.string()},
-                   domain);
-  const std::vector<pid_t> frozen = listener.signal_at(1, 20, run.pid(), "baseline_policy", SIGSTOP);
-  ASSERT_FALSE(frozen.empty()) << "never heard step 20 of episode 1, or found no policy to freeze";
-  std::this_thread::sleep_for(3500ms);
-  for (pid_t p : frozen) ::kill(p, SIGCONT);
-  const auto status = run.wait_for(120s);
-  ASSERT_TRUE(status.has_value() && status->ok()) << (status ? status->describe() : "did not finish");
+// `episodes` oracle episodes of test_base_square with a 2 s stall timeout, the policy
+// frozen (SIGSTOP) at step 20 of episode 1 for `frozen_for`; the run must end well.
+class Frozen : public Orchestrator {
+ protected:
+  void run_with_the_policy_frozen(int domain_offset, int episodes, std::chrono::milliseconds frozen_for) {
+    const int domain = 140 + static_cast<int>((getpid() + domain_offset) % 80);
+    StepListener listener(domain);
+    auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", std::to_string(episodes),
+                      "--stall-timeout", "2", "--heartbeat-timeout", "120", "--out", dir_.string()},
+                     domain);
+    const std::vector<pid_t> frozen = listener.signal_at(1, 20, run.pid(), "baseline_policy", SIGSTOP);
+    ASSERT_FALSE(frozen.empty()) << "never heard step 20 of episode 1, or found no policy to freeze";
+    std::this_thread::sleep_for(frozen_for);
+    for (pid_t p : frozen) ::kill(p, SIGCONT);
+    const auto status = run.wait_for(120s);
+    ASSERT_TRUE(status.has_value() && status->ok()) << (status ? status->describe() : "did not finish");
+  }
+};
+
+TEST_F(Frozen, AStalledEpisodeRunsAgain) {
+  // Frozen for longer than the stall timeout but well inside the heartbeat timeout and the
+  // DDS lease (5 s): every node is alive, nothing steps. The episode runs again as a later
+  // attempt, and the run ends with every episode once.
+  ASSERT_NO_FATAL_FAILURE(run_with_the_policy_frozen(40, 3, 3500ms));
   const std::string log = slurp(dir_ / "run_log.jsonl");
   EXPECT_NE(log.find("\"reason\":\"stalled, no step for 2 s (steps: "), std::string::npos) << log;
   const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
@@ -225,25 +233,14 @@ TEST_F(Orchestrator, AStalledEpisodeRunsAgain) {
   EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | 3 |"), std::string::npos) << slurp(dir_ / "report.md");
 }
 
-TEST_F(Orchestrator, ANodePausedPastItsDdsLeaseStillEndsTheRun) {
+TEST_F(Frozen, ANodePausedPastItsDdsLeaseStillEndsTheRun) {
   // Frozen for 7 s, past the 5 s DDS lease: the other participants drop the policy's and
   // find it again when it wakes. Retries of the episode may stall too until they do (or,
   // where the messages never flow again, until the environment's nodes are restarted after
   // three stalls); either way the run ends with every episode once.
-  const int domain = 140 + static_cast<int>((getpid() + 50) % 80);
-  StepListener listener(domain);
-  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "2", "--stall-timeout", "2",
-                    "--heartbeat-timeout", "120", "--out", dir_.string()},
-                   domain);
-  const std::vector<pid_t> frozen = listener.signal_at(1, 20, run.pid(), "baseline_policy", SIGSTOP);
-  ASSERT_FALSE(frozen.empty()) << "never heard step 20 of episode 1, or found no policy to freeze";
-  std::this_thread::sleep_for(7s);
-  for (pid_t p : frozen) ::kill(p, SIGCONT);
-  const auto status = run.wait_for(120s);
-  ASSERT_TRUE(status.has_value() && status->ok()) << (status ? status->describe() : "did not finish");
+  ASSERT_NO_FATAL_FAILURE(run_with_the_policy_frozen(50, 2, 7000ms));
   const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
-  const auto attempts = attempts_of(csv.episodes);
-  ASSERT_EQ(attempts.size(), 2u);
+  ASSERT_EQ(attempts_of(csv.episodes).size(), 2u);
   EXPECT_GE(counter(dir_ / "summary.json", "retried"), 1u) << slurp(dir_ / "run_log.jsonl");
   for (const auto& e : csv.episodes) EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed";
 }
