@@ -542,7 +542,7 @@ class Run {
           p->child->wait_for(5s);
         }
         env.stalls = 0;
-        restart(nodes, "stalled " + std::to_string(kStallsBeforeRestart) + " times in a row, " + why);
+        restart(nodes, "stalled " + std::to_string(kStallsBeforeRestart) + " times in one episode, " + why);
         return;  // restart() reset every environment it touched
       }
       std::fprintf(stderr, "\norchestrator: episode %u (attempt %u) in %s stalled, %s: it runs again\n", env.episode,
