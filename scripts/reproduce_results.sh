@@ -201,8 +201,11 @@ fifth() {
 
 # The sixth round: the teacher knows nothing of obstacles. TO-rl goes on from TO (fifth
 # round) without the teacher and with a collision penalty (60,000 steps, the fifth test
-# alone); KS, from scratch, has the teacher's weight fall from 1 at 150,000 steps to 0 at
-# 350,000 (kickstarting), with the collision penalty throughout.
+# alone; its other four: eval test_base_square test_rotated_rectangle test_trapezoid
+# test_eight); KS, from scratch, has the teacher's weight fall from 1 at 150,000 steps to
+# 0 at 350,000 (kickstarting), with the collision penalty throughout; TS is TO with the
+# teacher that keeps clear of walls and obstacles (--safe-teacher), TS-p the same with
+# the collision penalty.
 sixth() {
   local learn="--aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --collision-penalty 100"
   [ -e "$out/teacher-colours/agent/latest.pt" ] || fifth
@@ -216,6 +219,14 @@ sixth() {
     timed kickstart orchestrator train train_obstacle_colours --steps 350000 --episodes 1000000 --seed 1 \
       $learn --teacher-coef 1 --teacher-decay 150000 350000 --out "$out/kickstart"
   suite kickstart-eval "$out/kickstart/agent/policy.pt"
+  [ -e "$out/safe-teacher/agent/latest.pt" ] ||
+    timed safe-teacher orchestrator train train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+      --aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --teacher-coef 1 --safe-teacher --out "$out/safe-teacher"
+  suite safe-teacher-eval "$out/safe-teacher/agent/policy.pt"
+  [ -e "$out/safe-teacher-penalty/agent/latest.pt" ] ||
+    timed safe-teacher-penalty orchestrator train train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+      $learn --teacher-coef 1 --safe-teacher --out "$out/safe-teacher-penalty"
+  suite safe-teacher-penalty-eval "$out/safe-teacher-penalty/agent/policy.pt"
 }
 
 case "$part" in
