@@ -202,7 +202,7 @@ fifth() {
 # The sixth round: the teacher knows nothing of obstacles. TO-rl goes on from TO (fifth
 # round) without the teacher and with a collision penalty (60,000 steps, the fifth test
 # alone; its other four: eval test_base_square test_rotated_rectangle test_trapezoid
-# test_eight); KS, from scratch, has the teacher's weight fall from 1 at 150,000 steps to
+# test_eight), and the same for TO's seed 2; KS, from scratch, has the teacher's weight fall from 1 at 150,000 steps to
 # 0 at 350,000 (kickstarting), with the collision penalty throughout; TS is TO with the
 # teacher that keeps clear of walls and obstacles (--safe-teacher), TS-p the same with
 # the collision penalty.
@@ -215,6 +215,10 @@ sixth() {
   [ -e "$out/teacher-colours-rl-irregular/report.md" ] ||
     timed teacher-colours-rl-irregular orchestrator eval test_irregular_room \
       --policy "$out/teacher-colours-rl/agent/policy.pt" --envs 2 --out "$out/teacher-colours-rl-irregular"
+  [ -e "$out/teacher-colours-s2-rl/agent/latest.pt" ] ||
+    timed teacher-colours-s2-rl orchestrator train train_obstacle_colours --steps 60000 --episodes 1000000 --seed 2 \
+      $learn --resume "$out/teacher-colours-s2/agent/latest.pt" --out "$out/teacher-colours-s2-rl"
+  suite teacher-colours-s2-rl-eval "$out/teacher-colours-s2-rl/agent/policy.pt"
   [ -e "$out/kickstart/agent/latest.pt" ] ||
     timed kickstart orchestrator train train_obstacle_colours --steps 350000 --episodes 1000000 --seed 1 \
       $learn --teacher-coef 1 --teacher-decay 150000 350000 --out "$out/kickstart"
