@@ -54,17 +54,14 @@ class BaselinePolicy {
       : kind_(std::move(kind)) {
     if (!episode_log.empty()) log_ = std::make_unique<follow::node::EpisodeLog>(episode_log);
     if (kind_ == "replay") replay_ = follow::node::read_episode_log(actions);
+    std::vector<follow::sim::ClearanceMap> maps;
+    if (kind_ == "safe-oracle") maps = follow::sim::load_clearance_maps(worlds, namespaces.size(), "--world");
     for (const auto& ns : namespaces) {
       Env e;
       // The vision follower sees the camera alone; the oracle reads the ground truth.
       const bool truth = kind_ == "oracle" || kind_ == "safe-oracle";
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", truth});
-      if (kind_ == "safe-oracle") {
-        if (worlds.size() != 1 && worlds.size() != namespaces.size())
-          throw std::runtime_error("--world: " + std::to_string(worlds.size()) + " files for " +
-                                   std::to_string(namespaces.size()) + " environments (give one, or one per namespace)");
-        e.map.emplace(follow::scenario::load_world(worlds[worlds.size() == 1 ? 0 : envs_.size()]));
-      }
+      if (!maps.empty()) e.map.emplace(std::move(maps[envs_.size()]));
       if (kind_ == "vision")
         e.vision = std::make_unique<follow::orchestrator::VisionFollower>(follow::orchestrator::VisionOptions{hfov});
       e.link->add_to(waiter_);

@@ -51,7 +51,7 @@ struct Options {
   // train: the world of each environment (one for all, or one per namespace); with them
   // the teacher keeps clear of their walls and obstacles
   std::vector<std::string> teacher_worlds;
-  double teacher_clearance = follow::sim::SafeTeacherOptions{}.clearance;
+  follow::sim::SafeTeacherOptions safe_teacher;
 };
 
 struct EnvSlot {
@@ -80,13 +80,9 @@ class Agent {
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
     }
-    const auto& worlds = options_.teacher_worlds;
-    if (!worlds.empty()) {
-      if (worlds.size() != 1 && worlds.size() != envs_.size())
-        throw std::runtime_error("--teacher-world: " + std::to_string(worlds.size()) + " files for " +
-                                 std::to_string(envs_.size()) + " environments (give one, or one per namespace)");
-      for (std::size_t k = 0; k < envs_.size(); ++k)
-        envs_[k].map.emplace(follow::scenario::load_world(worlds[worlds.size() == 1 ? 0 : k]));
+    if (!options_.teacher_worlds.empty()) {
+      auto maps = follow::sim::load_clearance_maps(options_.teacher_worlds, envs_.size(), "--teacher-world");
+      for (std::size_t k = 0; k < envs_.size(); ++k) envs_[k].map.emplace(std::move(maps[k]));
     }
     const auto n = static_cast<std::int64_t>(envs_.size());
     if (!options_.episode_log.empty()) episode_log_ = std::make_unique<follow::node::EpisodeLog>(options_.episode_log);
@@ -251,10 +247,8 @@ class Agent {
     std::copy(t.begin(), t.end(), rollout_->aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
     const follow::sim::BasePose pose{robot->x, robot->y, robot->yaw};
     const Eigen::Vector3d at(person->x, person->y, 0.0);
-    follow::sim::SafeTeacherOptions safe;
-    safe.clearance = options_.teacher_clearance;
     rollout_->teacher_actions.data_ptr<std::int64_t>()[i] =
-        map ? follow::sim::safe_oracle_action(pose, at, *map, safe) : follow::sim::oracle_action(pose, at);
+        map ? follow::sim::safe_oracle_action(pose, at, *map, options_.safe_teacher) : follow::sim::oracle_action(pose, at);
   }
 
   void update(const torch::Tensor& obs, const a2c::LstmState& s) {
@@ -395,7 +389,7 @@ int main(int argc, char** argv) {
                  "teacher then keeps clear of its walls and obstacles")
       ->delimiter(',')
       ->check(CLI::ExistingFile);
-  app.add_option("--teacher-clearance", o.teacher_clearance,
+  app.add_option("--teacher-clearance", o.safe_teacher.clearance,
                  "m from the robot's centre the teacher keeps from walls and obstacles")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5.0));

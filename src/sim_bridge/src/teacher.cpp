@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <stdexcept>
 
 namespace follow::sim {
 
@@ -32,6 +34,26 @@ double ClearanceMap::clearance(const Eigen::Vector2d& p) const {
   }
   for (const auto& c : circles_) best = std::min(best, std::max(0.0, (p - c.centre).norm() - c.radius));
   return best;
+}
+
+std::vector<ClearanceMap> load_clearance_maps(const std::vector<std::string>& worlds, std::size_t envs,
+                                              const std::string& flag) {
+  if (worlds.size() != 1 && worlds.size() != envs)
+    throw std::runtime_error(flag + ": " + std::to_string(worlds.size()) + " files for " + std::to_string(envs) +
+                             " environments (give one, or one per namespace)");
+  std::map<std::string, std::size_t> first;  // file -> the map read from it
+  std::vector<ClearanceMap> maps;
+  for (std::size_t k = 0; k < envs; ++k) {
+    const std::string& file = worlds[worlds.size() == 1 ? 0 : k];
+    const auto it = first.find(file);
+    if (it != first.end()) {
+      maps.push_back(maps[it->second]);
+    } else {
+      first.emplace(file, maps.size());
+      maps.emplace_back(scenario::load_world(file));
+    }
+  }
+  return maps;
 }
 
 namespace {

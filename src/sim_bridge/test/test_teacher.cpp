@@ -48,6 +48,23 @@ TEST(ClearanceMap, IsTheDistanceToTheNearestWallOrObstacleInThePlane) {
   EXPECT_GT(ClearanceMap(world_of({})).clearance({0, 0}), 1e6);
 }
 
+TEST(ClearanceMap, LoadsOneWorldForAllOrOnePerEnvironment) {
+  const std::string room = FOLLOW_SCENARIOS_WORLDS "/training_room.world";
+  const std::string l_room = FOLLOW_SCENARIOS_WORLDS "/training_l_room.world";
+  const auto shared = load_clearance_maps({room}, 3, "--world");
+  ASSERT_EQ(shared.size(), 3u);
+  const ClearanceMap alone(scenario::load_world(room));
+  for (const auto& m : shared) EXPECT_EQ(m.clearance({0.3, -0.7}), alone.clearance({0.3, -0.7}));
+  const auto each = load_clearance_maps({room, l_room}, 2, "--world");
+  EXPECT_EQ(each[1].size(), ClearanceMap(scenario::load_world(l_room)).size());
+  try {
+    load_clearance_maps({room, l_room}, 3, "--teacher-world");
+    FAIL() << "two files for three environments";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("--teacher-world: 2 files for 3 environments"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SafeTeacher, IsTheOracleWhereNothingIsInTheWay) {
   const ClearanceMap empty(world_of({}));
   const ClearanceMap far(world_of({box(50, 50, 1, 1)}));

@@ -3,6 +3,7 @@
 // (episode_sim.hpp), which knows nothing of obstacles, with a check of the way ahead on a
 // plan view of the world's solids. Learning only: it labels the learner's steps.
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "follow_scenario/world.hpp"
@@ -32,6 +33,11 @@ class ClearanceMap {
   std::vector<Box> boxes_;
   std::vector<Circle> circles_;
 };
+
+/// The maps of `envs` environments from `worlds`: one file for all, or one per environment;
+/// each file is read once. Any other count throws, naming `flag`.
+std::vector<ClearanceMap> load_clearance_maps(const std::vector<std::string>& worlds, std::size_t envs,
+                                              const std::string& flag);
 
 struct SafeTeacherOptions {
   double clearance = 0.42;  ///< m from the robot's centre: TIAGo's 0.27 m footprint and 0.15 m to spare
