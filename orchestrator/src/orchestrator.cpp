@@ -210,6 +210,18 @@ struct Settings {
   double realtime = 0.0;            // > 0: sim_bridge steps on its own at this real-time factor
 };
 
+// Environment k of a mix of scenarios runs the (k mod n)th.
+const follow::scenario::Scenario* scenario_of_env(const std::vector<const follow::scenario::Scenario*>& mix, int k) {
+  return mix[static_cast<std::size_t>(k) % mix.size()];
+}
+
+// The world file of each of `envs` environments of a mix, comma-separated, in order.
+std::string world_files(const std::vector<const follow::scenario::Scenario*>& mix, int envs) {
+  std::string worlds;
+  for (int k = 0; k < envs; ++k) worlds += (k ? "," : "") + scenario_of_env(mix, k)->world.file;
+  return worlds;
+}
+
 class Run {
  public:
   /// A run of one scenario, or a training run of several (a mix): environment k runs
@@ -301,7 +313,7 @@ class Run {
       all_namespaces += (k ? "," : "") + ns;
       Env env;
       env.ns = ns;
-      env.scenario = scenarios_[static_cast<std::size_t>(k) % scenarios_.size()];
+      env.scenario = scenario_of_env(scenarios_, k);
       std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
                                         "--namespace", ns,
                                         "--csv", (dir_ / "episodes.csv").string(),
@@ -339,11 +351,8 @@ class Run {
       policy_argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--policy", settings_.policy_file};
     } else {
       policy_argv = {find_executable("orchestrator", "baseline_policy"), "--kind", policy_, "--hfov-deg", hfov_deg};
-      if (policy_ == "safe-oracle") {
-        std::string worlds;
-        for (const auto& env : envs_) worlds += (worlds.empty() ? "" : ",") + env.scenario->world.file;
-        policy_argv.insert(policy_argv.end(), {"--world", worlds});
-      }
+      if (policy_ == "safe-oracle")
+        policy_argv.insert(policy_argv.end(), {"--world", world_files(scenarios_, settings_.envs)});
     }
     policy_argv.insert(policy_argv.end(), settings_.agent_args.begin(), settings_.agent_args.end());
     policy_argv.insert(policy_argv.end(),
@@ -490,6 +499,15 @@ class Run {
     for (auto& env : envs_) env.progress_at = env.reset_since = Clock::now();
   }
 
+  // Live nodes that no longer do their part: killed, then restarted as dead ones.
+  void kill_and_restart(const std::vector<Proc*>& nodes, const std::string& why) {
+    for (Proc* p : nodes) {
+      p->child->signal(SIGKILL);
+      p->child->wait_for(5s);
+    }
+    restart(nodes, why);
+  }
+
   // A running episode whose nodes are all alive but that has gone stall_timeout without a
   // step (a message lost between processes, say) runs again as its next attempt, as if a
   // node had died; a live node that has not handled an episode's RESET within twice that
@@ -511,9 +529,7 @@ class Run {
           std::snprintf(why, sizeof why, "did not handle the RESET within %.0f s (it reports %s)", 2 * settings_.stall_timeout,
                         v.reset_done ? ("episode " + std::to_string(v.episode) + " attempt " + std::to_string(v.attempt)).c_str()
                                      : "no RESET handled");
-          v.proc->child->signal(SIGKILL);
-          v.proc->child->wait_for(5s);
-          restart(*v.proc, why);
+          kill_and_restart({v.proc}, why);
           return;  // restart() reset every environment it touched
         }
       }
@@ -534,15 +550,10 @@ class Run {
         // Retries that stall as well: the nodes are alive and handle RESETs, but their
         // messages no longer reach each other (a participant that DDS dropped and found
         // again, say). Every node of the environment is restarted, as if it had died.
-        std::vector<Proc*> nodes;
-        for (const auto& v : env.views)
-          if (std::find(nodes.begin(), nodes.end(), v.proc) == nodes.end()) nodes.push_back(v.proc);
-        for (Proc* p : nodes) {
-          p->child->signal(SIGKILL);
-          p->child->wait_for(5s);
-        }
+        std::vector<Proc*> nodes;  // one view a node
+        for (const auto& v : env.views) nodes.push_back(v.proc);
         env.stalls = 0;
-        restart(nodes, "stalled " + std::to_string(kStallsBeforeRestart) + " times in one episode, " + why);
+        kill_and_restart(nodes, "stalled " + std::to_string(kStallsBeforeRestart) + " times in one episode, " + why);
         return;  // restart() reset every environment it touched
       }
       std::fprintf(stderr, "\norchestrator: episode %u (attempt %u) in %s stalled, %s: it runs again\n", env.episode,
@@ -1293,10 +1304,7 @@ int main(int argc, char** argv) {
           std::to_string(envs) + ")");
     if (safe_teacher) {
       if (teacher_coef <= 0.0) die("--safe-teacher needs a teacher (--teacher-coef > 0)");
-      std::string worlds;  // environment k runs the (k mod n)th scenario of the mix
-      for (int k = 0; k < envs; ++k)
-        worlds += (k ? "," : "") + mix[static_cast<std::size_t>(k) % mix.size()]->world.file;
-      settings.agent_args.insert(settings.agent_args.end(), {"--teacher-world", worlds});
+      settings.agent_args.insert(settings.agent_args.end(), {"--teacher-world", world_files(mix, envs)});
     }
     const bool several = !training && suite.size() > 1;
     // One run directory a scenario; a suite's runs lie in one folder with its own report.
