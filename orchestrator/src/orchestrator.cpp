@@ -1162,6 +1162,17 @@ int main(int argc, char** argv) {
                     "to 0 (default: constant)")
       ->expected(2)
       ->check(CLI::Range(0L, 1000000000L));
+  double pg_coef = 1.0;
+  train->add_option("--pg-coef", pg_coef,
+                    "weight of the policy-gradient term (1: the paper's; 0 with a teacher: the actor learns by "
+                    "imitation alone)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  std::vector<double> teacher_drive;
+  train->add_option("--teacher-drive", teacher_drive,
+                    "learning only: P END, the probability that the teacher's action is taken in place of the "
+                    "learner's, falling linearly from P to 0 at END environment steps (default: never)")
+      ->expected(2);
   bool safe_teacher = false;
   train->add_flag("--safe-teacher", safe_teacher,
                   "learning only: the teacher keeps clear of the walls and obstacles of each environment's world "
@@ -1280,6 +1291,18 @@ int main(int argc, char** argv) {
         if (teacher_coef <= 0.0) die("--teacher-decay needs a teacher (--teacher-coef > 0)");
         settings.agent_args.insert(settings.agent_args.end(), {"--teacher-decay", std::to_string(teacher_decay[0]),
                                                                std::to_string(teacher_decay[1])});
+      }
+      if (pg_coef != 1.0) {
+        if (pg_coef == 0.0 && teacher_coef <= 0.0) die("--pg-coef 0 needs a teacher (--teacher-coef > 0)");
+        settings.agent_args.insert(settings.agent_args.end(), {"--pg-coef", exact(pg_coef)});
+      }
+      if (!teacher_drive.empty()) {
+        if (!(teacher_drive[0] >= 0.0 && teacher_drive[0] <= 1.0) || !(teacher_drive[1] >= 1.0 && teacher_drive[1] <= 1e12))
+          die("--teacher-drive " + exact(teacher_drive[0]) + " " + exact(teacher_drive[1]) +
+              ": P must be in [0, 1] and END at least 1 step");
+        if (teacher_coef <= 0.0) die("--teacher-drive needs a teacher (--teacher-coef > 0)");
+        settings.agent_args.insert(settings.agent_args.end(),
+                                   {"--teacher-drive", exact(teacher_drive[0]), exact(teacher_drive[1])});
       }
       if (!resume.empty()) {
         settings.agent_args.insert(settings.agent_args.end(), {"--resume", resume});

@@ -382,7 +382,10 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
                                  dir_.string()},
         std::vector<std::string>{"train", "--teacher-coef", "1", "--teacher-decay", "200", "100", "--out", dir_.string()},
         std::vector<std::string>{"train", "--teacher-decay", "100", "200", "--out", dir_.string()},
-        std::vector<std::string>{"train", "--safe-teacher", "--out", dir_.string()}}) {
+        std::vector<std::string>{"train", "--safe-teacher", "--out", dir_.string()},
+        std::vector<std::string>{"train", "--teacher-drive", "0.5", "1000", "--out", dir_.string()},
+        std::vector<std::string>{"train", "--teacher-coef", "1", "--teacher-drive", "1.5", "1000", "--out", dir_.string()},
+        std::vector<std::string>{"train", "--pg-coef", "0", "--out", dir_.string()}}) {
     auto run = start(args);
     const auto status = run.wait_for(20s);
     ASSERT_TRUE(status.has_value());
@@ -458,6 +461,25 @@ TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
     ++rows;
   }
   EXPECT_GE(rows, 2);
+}
+
+// --teacher-drive 1: the teacher takes every step of training, so the learner's episodes
+// are the oracle's, which follows the person to the end; an untrained learner's own draws
+// lose the person within some 20 steps.
+TEST_F(Training, TheTeacherCanDriveTheLearnersEpisodes) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--episodes", "2", "--envs", "2", "--rollout", "10", "--teacher-coef", "1", "--pg-coef",
+                  "0", "--teacher-drive", "1", "1000000", "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  const auto episodes = follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes;
+  ASSERT_GE(episodes.size(), 2u);
+  for (const auto& e : episodes) {
+    EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed after " << e.length << " steps";
+    EXPECT_EQ(e.length, 150) << "episode " << e.id.episode;
+  }
+  const std::string config = slurp(run / "config.json");
+  EXPECT_NE(config.find("\"--pg-coef\",\"0\",\"--teacher-drive\",\"1\",\"1000000\""), std::string::npos) << config;
 }
 
 // Several scenarios named together train one run on their mix: environment k runs the

@@ -88,16 +88,17 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::st
 }  // namespace
 
 Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, const torch::Tensor& actions,
-                  const torch::Tensor& returns, const A2CConfig& config) {
+                  const torch::Tensor& returns, const A2CConfig& config, const torch::Tensor& own) {
   const torch::Tensor log_probs = torch::log_softmax(logits, -1);
   const torch::Tensor probs = log_probs.exp();
   const torch::Tensor chosen = log_probs.gather(1, actions.unsqueeze(1)).squeeze(1);
   const torch::Tensor advantage = returns - values;
   Losses l;
-  l.policy = -(advantage.detach() * chosen).mean();
+  const torch::Tensor pg = advantage.detach() * chosen;
+  l.policy = -(own.defined() ? masked_mean(pg, own) : pg.mean());
   l.value = advantage.pow(2).mean();
   l.entropy = -(probs * log_probs).sum(-1).mean();
-  l.total = l.policy + config.value_coef * l.value - config.entropy_coef * l.entropy;
+  l.total = config.pg_coef * l.policy + config.value_coef * l.value - config.entropy_coef * l.entropy;
   return l;
 }
 
@@ -126,7 +127,8 @@ Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, s
       dones(static_cast<std::size_t>(steps_ * envs_)),
       aux_targets(torch::zeros({steps_, envs_, kAuxTargets}, torch::kFloat32)),
       aux_known(torch::zeros({steps_, envs_}, torch::kFloat32)),
-      teacher_actions(torch::zeros({steps_, envs_}, torch::kInt64)) {}
+      teacher_actions(torch::zeros({steps_, envs_}, torch::kInt64)),
+      own(torch::ones({steps_, envs_}, torch::kFloat32)) {}
 
 Learner::Learner(A2CNet net, const A2CConfig& config)
     : net_(std::move(net)),
@@ -144,6 +146,12 @@ float teacher_weight(const A2CConfig& config, std::uint64_t env_steps) {
   if (b <= a || env_steps <= a) return config.teacher_coef;
   if (env_steps >= b) return 0.0f;
   return config.teacher_coef * static_cast<float>(static_cast<double>(b - env_steps) / static_cast<double>(b - a));
+}
+
+double teacher_drive_probability(const A2CConfig& config, std::uint64_t env_steps) {
+  const std::uint64_t end = config.teacher_drive_end;
+  if (config.teacher_drive <= 0.0 || env_steps >= end) return 0.0;
+  return config.teacher_drive * static_cast<double>(end - env_steps) / static_cast<double>(end);
 }
 
 UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstrap, std::uint64_t env_steps) {
@@ -166,7 +174,10 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
       n_step_returns(r.rewards, r.dones, bootstrap, config_.gamma, static_cast<std::size_t>(T), static_cast<std::size_t>(N));
   const torch::Tensor R = torch::from_blob(const_cast<float*>(returns.data()), {T * N}, torch::kFloat32).clone();
   const torch::Tensor all_logits = torch::stack(logits).reshape({T * N, -1});
-  const Losses l = a2c_losses(all_logits, torch::stack(values).reshape({T * N}), r.actions.reshape({T * N}), R, config_);
+  // Only a run where the teacher may drive masks the policy gradient (the paper's is a plain mean).
+  const torch::Tensor own = config_.teacher_drive > 0.0 ? r.own.reshape({T * N}) : torch::Tensor();
+  const Losses l =
+      a2c_losses(all_logits, torch::stack(values).reshape({T * N}), r.actions.reshape({T * N}), R, config_, own);
   optimizer_.zero_grad();
   const torch::Tensor known = r.aux_known.reshape({T * N});
   const torch::Tensor teacher = r.teacher_actions.reshape({T * N});
@@ -218,6 +229,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   s.value_loss = l.value.item<double>();
   s.entropy = l.entropy.item<double>();
   s.mean_return = R.mean().item<double>();
+  if (own.defined()) s.teacher_driven = 1.0 - own.mean().item<double>();
   return s;
 }
 

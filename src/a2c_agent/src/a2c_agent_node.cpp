@@ -212,15 +212,21 @@ class Agent {
     lstm_.h.index_copy_(0, index, out.state.h);
     lstm_.c.index_copy_(0, index, out.state.c);
     const bool greedy = !learner_ && !options_.sample;
+    const double drive = learner_ ? a2c::teacher_drive_probability(options_.config, state_.env_steps) : 0.0;
     for (std::int64_t j = 0; j < n; ++j) {
       EnvSlot& e = envs_[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
-      const int a = a2c::choose_action(out.logits[j], greedy, rng_);
+      int a = a2c::choose_action(out.logits[j], greedy, rng_);
       if (learner_) {
         const std::int64_t i = row_ * n + j;
         rollout_->frames[row_][j].copy_(frames[j]);
         rollout_->starts[row_][j] = e.start;
-        rollout_->actions[row_][j] = a;
         if (ground_truth()) label(i, *e.ready, e.map ? &*e.map : nullptr);
+        // DAgger's mixture: the teacher's action in place of the learner's draw, where it has one.
+        const bool driven = drive > 0.0 && rollout_->aux_known.data_ptr<float>()[i] > 0.0f &&
+                            std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < drive;
+        if (driven) a = static_cast<int>(rollout_->teacher_actions.data_ptr<std::int64_t>()[i]);
+        rollout_->own.data_ptr<float>()[i] = driven ? 0.0f : 1.0f;
+        rollout_->actions[row_][j] = a;
         e.transition = static_cast<std::size_t>(i);
       }
       e.start = false;
@@ -384,6 +390,15 @@ int main(int argc, char** argv) {
                  "linearly to 0 (default: constant)")
       ->expected(2)
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--pg-coef", o.config.pg_coef,
+                 "weight of the policy-gradient term (1: the paper's; 0 with a teacher: imitation alone)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
+  std::vector<double> drive;
+  app.add_option("--teacher-drive", drive,
+                 "learning only: P END, the probability that the teacher's action is taken in place of the "
+                 "learner's, falling linearly from P to 0 at END environment steps (default: never)")
+      ->expected(2);
   app.add_option("--teacher-world", o.teacher_worlds,
                  "learning only: the world file of each environment (one for all, or one per namespace); the "
                  "teacher then keeps clear of its walls and obstacles")
@@ -403,6 +418,20 @@ int main(int argc, char** argv) {
     }
     o.config.teacher_decay_start = decay[0];
     o.config.teacher_decay_end = decay[1];
+  }
+  if (!drive.empty()) {
+    if (!(drive[0] >= 0.0 && drive[0] <= 1.0) || !(drive[1] >= 1.0 && drive[1] <= 1e12)) {
+      std::fprintf(stderr, "a2c_agent: --teacher-drive %g %g: P must be in [0, 1] and END at least 1 step\n", drive[0],
+                   drive[1]);
+      return 2;
+    }
+    o.config.teacher_drive = drive[0];
+    o.config.teacher_drive_end = static_cast<std::uint64_t>(drive[1]);
+  }
+  if ((o.config.teacher_drive > 0.0 || o.config.pg_coef == 0.0f) && o.config.teacher_coef <= 0.0f) {
+    std::fprintf(stderr, "a2c_agent: %s needs a teacher (--teacher-coef > 0)\n",
+                 o.config.teacher_drive > 0.0 ? "--teacher-drive" : "--pg-coef 0");
+    return 2;
   }
   if (namespaces.empty()) namespaces.push_back("/");
   if (o.mode == "eval" && o.policy.empty()) {

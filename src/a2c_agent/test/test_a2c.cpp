@@ -318,6 +318,78 @@ TEST_F(A2C, ADecayedTeacherWeighsLessAndThenNothing) {
   EXPECT_TRUE(moved) << "the teacher did not teach during its decay";
 }
 
+TEST_F(A2C, TheTeacherDrivesLessAndThenNot) {
+  A2CConfig cfg;
+  EXPECT_EQ(teacher_drive_probability(cfg, 0), 0.0) << "the paper's: never";
+  cfg.teacher_drive = 0.5;
+  cfg.teacher_drive_end = 1000;
+  EXPECT_EQ(teacher_drive_probability(cfg, 0), 0.5);
+  EXPECT_NEAR(teacher_drive_probability(cfg, 500), 0.25, 1e-12);
+  EXPECT_NEAR(teacher_drive_probability(cfg, 999), 0.0005, 1e-12);
+  EXPECT_EQ(teacher_drive_probability(cfg, 1000), 0.0);
+  EXPECT_EQ(teacher_drive_probability(cfg, 5000), 0.0);
+}
+
+TEST_F(A2C, StepsTheTeacherDroveAreLeftOutOfThePolicyGradient) {
+  // Two steps; the second was the teacher's. The policy term is the first step's alone,
+  // the value and entropy terms are both steps'.
+  const auto logits = torch::tensor({{0.5f, -1.0f, 0.2f}, {2.0f, 0.0f, -2.0f}});
+  const auto values = torch::tensor({1.0f, 2.0f});
+  const auto actions = torch::tensor({0, 2}, torch::kInt64);
+  const auto returns = torch::tensor({3.0f, -4.0f});
+  const A2CConfig cfg;
+  const Losses masked = a2c_losses(logits, values, actions, returns, cfg, torch::tensor({1.0f, 0.0f}));
+  const Losses first = a2c_losses(logits.slice(0, 0, 1), values.slice(0, 0, 1), actions.slice(0, 0, 1),
+                                  returns.slice(0, 0, 1), cfg);
+  const Losses both = a2c_losses(logits, values, actions, returns, cfg);
+  EXPECT_NEAR(masked.policy.item<double>(), first.policy.item<double>(), 1e-6);
+  EXPECT_GT(std::abs(both.policy.item<double>() - first.policy.item<double>()), 0.1) << "the test cannot tell";
+  EXPECT_NEAR(masked.value.item<double>(), both.value.item<double>(), 1e-6);
+  EXPECT_NEAR(masked.entropy.item<double>(), both.entropy.item<double>(), 1e-6);
+  const Losses none = a2c_losses(logits, values, actions, returns, cfg, torch::tensor({0.0f, 0.0f}));
+  EXPECT_EQ(none.policy.item<double>(), 0.0) << "a rollout the teacher drove throughout";
+}
+
+TEST_F(A2C, WithoutThePolicyGradientTheActorLearnsFromTheTeacherAlone) {
+  // With --pg-coef 0 (and no critic term) what an update does cannot depend on the rewards
+  // or on which actions were taken: only on the frames and the teacher's labels.
+  Rollout r = labelled_rollout(tiny(), 6, 3);
+  Rollout other = labelled_rollout(tiny(), 6, 3);
+  for (auto& x : other.rewards) x = -3.0f * x + 1.0f;
+  other.actions = (other.actions + 1) % 3;
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  auto weights_after_one_update = [&](const Rollout& rollout, float pg) {
+    A2CConfig c;
+    c.teacher_coef = 1.0f;
+    c.value_coef = 0.0f;
+    c.pg_coef = pg;
+    torch::manual_seed(6);
+    Learner learner(A2CNet(tiny()), c);
+    learner.update(rollout, bootstrap);
+    std::vector<torch::Tensor> w;
+    for (const auto& p : learner.net()->parameters()) w.push_back(p.detach().clone());
+    return w;
+  };
+  const auto a = weights_after_one_update(r, 0.0f), b = weights_after_one_update(other, 0.0f);
+  const auto a1 = weights_after_one_update(r, 1.0f), b1 = weights_after_one_update(other, 1.0f);
+  const auto start = [&] {
+    torch::manual_seed(6);
+    A2CNet net(tiny());
+    std::vector<torch::Tensor> w;
+    for (const auto& p : net->parameters()) w.push_back(p.detach().clone());
+    return w;
+  }();
+  bool same = true, differ_with_pg = false, moved = false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    same = same && torch::equal(a[i], b[i]);
+    differ_with_pg = differ_with_pg || !torch::equal(a1[i], b1[i]);
+    moved = moved || !torch::equal(a[i], start[i]);
+  }
+  EXPECT_TRUE(same) << "rewards or actions moved an imitation-only update";
+  EXPECT_TRUE(moved) << "the teacher taught nothing";
+  EXPECT_TRUE(differ_with_pg) << "the test cannot tell: with the policy gradient they should differ";
+}
+
 TEST_F(A2C, CheckpointsCarryTheAuxiliaryHeadAndLoadEitherWay) {
   const Rollout r = labelled_rollout(tiny(), 4, 2);
   A2CConfig aux;

@@ -52,7 +52,22 @@ struct A2CConfig {
   /// collision penalty) alone refine what the obstacle-blind teacher cannot teach.
   std::uint64_t teacher_decay_start = 0;
   std::uint64_t teacher_decay_end = 0;
+  /// Weight of the policy-gradient term. The paper's: 1. At 0, with a teacher, the actor
+  /// learns by imitation alone (DAgger on the learner's own rollouts); the critic still
+  /// learns Eq. 1's values and the entropy bonus still applies.
+  float pg_coef = 1.0f;
+  /// Learning only: the probability that the teacher's action is taken in place of the
+  /// learner's draw, falling linearly from this at 0 environment steps to 0 at
+  /// teacher_drive_end (DAgger's mixture of expert and learner). The learner then sees the
+  /// states of following (the person in view) from its first episode. Steps the teacher
+  /// drove are left out of the policy gradient; their labels and values still count. The
+  /// paper's: none (0).
+  double teacher_drive = 0.0;
+  std::uint64_t teacher_drive_end = 0;
 };
+
+/// The probability that the teacher drives a step after `env_steps` environment steps.
+double teacher_drive_probability(const A2CConfig& config, std::uint64_t env_steps);
 
 /// The teacher loss's weight after `env_steps` environment steps (see teacher_decay_start).
 float teacher_weight(const A2CConfig& config, std::uint64_t env_steps);
@@ -73,8 +88,10 @@ struct Losses {
 };
 
 /// The three loss terms from logits [M, A], values [M], actions [M] (int64), returns [M].
+/// With `own` ([M] float, 1 where the learner drew the action itself), the policy gradient
+/// is the mean over those steps only; the value and entropy terms cover every step.
 Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, const torch::Tensor& actions,
-                  const torch::Tensor& returns, const A2CConfig& config);
+                  const torch::Tensor& returns, const A2CConfig& config, const torch::Tensor& own = {});
 
 /// One rollout: T steps x N environments of frames, actions, rewards and ends.
 struct Rollout {
@@ -89,6 +106,7 @@ struct Rollout {
   torch::Tensor aux_targets;   ///< [T, N, kAuxTargets] float: aux_target of each frame
   torch::Tensor aux_known;     ///< [T, N] float: 1 where the ground truth is known (the labels below hold)
   torch::Tensor teacher_actions;  ///< [T, N] int64: the teacher's action at each frame
+  torch::Tensor own;              ///< [T, N] float: 1 where the learner drew the action, 0 where the teacher drove
 };
 
 struct UpdateStats {
@@ -97,6 +115,7 @@ struct UpdateStats {
   double teacher_loss = 0;       ///< cross-entropy to the teacher's actions (0 without)
   double teacher_weight = 0;     ///< its weight in this update (teacher_weight())
   double teacher_agreement = 0;  ///< share of labelled steps where the policy's arg max is the teacher's
+  double teacher_driven = 0;     ///< share of this rollout's steps the teacher drove
 };
 
 /// The teacher's cross-entropy, mean over the steps with `known` = 1, from logits [M, A],
