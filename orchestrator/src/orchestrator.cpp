@@ -1090,7 +1090,7 @@ int main(int argc, char** argv) {
   double heartbeat_timeout = 10.0;
   double stall_timeout = 60.0;
   int envs = 0;
-  double lr = 1e-4, entropy = 0.01, reward_scale = 0.1, max_grad_norm = 40.0;
+  double lr = 1e-4, entropy = 0.01, value_coef = 0.5, reward_scale = 0.1, max_grad_norm = 40.0;
   int rollout = 20, checkpoint_every = 50;
   double realtime = 0.0;
   for (CLI::App* sub : {eval, demo}) {
@@ -1125,6 +1125,9 @@ int main(int argc, char** argv) {
   train->add_option("--resume", resume, "a checkpoint (RUN/agent/latest.pt) to go on from")->check(CLI::ExistingFile);
   train->add_option("--lr", lr, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
   train->add_option("--entropy", entropy, "entropy bonus")->capture_default_str()->check(CLI::Range(0.0, 10.0));
+  train->add_option("--value-coef", value_coef, "weight of the critic's loss")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 100.0));
   train->add_option("--max-grad-norm", max_grad_norm, "gradient norm clip")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
@@ -1276,7 +1279,7 @@ int main(int argc, char** argv) {
         std::snprintf(b, sizeof b, "%.15g", v);
         return std::string(b);
       };
-      settings.agent_args = {"--lr", exact(lr), "--entropy", exact(entropy),
+      settings.agent_args = {"--lr", exact(lr), "--entropy", exact(entropy), "--value-coef", exact(value_coef),
                              "--rollout", std::to_string(rollout), "--reward-scale", exact(reward_scale),
                              "--max-grad-norm", exact(max_grad_norm),
                              "--checkpoint-every", std::to_string(checkpoint_every),
