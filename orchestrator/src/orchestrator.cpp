@@ -484,6 +484,13 @@ class Run {
         // A learner goes on from its last checkpoint: at most the episodes since are lost.
         set_option(p->argv, "--resume", checkpoint.string());
       }
+      // A restarted node talks UDP only. Over shared memory, a node frozen past its lease
+      // and then restarted sometimes heard no RESET again, however often it was restarted
+      // (about 1 run in 6 of the lease-pause test; none in 10 with this). The likely cause:
+      // the new process takes its predecessor's participant id, so its port, and Fast DDS
+      // 2.9 peers that kept writing into the hung process's port deliver nothing to the new
+      // one (as in eProsima/Fast-DDS#5053).
+      set_option(p->argv, "--transport", "udp");
       if (p->name == "sim_bridge") {
         // The clock of a new sim_bridge starts 10^8 s (over 3 years of simulated time) past
         // its predecessor's: a survivor still holding a message of the dead process's, stamped

@@ -233,11 +233,10 @@ TEST_F(Frozen, AStalledEpisodeRunsAgain) {
   EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | 3 |"), std::string::npos) << slurp(dir_ / "report.md");
 }
 
-// Not run by default (--gtest_also_run_disabled_tests runs it): it shows an open defect.
-// In about 1 run in 6 here, the policy restarted after the freeze (the RESET watchdog)
-// never handles a RESET, nor do the five restarts after it ("it reports no RESET
-// handled"), and the orchestrator gives up: "policy failed more than 5 times".
-TEST_F(Frozen, DISABLED_ANodePausedPastItsDdsLeaseStillEndsTheRun) {
+// Before restarted nodes talked UDP only, about 1 run in 6 of this test failed: the
+// policy restarted after the freeze never heard a RESET, nor did the five restarts after
+// it (likely their shared-memory port, the frozen process's; see restart()).
+TEST_F(Frozen, ANodePausedPastItsDdsLeaseStillEndsTheRun) {
   // Frozen for 7 s, past the 5 s DDS lease: the other participants drop the policy's and
   // find it again when it wakes. Retries of the episode may stall too until they do (or,
   // where the messages never flow again, until the environment's nodes are restarted after
