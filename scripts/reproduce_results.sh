@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -108,12 +108,11 @@ shipped() {
   suite shipped-l-sampled "$out/follow_a2c_l.pt" --sample
 }
 
-# The third round of docs/results.md and the shipped policy: the auxiliary loss from
+# The third round of docs/results.md and the policy shipped before IM-mix3: the auxiliary loss from
 # scratch on train_randomized (run P, 350,000 steps); run L trained on with the auxiliary
 # loss in the training room with obstacles and slower people (N, N-b), then with a
-# collision penalty for learning (N-c, the shipped policy; N-d; N-e with the auxiliary
-# weight doubled), 150,000 steps each. The shipped file is N-c's policy.pt with 16-bit
-# weights.
+# collision penalty for learning (N-c; N-d; N-e with the auxiliary weight doubled),
+# 150,000 steps each. Its 16-bit file is follow_a2c_nc.pt.
 third() {
   [ -e "$out/aux-p/agent/policy.pt" ] ||
     timed aux-p orchestrator train train_randomized --steps 350000 --episodes 1000000 --seed 1 --aux-coef 1 \
@@ -139,9 +138,9 @@ third() {
     suite "$run-eval" "$out/$run/agent/policy.pt"
     from=$run
   done
-  a2c_agent --mode eval --policy "$out/obstacles-n-c/agent/policy.pt" --export-half "$out/follow_a2c.pt"
-  suite shipped "$out/follow_a2c.pt"
-  suite shipped-sampled "$out/follow_a2c.pt" --sample
+  a2c_agent --mode eval --policy "$out/obstacles-n-c/agent/policy.pt" --export-half "$out/follow_a2c_nc.pt"
+  suite shipped-nc "$out/follow_a2c_nc.pt"
+  suite shipped-nc-sampled "$out/follow_a2c_nc.pt" --sample
 }
 
 # The fourth round: the privileged teacher (the oracle's action on the ground truth as a
@@ -233,6 +232,37 @@ sixth() {
   suite safe-teacher-penalty-eval "$out/safe-teacher-penalty/agent/policy.pt"
 }
 
+# The seventh round: the actor learns by imitation of the teacher that keeps clear
+# (--pg-coef 0), with no critic loss (--value-coef 0). DA is the same with the critic and
+# the teacher driving half the steps at first (stopped by hand at about 155,000 steps in
+# docs/results.md); IM trains in the obstacle room, IM-mix adds the loops of both turning
+# directions and acute turns, IM-mix3 (the shipped policy, seed 1; its 16-bit file is
+# follow_a2c.pt) the L-shaped room too.
+seventh() {
+  local imitate="--aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --teacher-coef 1 --safe-teacher --pg-coef 0"
+  local three="train_obstacle_colours train_randomized_turns train_l_room_both_ways"
+  [ -e "$out/dagger/agent/latest.pt" ] ||
+    timed dagger orchestrator train train_obstacle_colours --steps 155000 --episodes 1000000 --seed 1 \
+      $imitate --teacher-drive 0.5 150000 --out "$out/dagger"
+  [ -e "$out/imitation/agent/latest.pt" ] ||
+    timed imitation orchestrator train train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+      $imitate --value-coef 0 --out "$out/imitation"
+  suite imitation-eval "$out/imitation/agent/policy.pt"
+  [ -e "$out/imitation-mix/agent/latest.pt" ] ||
+    timed imitation-mix orchestrator train train_obstacle_colours train_randomized_turns --steps 300000 \
+      --episodes 1000000 --seed 1 $imitate --value-coef 0 --out "$out/imitation-mix"
+  suite imitation-mix-eval "$out/imitation-mix/agent/policy.pt"
+  for seed in $seeds; do
+    [ -e "$out/imitation-mix3-s$seed/agent/latest.pt" ] ||
+      timed "imitation-mix3-s$seed" orchestrator train $three --steps 300000 --episodes 1000000 --seed "$seed" \
+        $imitate --value-coef 0 --out "$out/imitation-mix3-s$seed"
+    suite "imitation-mix3-s$seed-eval" "$out/imitation-mix3-s$seed/agent/policy.pt"
+  done
+  [ -e "$out/imitation-mix3-s1/agent/policy.pt" ] || return 0
+  a2c_agent --mode eval --policy "$out/imitation-mix3-s1/agent/policy.pt" --export-half "$out/follow_a2c.pt"
+  suite shipped "$out/follow_a2c.pt"
+}
+
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
@@ -244,6 +274,7 @@ case "$part" in
   fourth) fourth ;;
   fifth) fifth ;;
   sixth) sixth ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth or all)" >&2; exit 2 ;;
+  seventh) seventh ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh or all)" >&2; exit 2 ;;
 esac
