@@ -229,7 +229,6 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   s.value_loss = l.value.item<double>();
   s.entropy = l.entropy.item<double>();
   s.mean_return = R.mean().item<double>();
-  if (own.defined()) s.teacher_driven = 1.0 - own.mean().item<double>();
   return s;
 }
 

@@ -115,7 +115,6 @@ struct UpdateStats {
   double teacher_loss = 0;       ///< cross-entropy to the teacher's actions (0 without)
   double teacher_weight = 0;     ///< its weight in this update (teacher_weight())
   double teacher_agreement = 0;  ///< share of labelled steps where the policy's arg max is the teacher's
-  double teacher_driven = 0;     ///< share of this rollout's steps the teacher drove
 };
 
 /// The teacher's cross-entropy, mean over the steps with `known` = 1, from logits [M, A],
