@@ -10,92 +10,13 @@
 #include <sstream>
 
 #include "follow_scenario/shapes.hpp"
+#include "yaml_reader.hpp"
 
 namespace follow::scenario {
 namespace fs = std::filesystem;
 
 namespace {
-
-class Reader {
- public:
-  explicit Reader(std::string file) : file_(std::move(file)) {}
-
-  [[noreturn]] void fail(const YAML::Node& node, const std::string& key, const std::string& what) const {
-    std::string at = file_;
-    if (node.IsDefined() && node.Mark().line >= 0)
-      at += ":" + std::to_string(node.Mark().line + 1) + ":" + std::to_string(node.Mark().column + 1);
-    throw ScenarioError(at + ": " + key + ": " + what);
-  }
-
-  // Refuses keys nobody reads: a typo must not silently fall back to a default.
-  void only(const YAML::Node& map, const std::string& key, std::initializer_list<const char*> allowed) const {
-    if (!map.IsDefined()) return;
-    if (!map.IsMap()) fail(map, key, "expected a mapping");
-    std::set<std::string> ok(allowed.begin(), allowed.end());
-    for (const auto& kv : map) {
-      const std::string k = kv.first.as<std::string>();
-      if (!ok.count(k)) {
-        std::string list;
-        for (const auto& a : ok) list += (list.empty() ? "" : ", ") + a;
-        fail(kv.first, key.empty() ? k : key + "." + k, "unknown key (known: " + list + ")");
-      }
-    }
-  }
-
-  template <class T>
-  T get(const YAML::Node& map, const std::string& key, const std::string& path, T fallback) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) return fallback;
-    try {
-      return n.as<T>();
-    } catch (const YAML::Exception&) {
-      fail(n, path, "cannot read '" + YAML::Dump(n) + "' as " + type_name<T>());
-    }
-  }
-
-  double number(const YAML::Node& map, const std::string& key, const std::string& path, double fallback,
-                double lo, double hi) const {
-    const double v = get<double>(map, key, path, fallback);
-    if (!(v >= lo && v <= hi) || !std::isfinite(v))
-      fail(map[key], path, std::to_string(v) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return v;
-  }
-
-  Range range(const YAML::Node& map, const std::string& key, const std::string& path, Range fallback, double lo,
-              double hi) const {
-    const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) return fallback;
-    if (n.IsScalar()) {
-      const double v = number(map, key, path, 0, lo, hi);
-      return {v, v};
-    }
-    if (!n.IsSequence() || n.size() != 2) fail(n, path, "expected [low, high]");
-    Range r{n[0].as<double>(), n[1].as<double>()};
-    if (!(r.lo >= lo && r.hi <= hi && r.lo <= r.hi))
-      fail(n, path, "[" + std::to_string(r.lo) + ", " + std::to_string(r.hi) + "] must lie in [" +
-                        std::to_string(lo) + ", " + std::to_string(hi) + "] with low <= high");
-    return r;
-  }
-
-  Eigen::Vector2d point(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsSequence() || n.size() != 2) fail(n, path, "expected a point [x, y]");
-    try {
-      return {n[0].as<double>(), n[1].as<double>()};
-    } catch (const YAML::Exception&) {
-      fail(n, path, "expected numbers [x, y]");
-    }
-  }
-
- private:
-  template <class T>
-  static const char* type_name() {
-    if constexpr (std::is_same_v<T, double>) return "a number";
-    else if constexpr (std::is_same_v<T, int> || std::is_same_v<T, std::uint64_t>) return "an integer";
-    else if constexpr (std::is_same_v<T, bool>) return "true or false";
-    else return "a string";
-  }
-  std::string file_;
-};
+using detail::Reader;
 
 ActorScript read_trajectory(const Reader& r, const YAML::Node& t, const ActorScript& from_world, double speed) {
   r.only(t, "trajectory", {"shape", "points", "closed", "centre", "half_length", "yaw_deg", "waypoints", "loop",
@@ -168,7 +89,8 @@ Scenario load_scenario(const std::string& path) {
   const Reader r(path);
   if (!root.IsMap()) r.fail(root, "scenario", "expected a mapping of keys");
   r.only(root, "", {"name", "description", "world", "actor", "episodes", "seed", "control_period", "person",
-                    "trajectory", "trajectories", "robot_start", "randomize", "reward", "termination"});
+                    "trajectory", "trajectories", "robot_start", "randomize", "reward", "termination",
+                    "derived_from", "tags"});
   Scenario s;
   s.file = path;
   s.name = r.get<std::string>(root, "name", "name", fs::path(path).stem().string());
@@ -188,9 +110,14 @@ Scenario load_scenario(const std::string& path) {
   s.control_period = r.number(root, "control_period", "control_period", 0.5, 1e-3, 10.0);
 
   const YAML::Node person = root["person"];
-  r.only(person, "person", {"speed", "stride_length"});
+  r.only(person, "person", {"speed", "stride_length", "height", "shirt", "trousers"});
   s.person_speed = r.number(person, "speed", "person.speed", 0.55, 0.01, 5.0);
   s.stride_length = r.number(person, "stride_length", "person.stride_length", 1.3, 0.1, 5.0);
+  s.person_height = r.number(person, "height", "person.height", 1.72, 1.0, 2.2);
+  if (person.IsDefined()) {
+    if (person["shirt"].IsDefined()) s.shirt = r.colour(person["shirt"], "person.shirt");
+    if (person["trousers"].IsDefined()) s.trousers = r.colour(person["trousers"], "person.trousers");
+  }
 
   const YAML::Node list = root["trajectories"];
   if (list.IsDefined()) {
@@ -214,7 +141,7 @@ Scenario load_scenario(const std::string& path) {
   const YAML::Node rnd = root["randomize"];
   r.only(rnd, "randomize", {"person_speed_scale", "start_phase", "light_intensity", "light_direction_deg",
                             "wall_colour_jitter", "floor_colour_jitter", "clothing_colours",
-                            "obstacle_colours"});
+                            "obstacle_colours", "robot_speed_scale", "control_period"});
   auto& z = s.randomize;
   z.person_speed_scale = r.range(rnd, "person_speed_scale", "randomize.person_speed_scale", z.person_speed_scale, 0.1, 5.0);
   z.start_phase = r.range(rnd, "start_phase", "randomize.start_phase", z.start_phase, 0.0, 1.0);
@@ -224,6 +151,10 @@ Scenario load_scenario(const std::string& path) {
   z.floor_colour_jitter = r.number(rnd, "floor_colour_jitter", "randomize.floor_colour_jitter", 0.0, 0, 1);
   z.clothing_colours = r.get<bool>(rnd, "clothing_colours", "randomize.clothing_colours", false);
   z.obstacle_colours = r.get<bool>(rnd, "obstacle_colours", "randomize.obstacle_colours", false);
+  z.robot_speed_scale = r.range(rnd, "robot_speed_scale", "randomize.robot_speed_scale", z.robot_speed_scale, 0.1, 3.0);
+  if (rnd.IsDefined() && rnd["control_period"].IsDefined())
+    z.control_period = r.range(rnd, "control_period", "randomize.control_period", {s.control_period, s.control_period},
+                               1e-3, 10.0);
 
   const YAML::Node rw = root["reward"];
   r.only(rw, "reward", {"A", "B", "C", "d", "alpha"});
@@ -241,7 +172,26 @@ Scenario load_scenario(const std::string& path) {
   s.termination.lost_steps = static_cast<int>(r.number(tm, "lost_steps", "termination.lost_steps", 10, 1, 1e6));
   s.termination.max_steps = static_cast<int>(r.number(tm, "max_steps", "termination.max_steps", 150, 1, 1e7));
   s.termination.collisions = r.get<bool>(tm, "collisions", "termination.collisions", true);
+
+  if (const YAML::Node d = root["derived_from"]; d.IsDefined()) {
+    if (!d.IsSequence()) r.fail(d, "derived_from", "expected a list of test scenario names");
+    for (std::size_t i = 0; i < d.size(); ++i)
+      s.derived_from.push_back(r.get<std::string>(d, i, "derived_from[" + std::to_string(i) + "]"));
+  }
+  if (const YAML::Node t = root["tags"]; t.IsDefined()) {
+    if (!t.IsMap()) r.fail(t, "tags", "expected a mapping of labels");
+    for (const auto& kv : t) {
+      if (!kv.second.IsScalar()) r.fail(kv.second, "tags." + kv.first.as<std::string>(), "expected a single value");
+      s.tags.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+    }
+  }
   return s;
+}
+
+std::string Scenario::tag(const std::string& key) const {
+  for (const auto& [k, v] : tags)
+    if (k == key) return v;
+  return {};
 }
 
 std::vector<std::string> list_scenario_files(const std::string& dir) {
@@ -278,6 +228,30 @@ std::string resolve_scenario(const std::string& name_or_path) {
   }
   throw ScenarioError("unknown scenario '" + name_or_path + "' (searched " + searched +
                       "; list them with: follow_scenarios list)");
+}
+
+std::string scenario_variant_yaml(const std::string& file, const ScenarioVariant& v) {
+  (void)load_scenario(file);  // the original is valid
+  YAML::Node root = YAML::LoadFile(file);
+  root["name"] = v.name;
+  root["world"] = fs::absolute(fs::path(file).parent_path() / root["world"].as<std::string>()).lexically_normal().string();
+  if (v.seed) root["seed"] = *v.seed;
+  auto range = [](const Range& r) {
+    YAML::Node n(YAML::NodeType::Sequence);
+    n.SetStyle(YAML::EmitterStyle::Flow);
+    n.push_back(r.lo);
+    n.push_back(r.hi);
+    return n;
+  };
+  if (v.robot_speed_scale) root["randomize"]["robot_speed_scale"] = range(*v.robot_speed_scale);
+  if (v.control_period) root["randomize"]["control_period"] = range(*v.control_period);
+  if (!v.note.empty())
+    root["description"] = (root["description"].IsDefined() ? root["description"].as<std::string>() : std::string()) +
+                          " Variant: " + v.note;
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);
+  out << root;
+  return "# A variant of " + fs::absolute(file).lexically_normal().string() + "\n" + std::string(out.c_str()) + "\n";
 }
 
 Eigen::Isometry3d robot_start_pose(const Eigen::Isometry3d& X_WB, const Eigen::Isometry3d& X_WH,

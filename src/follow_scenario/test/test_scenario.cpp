@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 
 #include "expect_error.hpp"
 
@@ -10,6 +14,7 @@
 
 namespace follow::scenario {
 namespace {
+namespace fs = std::filesystem;
 
 void expect_error(const std::string& file, std::initializer_list<const char*> parts) {
   follow::scenario::expect_error(file, parts, [](const std::string& f) { load_scenario(f); });
@@ -69,8 +74,63 @@ TEST(Scenario, MalformedInputFailsWithFilePlaceAndReason) {
   expect_error("negative_speed.yaml", {"negative_speed.yaml:3:", "person.speed", "outside"});
   expect_error("unknown_key.yaml", {"unknown_key.yaml:3:", "randomise", "unknown key"});
   expect_error("bad_yaml.yaml", {"bad_yaml.yaml:", "not valid YAML"});
+  expect_error("bad_colour.yaml", {"bad_colour.yaml:2:", "person.shirt", "1.400000 is outside [0, 1]"});
   expect_error("both_trajectory_keys.yaml", {"both_trajectory_keys.yaml:", "trajectories", "not both"});
   expect_error("bad_waypoints.yaml", {"bad_waypoints.yaml:7:", "trajectory.waypoints[2].time", "does not increase"});
+}
+
+TEST(Scenario, LookAlikesNameTheTestsTheyWereShapedAfter) {
+  int lookalikes = 0;
+  for (const auto& f : list_scenario_files(FOLLOW_SCENARIOS_DIR)) {
+    const Scenario s = load_scenario(f);
+    if (s.name.rfind("test_", 0) == 0 || s.name == "train_base_square") {
+      EXPECT_TRUE(s.derived_from.empty()) << s.name;
+      continue;
+    }
+    EXPECT_FALSE(s.derived_from.empty()) << s.name << " is ours and shaped after the tests";
+    EXPECT_NE(s.description.find("LOOK-ALIKE"), std::string::npos) << s.name;
+    ++lookalikes;
+  }
+  EXPECT_EQ(lookalikes, 8);
+}
+
+TEST(Scenario, PersonLooksAndTestTimeVariationsLoad) {
+  const fs::path dir = fs::temp_directory_path() / ("follow_scenario_keys_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "s.yaml") << "world: " << FOLLOW_SCENARIOS_DIR << "/worlds/training_room.world\n"
+                                << "person: {height: 1.55, shirt: [0.1, 0.2, 0.3], trousers: [0.4, 0.5, 0.6]}\n"
+                                << "randomize: {robot_speed_scale: [0.8, 1.2], control_period: [0.4, 0.6]}\n"
+                                << "derived_from: [test_eight]\ntags: {room: l, obstacles: 3}\n";
+  const Scenario s = load_scenario((dir / "s.yaml").string());
+  EXPECT_DOUBLE_EQ(s.person_height, 1.55);
+  ASSERT_TRUE(s.shirt && s.trousers);
+  EXPECT_DOUBLE_EQ(s.shirt->g, 0.2);
+  EXPECT_DOUBLE_EQ(s.trousers->b, 0.6);
+  EXPECT_DOUBLE_EQ(s.randomize.robot_speed_scale.hi, 1.2);
+  ASSERT_TRUE(s.randomize.control_period);
+  EXPECT_DOUBLE_EQ(s.randomize.control_period->lo, 0.4);
+  EXPECT_EQ(s.derived_from, std::vector<std::string>{"test_eight"});
+  EXPECT_EQ(s.tag("room"), "l");
+  EXPECT_EQ(s.tag("obstacles"), "3");
+  EXPECT_EQ(s.tag("none"), "");
+
+  // A variant: fresh seed and the variations, its world found from anywhere.
+  ScenarioVariant v;
+  v.name = "test_eight-varied";
+  v.seed = 123456;
+  v.robot_speed_scale = Range{0.7, 0.9};
+  v.note = "for the test";
+  fs::create_directories(dir / "elsewhere");
+  std::ofstream(dir / "elsewhere" / "v.yaml") << scenario_variant_yaml(resolve_scenario("test_eight"), v);
+  const Scenario varied = load_scenario((dir / "elsewhere" / "v.yaml").string());
+  const Scenario original = load_scenario(resolve_scenario("test_eight"));
+  EXPECT_EQ(varied.name, "test_eight-varied");
+  EXPECT_EQ(varied.seed, 123456u);
+  EXPECT_DOUBLE_EQ(varied.randomize.robot_speed_scale.lo, 0.7);
+  EXPECT_EQ(varied.episodes, original.episodes);
+  EXPECT_EQ(varied.script.trajectories.front().waypoints.size(), original.script.trajectories.front().waypoints.size());
+  EXPECT_NE(varied.description.find("Variant: for the test"), std::string::npos);
+  fs::remove_all(dir);
 }
 
 TEST(Shapes, PolygonAndEight) {

@@ -7,7 +7,7 @@
 //   episodes: 50
 //   seed: 1001
 //   control_period: 0.5             # s of simulated time per decision
-//   person: {speed: 0.55, stride_length: 1.3}
+//   person: {speed: 0.55, stride_length: 1.3, height: 1.72, shirt: [r, g, b], trousers: [r, g, b]}
 //   trajectory:                     # optional: replaces the world actor's <script>
 //     shape: polygon | eight | waypoints
 //     points: [[x, y], ...]         # polygon
@@ -27,10 +27,17 @@
 //     floor_colour_jitter: 0.1
 //     clothing_colours: true
 //     obstacle_colours: false      # every obstacle a colour drawn per episode
+//     robot_speed_scale: [0.8, 1.2]  # the base's achieved speed over the commanded one
+//     control_period: [0.4, 0.6]     # s an action lasts, drawn per episode (the paper's
+//                                    # "action duration"); replaces control_period
 //   reward: {A: 10, B: 5, C: 10, d: 2.0, alpha: bearing}
 //   termination: {lost_distance: 5.0, lost_steps: 10, max_steps: 150, collisions: true}
+//   derived_from: [test_trapezoid]  # a training look-alike of these tests (see README)
+//   tags: {room: l, path: loop}     # free-form labels, reported (procedural worlds set them)
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "follow_scenario/world.hpp"
@@ -57,6 +64,8 @@ struct Randomization {
   double floor_colour_jitter = 0.0;
   bool clothing_colours = false;
   bool obstacle_colours = false;  ///< every obstacle a colour of its own, drawn per episode
+  Range robot_speed_scale{1.0, 1.0};  ///< achieved over commanded base speed, per episode
+  std::optional<Range> control_period;  ///< s per action, drawn per episode; none: the scenario's
 };
 
 struct RewardConfig {
@@ -83,6 +92,8 @@ struct Scenario {
   std::vector<ActorScript> scripts;
   double person_speed = 0.55;
   double stride_length = 1.3;
+  double person_height = 1.72;  ///< m, the rendered figure's height
+  std::optional<Colour> shirt, trousers;  ///< none: the renderer's defaults
   double control_period = 0.5;
   int episodes = 50;
   std::uint64_t seed = 1;
@@ -90,6 +101,12 @@ struct Scenario {
   Randomization randomize;
   RewardConfig reward;
   TerminationConfig termination;
+  /// The tests this scenario was shaped after (a training look-alike); empty for most.
+  std::vector<std::string> derived_from;
+  /// Labels in file order (procedural worlds: family, split, room, path, ...).
+  std::vector<std::pair<std::string, std::string>> tags;
+  /// The tag's value, or "" when absent.
+  std::string tag(const std::string& key) const;
 };
 
 /// Loads and validates a scenario file; throws ScenarioError "FILE:LINE:COL: key: what".
@@ -105,6 +122,19 @@ std::vector<std::string> scenario_search_path();
 /// A scenario file from a name ("base_square") or a path; throws ScenarioError listing
 /// the places searched.
 std::string resolve_scenario(const std::string& name_or_path);
+
+/// What a variant of a scenario changes (orchestrator eval generalization's protocols).
+struct ScenarioVariant {
+  std::string name;                      ///< the variant's name
+  std::optional<std::uint64_t> seed;     ///< a fresh run seed
+  std::optional<Range> robot_speed_scale;
+  std::optional<Range> control_period;   ///< s an action lasts, drawn per episode
+  std::string note;                      ///< appended to the description
+};
+
+/// The YAML of scenario file `file` with `variant` applied and its world named by an
+/// absolute path, so the text can be written anywhere; throws ScenarioError.
+std::string scenario_variant_yaml(const std::string& file, const ScenarioVariant& variant);
 
 /// The robot's start pose: at `X_WB`, the person's pose `behind` metres back along its
 /// path (the path is clear of walls, which a point straight behind need not be), moved
