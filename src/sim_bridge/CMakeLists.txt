@@ -48,5 +48,6 @@ foreach(t robot_model physics renderer)
 endforeach()
 
 follow_add_gtest(test_teacher SOURCES test/test_teacher.cpp DEPS sim_bridge_episode)
+follow_add_gtest(test_episode_sim SOURCES test/test_episode_sim.cpp DEPS sim_bridge_episode)
 
 follow_export_package(DEPENDENCIES follow_scenario actor_driver)

@@ -1,6 +1,10 @@
 #include "sim_bridge/episode_sim.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <tuple>
+
+#include "follow_scenario/random.hpp"
 
 namespace follow::sim {
 
@@ -11,12 +15,32 @@ EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& rob
       episode_(players_.front()),
       physics_(scenario.world, robot),
       renderer_(make_osmesa_renderer(scenario.world, render)),
-      appearance_(default_appearance(scenario.world)) {}
+      appearance_(default_appearance(scenario.world, scenario)),
+      control_period_(scenario.control_period) {}
+
+EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot)
+    : scenario_(scenario),
+      robot_(robot),
+      players_(actor::script_players(scenario)),
+      episode_(players_.front()),
+      physics_(scenario.world, robot),
+      appearance_(default_appearance(scenario.world, scenario)),
+      control_period_(scenario.control_period) {}
+
+std::pair<double, double> draw_actuation(const scenario::Scenario& s, std::uint64_t seed, std::uint32_t episode) {
+  auto rng = scenario::component_rng(seed, episode, "sim_bridge.actuation");
+  const auto& r = s.randomize;
+  const double scale = scenario::uniform(rng, r.robot_speed_scale.lo, r.robot_speed_scale.hi);
+  const double period = r.control_period ? scenario::uniform(rng, r.control_period->lo, r.control_period->hi)
+                                         : s.control_period;
+  return {scale, period};
+}
 
 const SimStep& EpisodeSim::reset(std::uint64_t seed, std::uint32_t episode) {
   const auto variation = actor::draw_variation(scenario_.randomize, seed, episode, players_.size());
   episode_.reset(players_.at(variation.script), 0.0, variation);
-  appearance_ = draw_appearance(scenario_.world, scenario_.randomize, seed, episode);
+  appearance_ = draw_appearance(scenario_.world, scenario_, seed, episode);
+  std::tie(speed_scale_, control_period_) = draw_actuation(scenario_, seed, episode);
   const Eigen::Isometry3d X_WR = actor::robot_start(episode_.player(), episode_, scenario_.robot_start, 0.0);
   const Eigen::Vector3d f = X_WR.linear().col(0);
   state_ = SimStep{};
@@ -27,14 +51,14 @@ const SimStep& EpisodeSim::reset(std::uint64_t seed, std::uint32_t episode) {
 }
 
 const SimStep& EpisodeSim::step(double linear, double angular) {
-  return step(linear, angular, episode_.state_at(state_.time + scenario_.control_period));
+  return step(linear, angular, episode_.state_at(state_.time + control_period_));
 }
 
 const SimStep& EpisodeSim::step(double linear, double angular, const actor::PersonState& person) {
-  const double t = state_.time + scenario_.control_period;
+  const double t = state_.time + control_period_;
   state_.person = person;
   physics_.set_person(state_.person.X_WH.translation().head<2>());
-  const StepResult r = physics_.step(linear, angular, scenario_.control_period);
+  const StepResult r = physics_.step(speed_scale_ * linear, speed_scale_ * angular, control_period_);
   state_.time = t;
   state_.robot = r.pose;
   state_.contacts = r.contacts;
@@ -44,6 +68,7 @@ const SimStep& EpisodeSim::step(double linear, double angular, const actor::Pers
 }
 
 void EpisodeSim::render(std::vector<std::uint8_t>& rgb) {
+  if (!renderer_) throw std::logic_error("this EpisodeSim was made without a camera");
   FrameState f;
   f.X_WC = state_.robot.isometry() * robot_.camera.X_BC;
   f.X_WH = state_.person.X_WH;

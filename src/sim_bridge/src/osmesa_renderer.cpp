@@ -192,6 +192,8 @@ class OsmesaRenderer final : public Renderer {
     const double leg = 0.45 * swing, arm = 0.35 * swing;
     glPushMatrix();
     multiply(X_WH);
+    const double k = a.person_height / 1.72;  // the figure below is 1.72 m tall
+    glScaled(k, k, k);
     colour(a.trousers);
     limb({0, 0.1, 0.88}, -leg, 0.14, 0.13, 0.86);  // left leg
     limb({0, -0.1, 0.88}, leg, 0.14, 0.13, 0.86);  // right leg

@@ -12,16 +12,26 @@ Appearance default_appearance(const scenario::World& world) {
   for (const auto& l : world.lights) {
     if (!l.directional) continue;
     if (l.direction.norm() > 1e-9) a.light_direction = l.direction.normalized();
+    // To a millionth, so the built-in sun's 0.8 gives exactly 1 (frames stay bit for bit).
+    a.light_scale = std::round((l.diffuse.r + l.diffuse.g + l.diffuse.b) / (3 * 0.8) * 1e6) / 1e6;
     break;
   }
   return a;
 }
 
-Appearance draw_appearance(const scenario::World& world, const scenario::Randomization& r, std::uint64_t seed,
-                           std::uint32_t episode) {
+Appearance default_appearance(const scenario::World& world, const scenario::Scenario& scenario) {
   Appearance a = default_appearance(world);
+  a.person_height = scenario.person_height;
+  if (scenario.shirt) a.shirt = *scenario.shirt;
+  if (scenario.trousers) a.trousers = *scenario.trousers;
+  return a;
+}
+
+namespace {
+Appearance vary(Appearance a, const scenario::World& world, const scenario::Randomization& r, std::uint64_t seed,
+                std::uint32_t episode) {
   auto rng = scenario::component_rng(seed, episode, "sim_bridge.appearance");
-  a.light_scale = scenario::uniform(rng, r.light_intensity.lo, r.light_intensity.hi);
+  a.light_scale *= scenario::uniform(rng, r.light_intensity.lo, r.light_intensity.hi);
   const double yaw = scenario::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
   const double tilt = scenario::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
   a.light_direction = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
@@ -49,6 +59,17 @@ Appearance draw_appearance(const scenario::World& world, const scenario::Randomi
                                                        scenario::uniform(rng, 0.05, 0.95), 1});
   }
   return a;
+}
+}  // namespace
+
+Appearance draw_appearance(const scenario::World& world, const scenario::Randomization& r, std::uint64_t seed,
+                           std::uint32_t episode) {
+  return vary(default_appearance(world), world, r, seed, episode);
+}
+
+Appearance draw_appearance(const scenario::World& world, const scenario::Scenario& scenario, std::uint64_t seed,
+                           std::uint32_t episode) {
+  return vary(default_appearance(world, scenario), world, scenario.randomize, seed, episode);
 }
 
 RenderOptions render_options(const CameraModel& camera, int width, int height) {

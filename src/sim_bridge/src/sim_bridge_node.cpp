@@ -89,7 +89,7 @@ class SimBridgeNode {
     return {episode_, attempt_, steps_, resets_, rejected_, connected};
   }
   std::int64_t period_ns() const {
-    return static_cast<std::int64_t>(std::llround(env_.scenario().control_period * 1e9));
+    return static_cast<std::int64_t>(std::llround(env_.control_period() * 1e9));
   }
 
   int spin_realtime() {
@@ -107,7 +107,7 @@ class SimBridgeNode {
     --resets_;
     start_episode();
     auto next = std::chrono::steady_clock::now();
-    const auto period = std::chrono::duration<double>(env_.scenario().control_period / options_.realtime_factor);
+    const auto period = std::chrono::duration<double>(env_.control_period() / options_.realtime_factor);
     geometry_msgs::msg::Twist held;
     while (!node::shutdown_requested()) {
       geometry_msgs::msg::Twist cmd;

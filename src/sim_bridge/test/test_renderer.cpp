@@ -125,7 +125,7 @@ TEST(Appearance, SeededPerEpisodeWithinTheScenarioRanges) {
   EXPECT_LE(a.light_scale, 1.3);
   EXPECT_NEAR(a.light_direction.norm(), 1.0, 1e-12);
   EXPECT_LE(std::abs(a.wall_tint.r - 1.0), 0.15);
-  const Appearance plain = draw_appearance(world, {}, 9, 2);  // nothing randomised
+  const Appearance plain = draw_appearance(world, follow::scenario::Randomization{}, 9, 2);  // nothing randomised
   EXPECT_EQ(plain.light_scale, 1.0);
   EXPECT_EQ(plain.wall_tint.g, 1.0);
 }

@@ -4,6 +4,7 @@
 // benchmarks and tools are built on it.
 #include <cstdint>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "actor_driver/script_player.hpp"
@@ -32,10 +33,14 @@ struct SimStep {
 class EpisodeSim {
  public:
   EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, const RenderOptions& render);
+  /// The same without a camera (render() throws std::logic_error): for checks on ground truth.
+  EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot);
   /// Resets to `episode` of a run seeded with `seed`: the person's variation, the robot's
-  /// start behind it on its path, the episode's appearance. Returns the initial state.
+  /// start behind it on its path, the episode's appearance, the base's speed scale and the
+  /// action duration (when the scenario draws them). Returns the initial state.
   const SimStep& reset(std::uint64_t seed, std::uint32_t episode);
-  /// One control period with the commanded twist; the person moves to the new time.
+  /// One control period with the commanded twist (times the episode's speed scale); the
+  /// person moves to the new time.
   const SimStep& step(double linear, double angular);
   /// The same with the person's state at the new time given from outside (the DDS node
   /// takes it from actor_driver).
@@ -44,6 +49,10 @@ class EpisodeSim {
   void render(std::vector<std::uint8_t>& rgb);
 
   const SimStep& state() const { return state_; }
+  /// s an action lasts in this episode: the scenario's, or drawn per episode.
+  double control_period() const { return control_period_; }
+  /// Achieved over commanded base speed in this episode.
+  double robot_speed_scale() const { return speed_scale_; }
   const scenario::Scenario& scenario() const { return scenario_; }
   const RobotModel& robot() const { return robot_; }
   /// The script the current episode plays.
@@ -58,7 +67,13 @@ class EpisodeSim {
   std::unique_ptr<Renderer> renderer_;
   Appearance appearance_;
   SimStep state_;
+  double control_period_;
+  double speed_scale_ = 1.0;
 };
+
+/// The base's speed scale and the action duration of `episode`, seeded from
+/// (seed, episode, "sim_bridge.actuation"): {scale, control period}.
+std::pair<double, double> draw_actuation(const scenario::Scenario& scenario, std::uint64_t seed, std::uint32_t episode);
 
 /// The oracle follower on ground truth: turn toward the person when it is more than
 /// `turn_threshold` rad off the heading, else walk when farther than `distance`, else

@@ -25,17 +25,24 @@ struct Appearance {
   scenario::Colour shirt{0.80, 0.15, 0.12, 1};
   scenario::Colour trousers{0.15, 0.18, 0.35, 1};
   scenario::Colour skin{0.85, 0.65, 0.52, 1};
+  double person_height = 1.72;  ///< m from the feet to the top of the head
   /// Empty: every solid in the world's colour. Otherwise one colour per solid of the
   /// world, in its order (obstacles drawn anew, walls and floor as the world has them).
   std::vector<scenario::Colour> solid_colours;
 };
 
-/// The world's own appearance (its first directional light), unvaried.
+/// The world's own appearance (its first directional light: its direction, and its
+/// diffuse brightness over the built-in sun's 0.8 as the light scale), unvaried.
 Appearance default_appearance(const scenario::World& world);
+/// The same with the scenario's person (height, and clothes where it names them).
+Appearance default_appearance(const scenario::World& world, const scenario::Scenario& scenario);
 
 /// The appearance of `episode`: the world's, varied by the scenario's ranges, seeded
 /// from (seed, episode, "sim_bridge.appearance").
 Appearance draw_appearance(const scenario::World& world, const scenario::Randomization& r, std::uint64_t seed,
+                           std::uint32_t episode);
+/// The same from the scenario's own appearance (default_appearance with its person).
+Appearance draw_appearance(const scenario::World& world, const scenario::Scenario& scenario, std::uint64_t seed,
                            std::uint32_t episode);
 
 struct FrameState {
