@@ -8,7 +8,7 @@ find_package(Eigen3 REQUIRED)
 include(CTest)
 
 follow_add_library(follow_scenario
-  SOURCES src/world.cpp src/scenario.cpp src/shapes.cpp src/random.cpp
+  SOURCES src/world.cpp src/scenario.cpp src/shapes.cpp src/random.cpp src/procedural.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS sdformat12::sdformat12 yaml-cpp)
 target_compile_definitions(follow_scenario PRIVATE
@@ -18,7 +18,7 @@ target_compile_definitions(follow_scenario PRIVATE
 add_compile_definitions(FOLLOW_SCENARIOS_DIR="${FOLLOW_SCENARIOS_DIR}")
 install(DIRECTORY models DESTINATION ${CMAKE_INSTALL_DATADIR}/follow_scenario)
 
-foreach(t world scenario)
+foreach(t world scenario procedural)
   follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS follow_scenario
     DEFINITIONS FOLLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 endforeach()

@@ -1,0 +1,4 @@
+family: bad-v1
+splits: {train: [0, 9], test: [20, 29]}
+obstacles:
+  count: [0, 80]
