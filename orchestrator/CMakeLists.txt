@@ -5,6 +5,7 @@ find_package(follow_dds REQUIRED)
 find_package(follow_scenario REQUIRED)
 find_package(reward_monitor REQUIRED)
 find_package(sim_bridge REQUIRED)
+find_package(actor_driver REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(follow_scenarios REQUIRED)
@@ -27,15 +28,28 @@ follow_add_library(orchestrator_plots
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_imgcodecs)
 target_include_directories(orchestrator_plots SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
+# Procedural scenarios checked by the oracle on ground truth, in process.
+follow_add_library(orchestrator_procedural
+  SOURCES src/procedural.cpp
+  PUBLIC_DEPS follow_scenario::follow_scenario sim_bridge::sim_bridge_episode
+  PRIVATE_DEPS reward_monitor::reward_monitor_core actor_driver::actor_driver_map opencv_imgproc opencv_imgcodecs)
+target_include_directories(orchestrator_procedural SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+follow_add_executable(follow_scenarios
+  SOURCES src/follow_scenarios.cpp
+  DEPS orchestrator_procedural actor_driver::actor_driver_map CLI11::CLI11)
+
 follow_add_executable(orchestrator
   SOURCES src/orchestrator.cpp
-  DEPS orchestrator_core orchestrator_plots follow_dds::follow_node sim_bridge::sim_bridge_core actor_driver::actor_driver_core CLI11::CLI11)
+  DEPS orchestrator_core orchestrator_plots orchestrator_procedural follow_dds::follow_node sim_bridge::sim_bridge_core actor_driver::actor_driver_core CLI11::CLI11)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 follow_add_executable(baseline_policy
   SOURCES src/baseline_policy.cpp
   DEPS orchestrator_vision sim_bridge::sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
 
+follow_add_gtest(test_procedural SOURCES test/test_procedural.cpp DEPS orchestrator_procedural TIMEOUT 300
+  DEFINITIONS FOLLOW_SCENARIOS_DIR="${FOLLOW_SCENARIOS_DIR}")
 follow_add_gtest(test_report SOURCES test/test_report.cpp DEPS orchestrator_core)
 follow_add_gtest(test_graph SOURCES test/test_graph.cpp DEPS orchestrator_core)
 follow_add_gtest(test_plots SOURCES test/test_plots.cpp DEPS orchestrator_plots opencv_imgcodecs)

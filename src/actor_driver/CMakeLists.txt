@@ -20,9 +20,6 @@ target_include_directories(actor_driver_map SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS}
 follow_add_executable(actor_driver
   SOURCES src/actor_driver_node.cpp
   DEPS actor_driver_core follow_dds::follow_node CLI11::CLI11)
-follow_add_executable(follow_scenarios
-  SOURCES src/scenarios_cli.cpp
-  DEPS actor_driver_map CLI11::CLI11)
 
 follow_add_gtest(test_script_player SOURCES test/test_script_player.cpp DEPS actor_driver_core
   DEFINITIONS GAZEBO_STYLE_WORLD="${CMAKE_CURRENT_SOURCE_DIR}/../follow_scenario/test/data/gazebo_style_actor.world")

@@ -1,0 +1,55 @@
+#pragma once
+// Procedural scenarios made real: a drawn scenario is written, loaded back through
+// libsdformat and yaml-cpp, and kept only if the oracle follower (ground truth, no
+// camera) succeeds on enough of its episodes; else the next draw of the same seed is
+// tried. The check's figures are kept beside the scenario.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "follow_scenario/procedural.hpp"
+#include "sim_bridge/robot_model.hpp"
+
+namespace follow::orchestrator {
+
+/// The oracle's episodes of one scenario, judged as reward_monitor judges them.
+struct OracleCheck {
+  int episodes = 0;
+  int successes = 0;
+  std::map<std::string, int> causes;  ///< failure cause -> episodes
+  double mean_reward = 0.0;           ///< Eq. 1, accumulated, over the episodes
+  double mean_length = 0.0;           ///< steps
+  double success_rate() const { return episodes > 0 ? static_cast<double>(successes) / episodes : 0.0; }
+};
+
+/// Episodes 0 .. episodes-1 of `scenario` under its own seed, driven by the oracle.
+OracleCheck check_with_oracle(const scenario::Scenario& scenario, const sim::RobotModel& robot, int episodes);
+
+/// One kept scenario: its files in a folder, the draw that was kept and the check.
+struct CheckedScenario {
+  scenario::GeneratedScenario generated;
+  int draws = 0;  ///< draws tried, the kept one included
+  OracleCheck check;
+  std::string check_json;  ///< the check's figures, as written beside the scenario
+};
+
+/// Draws `seed` of `split` until the oracle check passes, writing each draw's world and
+/// YAML into `dir` (the last draw's stay); throws ScenarioError when no draw passes
+/// within the family's feasibility.draws, naming the seed and the last draw's figures.
+CheckedScenario generate_checked(const scenario::Family& family, const std::string& split, std::uint64_t seed,
+                                 const sim::RobotModel& robot, const std::string& dir);
+
+/// Generates seeds [first, first + count) of `split` into `out` with their maps, their
+/// check files and index.csv. All or nothing: the files are made in a staging folder
+/// beside `out` and moved in at the end; a failure leaves `out` as it was. Progress goes
+/// to stderr. Returns the scenario files in seed order.
+std::vector<std::string> generate_split(const scenario::Family& family, const std::string& split, std::uint64_t first,
+                                        int count, const std::string& out, bool quiet = false);
+
+/// A picture sheet: each scenario's map beside the robot's first camera frame of its
+/// episode 0, `columns` pairs a row, a caption above each; written as PNG (throws on failure).
+void write_scenario_sheet(const std::vector<std::string>& files, const std::vector<std::string>& captions,
+                          const std::string& out, int columns);
+
+}  // namespace follow::orchestrator

@@ -1,0 +1,235 @@
+#include "orchestrator/procedural.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "actor_driver/scenario_map.hpp"
+#include "reward_monitor/judge.hpp"
+#include "reward_monitor/reward.hpp"
+#include "sim_bridge/episode_sim.hpp"
+
+namespace follow::orchestrator {
+namespace fs = std::filesystem;
+
+namespace {
+
+reward::Contact worst_contact(const std::vector<sim::ContactEvent>& contacts) {
+  reward::Contact worst = reward::Contact::kNone;
+  for (const auto& c : contacts) {
+    if (c.kind == sim::ContactKind::kPerson) worst = reward::Contact::kPerson;
+    else if (c.kind == sim::ContactKind::kObstacle && worst != reward::Contact::kPerson) worst = reward::Contact::kObstacle;
+    else if (c.kind == sim::ContactKind::kWall && worst == reward::Contact::kNone) worst = reward::Contact::kWall;
+  }
+  return worst;
+}
+
+reward::Pose2 pose2(const Eigen::Isometry3d& X) {
+  const Eigen::Vector3d f = X.linear().col(0);
+  return {X.translation().x(), X.translation().y(), std::atan2(f.y(), f.x())};
+}
+
+void write_file(const fs::path& p, const std::string& text) {
+  std::ofstream f(p, std::ios::binary);
+  f << text;
+  if (!f.flush()) throw scenario::ScenarioError(p.string() + ": cannot write");
+}
+
+std::string fixed(double v, int digits) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.*f", digits, v);
+  return b;
+}
+
+// A tile of `size` x `size` holding `img` scaled to fit, on white.
+cv::Mat tile(const cv::Mat& img, int size, int interpolation) {
+  cv::Mat out(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const double k = std::min(static_cast<double>(size) / img.cols, static_cast<double>(size) / img.rows);
+  cv::Mat scaled;
+  cv::resize(img, scaled, cv::Size(std::max(1, static_cast<int>(img.cols * k)), std::max(1, static_cast<int>(img.rows * k))),
+             0, 0, interpolation);
+  scaled.copyTo(out(cv::Rect((size - scaled.cols) / 2, (size - scaled.rows) / 2, scaled.cols, scaled.rows)));
+  return out;
+}
+
+}  // namespace
+
+void write_scenario_sheet(const std::vector<std::string>& files, const std::vector<std::string>& captions,
+                          const std::string& out, int columns) {
+  const int size = 256, label = 22;
+  const auto robot = follow::sim::load_robot_model(FOLLOW_DEFAULT_URDF);
+  const int rows = (static_cast<int>(files.size()) + columns - 1) / columns;
+  cv::Mat sheet(rows * (size + label), columns * 2 * size, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (std::size_t i = 0; i < files.size(); ++i) {
+    const scenario::Scenario s = scenario::load_scenario(files[i]);
+    follow::actor::MapOptions mo;
+    mo.pixels_per_metre = 20.0;
+    const cv::Mat map = follow::actor::draw_scenario_map(s, mo);
+    const follow::sim::RenderOptions ro = follow::sim::render_options(robot.camera);
+    follow::sim::EpisodeSim env(s, robot, ro);
+    env.reset(s.seed, 0);
+    std::vector<std::uint8_t> rgb;
+    env.render(rgb);
+    const cv::Mat frame(ro.height, ro.width, CV_8UC3, rgb.data());
+    cv::Mat bgr;
+    cv::cvtColor(frame, bgr, cv::COLOR_RGB2BGR);
+    const int r = static_cast<int>(i) / columns, c = static_cast<int>(i) % columns;
+    const int x = c * 2 * size, y = r * (size + label);
+    tile(map, size, cv::INTER_AREA).copyTo(sheet(cv::Rect(x, y + label, size, size)));
+    tile(bgr, size, cv::INTER_NEAREST).copyTo(sheet(cv::Rect(x + size, y + label, size, size)));
+    cv::putText(sheet, i < captions.size() ? captions[i] : s.name, cv::Point(x + 4, y + 16), cv::FONT_HERSHEY_SIMPLEX,
+                0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  if (!cv::imwrite(out, sheet)) throw std::runtime_error(out + ": cannot write the sheet");
+}
+
+OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel& robot, int episodes) {
+  reward::RewardParams rp;
+  rp.A = s.reward.A, rp.B = s.reward.B, rp.C = s.reward.C, rp.d = s.reward.d;
+  rp.alpha = reward::parse_alpha_mode(s.reward.alpha);
+  reward::TerminationParams tp;
+  tp.lost_distance = s.termination.lost_distance;
+  tp.lost_steps_limit = s.termination.lost_steps;
+  tp.max_steps = s.termination.max_steps;
+  tp.fail_on_collision = s.termination.collisions;
+  tp.camera_hfov = robot.camera.horizontal_fov;
+  reward::EpisodeJudge judge(tp);
+  sim::EpisodeSim env(s, robot);
+  OracleCheck out;
+  double reward_sum = 0, length_sum = 0;
+  for (int e = 0; e < episodes; ++e) {
+    env.reset(s.seed, static_cast<std::uint32_t>(e));
+    judge.reset();
+    reward::Verdict v;
+    double accumulated = 0;
+    while (!v.finished()) {
+      const auto& st = env.state();
+      const int a = sim::oracle_action(st.robot, st.person.X_WH.translation());
+      const auto& next = env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
+      const reward::RewardTerms terms =
+          reward::compute_reward(rp, {next.robot.x, next.robot.y, next.robot.yaw}, pose2(next.person.X_WH));
+      accumulated += terms.reward;
+      v = judge.judge(terms, worst_contact(next.contacts));
+    }
+    ++out.episodes;
+    if (v.status == reward::Status::kSuccess) ++out.successes;
+    else ++out.causes[reward::to_string(v.cause)];
+    reward_sum += accumulated;
+    length_sum += v.step;
+  }
+  out.mean_reward = episodes > 0 ? reward_sum / episodes : 0.0;
+  out.mean_length = episodes > 0 ? length_sum / episodes : 0.0;
+  return out;
+}
+
+CheckedScenario generate_checked(const scenario::Family& f, const std::string& split, std::uint64_t seed,
+                                 const sim::RobotModel& robot, const std::string& dir) {
+  const int needed = static_cast<int>(std::ceil(f.check_min_success * f.check_episodes - 1e-9));
+  std::string last;
+  for (int draw = 0; draw < f.check_draws; ++draw) {
+    CheckedScenario c;
+    c.draws = draw + 1;
+    try {
+      c.generated = scenario::generate_scenario(f, split, seed, draw);
+    } catch (const scenario::ScenarioError& e) {
+      if (std::string(e.what()).find("is outside") != std::string::npos) throw;
+      last = e.what();
+      continue;  // no path fitted this room: draw again
+    }
+    const fs::path world = fs::path(dir) / c.generated.world_file, yaml = fs::path(dir) / c.generated.yaml_file;
+    write_file(world, c.generated.sdf);
+    write_file(yaml, c.generated.yaml);
+    const scenario::Scenario s = scenario::load_scenario(yaml.string());
+    c.check = check_with_oracle(s, robot, f.check_episodes);
+    std::ostringstream causes;
+    for (const auto& [cause, n] : c.check.causes) causes << (causes.tellp() > 0 ? ", " : "") << "\"" << cause << "\": " << n;
+    std::ostringstream js;
+    js << "{\"scenario\": \"" << c.generated.name << "\", \"family\": \"" << f.name << "\", \"version\": " << f.version
+       << ", \"split\": \"" << split << "\", \"seed\": " << seed << ", \"draw\": " << draw << ", \"draws_tried\": " << c.draws
+       << ", \"check\": {\"policy\": \"oracle\", \"episodes\": " << c.check.episodes << ", \"successes\": "
+       << c.check.successes << ", \"success_rate\": " << fixed(c.check.success_rate(), 3) << ", \"needed\": " << needed
+       << ", \"failure_causes\": {" << causes.str() << "}, \"mean_accumulated_reward\": " << fixed(c.check.mean_reward, 2)
+       << ", \"mean_length\": " << fixed(c.check.mean_length, 1) << "}}\n";
+    c.check_json = js.str();
+    if (c.check.successes >= needed) return c;
+    last = c.generated.name + " draw " + std::to_string(draw) + ": the oracle followed " +
+           std::to_string(c.check.successes) + " of " + std::to_string(c.check.episodes) + " episodes (needs " +
+           std::to_string(needed) + ")";
+    fs::remove(world);
+    fs::remove(yaml);
+  }
+  throw scenario::ScenarioError("family " + f.name + ": seed " + std::to_string(seed) + ": no feasible draw in " +
+                                std::to_string(f.check_draws) + " tries (feasibility.draws); the last: " + last);
+}
+
+std::vector<std::string> generate_split(const scenario::Family& f, const std::string& split, std::uint64_t first,
+                                        int count, const std::string& out, bool quiet) {
+  const scenario::Split& sp = scenario::find_split(f, split);
+  if (count < 1) throw scenario::ScenarioError("--count " + std::to_string(count) + ": must be at least 1");
+  const std::uint64_t last = first + static_cast<std::uint64_t>(count) - 1;
+  if (!sp.contains(first) || !sp.contains(last))
+    throw scenario::ScenarioError("family " + f.name + ": seeds " + std::to_string(first) + "-" + std::to_string(last) +
+                                  " are not all in its " + sp.name + " split [" + std::to_string(sp.first) + ", " +
+                                  std::to_string(sp.last) + "]");
+  const sim::RobotModel robot = sim::load_robot_model(FOLLOW_DEFAULT_URDF);
+  const fs::path target = fs::absolute(out);
+  const fs::path staging = target.parent_path() / (target.filename().string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(staging);
+  fs::create_directories(staging);
+  std::vector<std::string> names;
+  try {
+    std::ostringstream index;
+    index << "seed,scenario,draws,oracle_successes,oracle_episodes";
+    bool header = false;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t seed = first; seed <= last; ++seed) {
+      const CheckedScenario c = generate_checked(f, split, seed, robot, staging.string());
+      if (!header) {
+        for (const auto& [k, v] : c.generated.tags)
+          if (k != "seed" && k != "family" && k != "split" && k != "version" && k != "draw") index << "," << k;
+        index << "\n";
+        header = true;
+      }
+      index << seed << "," << c.generated.name << "," << c.draws << "," << c.check.successes << "," << c.check.episodes;
+      for (const auto& [k, v] : c.generated.tags)
+        if (k != "seed" && k != "family" && k != "split" && k != "version" && k != "draw") index << "," << v;
+      index << "\n";
+      write_file(staging / (c.generated.name + ".check.json"), c.check_json);
+      actor::write_scenario_map(scenario::load_scenario((staging / c.generated.yaml_file).string()),
+                                (staging / (c.generated.name + ".png")).string(), {25.0, 0.5});
+      names.push_back(c.generated.yaml_file);
+      if (!quiet) {
+        auto tag = [&](const char* key) {
+          for (const auto& [k, v] : c.generated.tags)
+            if (k == key) return v;
+          return std::string("?");
+        };
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::fprintf(stderr, "follow_scenarios: %s: %s room, %s path, obstacles %s; draw %d kept, oracle %d/%d [%zu/%d, %.1f s]\n",
+                     c.generated.name.c_str(), tag("room").c_str(), tag("path").c_str(), tag("obstacles").c_str(), c.draws - 1, c.check.successes, c.check.episodes,
+                     names.size(), count, s);
+      }
+    }
+    write_file(staging / "index.csv", index.str());
+    fs::create_directories(target);
+    for (const auto& e : fs::directory_iterator(staging)) fs::rename(e.path(), target / e.path().filename());
+    fs::remove_all(staging);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    throw;
+  }
+  std::vector<std::string> files;
+  for (const auto& n : names) files.push_back((target / n).string());
+  return files;
+}
+
+}  // namespace follow::orchestrator

@@ -1,0 +1,112 @@
+// Procedural scenarios made real: checked by the oracle, generated all or nothing.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "follow_scenario/procedural.hpp"
+#include "orchestrator/procedural.hpp"
+
+namespace follow::orchestrator {
+namespace {
+namespace fs = std::filesystem;
+
+scenario::Family rooms() {
+  return scenario::load_family(std::string(FOLLOW_SCENARIOS_DIR) + "/families/rooms-v1.yaml");
+}
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Procedural, AKeptScenarioPassesTheOracleCheckAndRecordsIt) {
+  const auto robot = sim::load_robot_model(FOLLOW_DEFAULT_URDF);
+  const scenario::Family f = rooms();
+  const fs::path dir = temp_dir("follow_checked");
+  fs::create_directories(dir);
+  const CheckedScenario c = generate_checked(f, "test", 20000, robot, dir.string());
+  EXPECT_GE(c.check.successes, 9);
+  EXPECT_EQ(c.check.episodes, 10);
+  EXPECT_GE(c.draws, 1);
+  EXPECT_NE(c.check_json.find("\"policy\": \"oracle\""), std::string::npos) << c.check_json;
+  EXPECT_TRUE(fs::exists(dir / c.generated.world_file));
+  // The check is the same on every run: the same seed keeps the same draw.
+  const CheckedScenario again = generate_checked(f, "test", 20000, robot, dir.string());
+  EXPECT_EQ(again.draws, c.draws);
+  EXPECT_EQ(again.check.successes, c.check.successes);
+  EXPECT_EQ(again.generated.sdf, c.generated.sdf);
+  fs::remove_all(dir);
+}
+
+TEST(Procedural, GenerateSplitWritesEveryFileAndIsByteIdenticalOnASecondRun) {
+  const scenario::Family f = rooms();
+  const fs::path a = temp_dir("follow_split_a"), b = temp_dir("follow_split_b");
+  const auto files = generate_split(f, "validation", 10000, 3, a.string(), true);
+  ASSERT_EQ(files.size(), 3u);
+  generate_split(f, "validation", 10000, 3, b.string(), true);
+  for (const auto& name : {"rooms-v1-10000", "rooms-v1-10001", "rooms-v1-10002"}) {
+    for (const char* ext : {".world", ".yaml", ".check.json"}) {
+      SCOPED_TRACE(std::string(name) + ext);
+      ASSERT_TRUE(fs::exists(a / (std::string(name) + ext)));
+      EXPECT_EQ(read(a / (std::string(name) + ext)), read(b / (std::string(name) + ext)));
+    }
+    EXPECT_TRUE(fs::exists(a / (std::string(name) + ".png")));
+  }
+  const std::string index = read(a / "index.csv");
+  EXPECT_EQ(index.rfind("seed,scenario,draws,oracle_successes,oracle_episodes,room,", 0), 0u) << index;
+  EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 4);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(Procedural, ASeedOutsideTheSplitIsRefusedAndWritesNothing) {
+  const fs::path out = temp_dir("follow_split_outside");
+  try {
+    generate_split(rooms(), "train", 9999, 2, out.string(), true);  // 9999 is train, 10000 validation
+    ADD_FAILURE() << "seeds across two splits were generated";
+  } catch (const scenario::ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("seeds 9999-10000 are not all in its train split [0, 9999]"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Procedural, NoFeasibleDrawFailsWithOneLineAndLeavesTheFolderAsItWas) {
+  // Rooms of 6 m with the path kept 2.9 m from every wall: no path fits any draw.
+  const fs::path dir = temp_dir("follow_infeasible");
+  fs::create_directories(dir);
+  const fs::path family = dir / "tight-v1.yaml";
+  std::ofstream(family) << "family: tight-v1\nsplits: {test: [0, 9]}\nroom: {shapes: [rectangle], size: [6, 6]}\n"
+                           "path: {wall_clearance: 2.9}\nfeasibility: {draws: 3}\n";
+  const fs::path out = dir / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "keep.txt") << "made before";
+  try {
+    generate_split(scenario::load_family(family.string()), "test", 0, 2, out.string(), true);
+    ADD_FAILURE() << "an infeasible family generated";
+  } catch (const scenario::ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+    EXPECT_NE(what.find("seed 0: no feasible draw in 3 tries"), std::string::npos) << what;
+  }
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(out)) entries += e.path().filename() == "keep.txt" ? 1 : 100;
+  EXPECT_EQ(entries, 1u) << "the folder holds only what it held before";
+  for (const auto& e : fs::directory_iterator(dir))
+    EXPECT_EQ(e.path().filename().string().find(".partial-"), std::string::npos) << "staging left behind: " << e.path();
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace follow::orchestrator
