@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_trapezoid (shaped after the tests: acute triangles shaped after the trapezoid's very acute turn); not for honest
+  generalisation claims.
   Training beyond the paper: the squared empty training room, with one of seven loops
   drawn per episode (the paper's base square, the same square clockwise, a larger
   square near the walls, acute triangles both ways round, a hexagon and a slanted
@@ -23,3 +25,4 @@ randomize:
   start_phase: [0.0, 1.0]
   light_intensity: [0.6, 1.3]
   light_direction_deg: 25
+derived_from: [test_trapezoid]

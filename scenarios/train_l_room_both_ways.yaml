@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_base_square, test_irregular_room (shaped after the tests: the irregular room's topology (an L room, a six-vertex loop of five left turns and one right), and the base test's randomisation); not for honest
+  generalisation claims.
   Training in a second room shape: worlds/training_l_room.world, an L-shaped 10 x 10 m room
   with two boxes and two cylinders inside the loop, its 32 m loop walked anticlockwise
   (five left turns, one right) or clockwise (five right, one left), even odds per episode,
@@ -25,3 +27,4 @@ randomize:
   floor_colour_jitter: 0.15
   clothing_colours: true
   obstacle_colours: true
+derived_from: [test_base_square, test_irregular_room]

@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_base_square, test_irregular_room (shaped after the tests: the irregular room's four objects at its sizes, and the base test's randomisation); not for honest
+  generalisation claims.
   train_randomized_obstacles with every obstacle in a colour drawn per episode, as the
   clothes are: the person is the one walking figure, not a block of some colour. A policy
   trained with the obstacles in fixed colours steers for a tall box in a new colour (the
@@ -21,3 +23,4 @@ randomize:
   floor_colour_jitter: 0.15
   clothing_colours: true
   obstacle_colours: true
+derived_from: [test_base_square, test_irregular_room]

@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_base_square, test_irregular_room (shaped after the tests: the irregular room's four objects at its sizes, and the base test's randomisation); not for honest
+  generalisation claims.
   Training with obstacles, both ways round: train_randomized_obstacles (the base square in
   the training room with four obstacles, every randomisation of the base test, people at
   0.5 to 1.2 times 0.55 m/s) with the person walking the loop anticlockwise (the paper's
@@ -21,3 +23,4 @@ randomize:
   wall_colour_jitter: 0.15
   floor_colour_jitter: 0.15
   clothing_colours: true
+derived_from: [test_base_square, test_irregular_room]

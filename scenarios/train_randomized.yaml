@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_base_square (shaped after the tests: the base test itself: the same loop, room and randomisation); not for honest
+  generalisation claims.
   Training with domain randomisation: the paper's training room and base squared loop,
   with every randomisation of the base test on every episode (person speed, start
   point, lighting, wall, floor and clothing colours), so a policy cannot find the
@@ -20,3 +22,4 @@ randomize:
   wall_colour_jitter: 0.15
   floor_colour_jitter: 0.15
   clothing_colours: true
+derived_from: [test_base_square]

@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_base_square, test_trapezoid (shaped after the tests: the base test's randomisation and acute triangles after the trapezoid's turn); not for honest
+  generalisation claims.
   Training beyond the paper, everything at once: the seven loops of train_curriculum
   (one drawn per episode, acute turns that bring the person back past the robot among
   them) with every randomisation of the base test on every episode (person speed,
@@ -25,3 +27,4 @@ randomize:
   wall_colour_jitter: 0.15
   floor_colour_jitter: 0.15
   clothing_colours: true
+derived_from: [test_base_square, test_trapezoid]

@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_base_square, test_irregular_room (shaped after the tests: the irregular room's four objects at its sizes, and the base test's randomisation); not for honest
+  generalisation claims.
   Training with obstacles: the paper's base squared loop in the training room with four
   obstacles added beside and inside the loop (worlds/training_room_obstacles.world), with
   every randomisation of the base test on every episode (start point, lighting, wall,
@@ -24,3 +26,4 @@ randomize:
   wall_colour_jitter: 0.15
   floor_colour_jitter: 0.15
   clothing_colours: true
+derived_from: [test_base_square, test_irregular_room]

@@ -1,4 +1,6 @@
 description: >
+  LOOK-ALIKE of test_base_square, test_trapezoid (shaped after the tests: the trapezoid's first leg and 145 degree turn, about 0.6 m apart, and the base test's randomisation); not for honest
+  generalisation claims.
   Training beyond the paper, from scratch: the paper's base squared loop (drawn twice as
   often as each other loop), the same square clockwise, and two acute triangles that
   bring the person back past the robot (about 147 degree turns, left-handed and
@@ -24,3 +26,4 @@ randomize:
   wall_colour_jitter: 0.15
   floor_colour_jitter: 0.15
   clothing_colours: true
+derived_from: [test_base_square, test_trapezoid]
