@@ -41,9 +41,11 @@
 #include "follow_msgs/msg/NodeStatusPubSubTypes.h"
 #include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
+#include "follow_scenario/procedural.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "orchestrator/graph.hpp"
 #include "orchestrator/plots.hpp"
+#include "orchestrator/procedural.hpp"
 #include "orchestrator/report.hpp"
 #include "reward_monitor/episode_csv.hpp"
 #include "sim_bridge/robot_model.hpp"
@@ -131,6 +133,10 @@ std::string read_text(const fs::path& file);
 std::string shipped_policy();
 int run_bench(int episodes, const std::string& env_list, long train_steps, const fs::path& out);
 std::string json_string(const std::string& s, const std::string& key, const fs::path& file);
+
+// The five tests of the paper, in its order.
+constexpr const char* kPaperTests[] = {"test_base_square", "test_rotated_rectangle", "test_trapezoid", "test_eight",
+                                       "test_irregular_room"};
 
 // A node process: an environment's own (sim_bridge, actor_driver, reward_monitor) or the
 // policy, which serves every environment.
@@ -1005,9 +1011,6 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
   return 0;
 }
 
-// The five tests of the paper, in its order.
-constexpr const char* kPaperTests[] = {"test_base_square", "test_rotated_rectangle", "test_trapezoid", "test_eight",
-                                       "test_irregular_room"};
 
 // The policy `eval` runs when none is named: the one shipped with a2c_agent.
 std::string shipped_policy() {
@@ -1062,6 +1065,118 @@ void write_suite_report(const fs::path& dir, const std::vector<follow::orchestra
   }
 }
 
+// The generalization suite's scenarios, written under `dir` and appended to `suite`: the
+// first `worlds` of the family's test split (worlds/), then the paper's five tests with
+// fresh seeds, then the same with the robot's speed scaled by 0.8-1.2 and an action
+// lasting 0.4-0.6 s, drawn per episode (variants/). Returns their labels in run order.
+std::vector<follow::orchestrator::LabelledRun> generalization_scenarios(const std::string& family_name, int worlds,
+                                                                        const fs::path& dir,
+                                                                        std::vector<follow::scenario::Scenario>& suite) {
+  namespace sc = follow::scenario;
+  const sc::Family family = sc::load_family(sc::resolve_family(family_name));
+  const sc::Split& test = sc::find_split(family, "test");
+  std::fprintf(stderr, "orchestrator: generalization: writing %d held-out worlds of %s (test split %llu-%llu) to %s\n",
+               worlds, family.name.c_str(), static_cast<unsigned long long>(test.first),
+               static_cast<unsigned long long>(test.first + static_cast<std::uint64_t>(worlds) - 1),
+               (dir / "worlds").c_str());
+  std::vector<follow::orchestrator::LabelledRun> labels;
+  for (const auto& f : follow::orchestrator::generate_split(family, "test", test.first, worlds, (dir / "worlds").string())) {
+    suite.push_back(sc::load_scenario(f));
+    labels.push_back({{}, "worlds", "", suite.back().tags});
+  }
+  fs::create_directories(dir / "variants");
+  for (const char* group : {"fresh", "varied"}) {
+    for (const char* test_name : kPaperTests) {
+      const sc::Scenario original = sc::load_scenario(sc::resolve_scenario(test_name));
+      sc::ScenarioVariant v;
+      v.name = std::string(test_name) + "-" + group;
+      // Fresh seeds: never the seeds in the tests' files, nor those of the other protocol.
+      v.seed = original.seed + (std::string(group) == "fresh" ? 100000u : 200000u);
+      v.note = "fresh seeds (" + std::to_string(*v.seed) + ")";
+      if (std::string(group) == "varied") {
+        v.robot_speed_scale = sc::Range{0.8, 1.2};
+        v.control_period = sc::Range{0.4, 0.6};
+        v.note += ", the base's speed x0.8-1.2 and an action lasting 0.4-0.6 s, drawn per episode";
+      }
+      const fs::path file = dir / "variants" / (v.name + ".yaml");
+      std::ofstream(file) << sc::scenario_variant_yaml(original.file, v);
+      suite.push_back(sc::load_scenario(file.string()));
+      labels.push_back({{}, group, test_name, {}});
+    }
+  }
+  return labels;
+}
+
+// plots/worst_worlds.png: the maps and first frames of the held-out worlds that failed most.
+void write_worst_sheet(const fs::path& dir, const std::vector<follow::orchestrator::LabelledRun>& runs) {
+  std::vector<std::string> files, captions;
+  for (const auto* r : follow::orchestrator::worst_worlds(runs, 8)) {
+    files.push_back((dir / "worlds" / (r->summary.scenario + ".yaml")).string());
+    captions.push_back(r->summary.scenario + ": " + std::to_string(r->summary.failures) + "/" +
+                       std::to_string(r->summary.episodes) + " failed");
+  }
+  if (files.empty()) return;
+  fs::create_directories(dir / "plots");
+  follow::orchestrator::write_scenario_sheet(files, captions, (dir / "plots" / "worst_worlds.png").string(), 4);
+}
+
+// A generalization suite's runs read back from its folder, with their scenarios' labels:
+// the held-out worlds by name, then the fresh and varied tests in the paper's order.
+std::vector<follow::orchestrator::LabelledRun> read_generalization(const fs::path& dir) {
+  std::vector<follow::orchestrator::LabelledRun> worlds, tests;
+  std::vector<fs::path> runs;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (fs::exists(e.path() / "config.json") && fs::exists(e.path() / "episodes.csv")) runs.push_back(e.path());
+  std::sort(runs.begin(), runs.end());
+  for (const auto& r : runs) {
+    follow::orchestrator::LabelledRun l;
+    l.summary = Run::summarise_dir(r);
+    const std::string name = r.filename().string();
+    for (const char* group : {"fresh", "varied"}) {
+      const std::string suffix = std::string("-") + group;
+      if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        l.group = group;
+        l.base = name.substr(0, name.size() - suffix.size());
+      }
+    }
+    if (l.group.empty()) {
+      l.group = "worlds";
+      l.tags = follow::scenario::load_scenario(json_string(read_text(r / "config.json"), "scenario_file", r / "config.json")).tags;
+      worlds.push_back(l);
+    } else {
+      tests.push_back(l);
+    }
+  }
+  auto rank = [](const follow::orchestrator::LabelledRun& l) {
+    const auto it = std::find(std::begin(kPaperTests), std::end(kPaperTests), l.base);
+    return std::pair(l.group, static_cast<int>(it - std::begin(kPaperTests)));
+  };
+  std::stable_sort(tests.begin(), tests.end(), [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+  worlds.insert(worlds.end(), tests.begin(), tests.end());
+  if (worlds.empty()) die(dir.string() + ": no runs of a generalization suite in it");
+  return worlds;
+}
+
+// The generalization report (report.md, summary.json with a row a run) and a sheet of the
+// worlds that failed most.
+void write_generalization_report(const fs::path& dir, const std::vector<follow::orchestrator::LabelledRun>& runs) {
+  namespace o = follow::orchestrator;
+  const std::string report = o::generalization_markdown(
+      {runs}, "Run directory: " + dir.string() + "; one folder a run, the held-out worlds in worlds/, the test "
+              "variants in variants/. Compare policies with: orchestrator report DIR DIR ...");
+  std::ofstream(dir / "report.md") << report;
+  std::ofstream js(dir / "summary.json");
+  js << "[";
+  for (std::size_t i = 0; i < runs.size(); ++i) js << (i ? ",\n" : "") << o::to_json(runs[i].summary);
+  js << "]\n";
+  std::printf("\n%s", report.c_str());
+  try {
+    write_worst_sheet(dir, runs);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orchestrator: %s\n", e.what());  // the report stands without it
+  }
+}
+
 // A learned policy file is loaded once before anything is spawned: a file that is not a
 // policy, or one of another network, fails here with the loader's one line.
 void check_policy_file(const std::string& file) {
@@ -1109,7 +1224,16 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.0, 1000.0));
   }
   eval->add_option("scenarios", scenario_names,
-                   "scenario names or files, or 'paper' for the paper's five tests (default: paper)");
+                   "scenario names or files, 'paper' for the paper's five tests (default), or 'generalization' for "
+                   "the held-out suite: procedural test worlds, then the five tests with fresh seeds, then with the "
+                   "robot's speed and the action duration varied");
+  int worlds = 50;
+  eval->add_option("--worlds", worlds, "generalization: held-out worlds of the family's test split")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  std::string family_name = "rooms-v1";
+  eval->add_option("--family", family_name, "generalization: the procedural family whose test split is held out")
+      ->capture_default_str();
   train->add_option("scenarios", scenario_names,
                     "scenario name or file (default: train_base_square); several train on a mix, environment k "
                     "running the (k mod n)th, with the first one's reward and termination");
@@ -1183,6 +1307,10 @@ int main(int argc, char** argv) {
                     "learning only: P END, the probability that the teacher's action is taken in place of the "
                     "learner's, falling linearly from P to 0 at END environment steps (default: never)")
       ->expected(2);
+  bool allow_lookalikes = false;
+  train->add_flag("--allow-lookalikes", allow_lookalikes,
+                  "train on scenarios shaped after the paper's tests (derived_from in their files); what such a "
+                  "policy scores on those tests says little about worlds it has not seen");
   bool safe_teacher = false;
   train->add_flag("--safe-teacher", safe_teacher,
                   "learning only: the teacher keeps clear of the walls and obstacles of each environment's world "
@@ -1206,8 +1334,14 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(100L, 10000000L));
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
-  std::string run_dir;
-  report->add_option("run_dir", run_dir, "run directory, or a suite's folder of them")->required()->check(CLI::ExistingDirectory);
+  std::vector<std::string> report_dirs;
+  report->add_option("run_dir", report_dirs,
+                     "run directory, a suite's folder of them, or several generalization suites' folders to compare "
+                     "side by side")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  std::string compare_out;
+  report->add_option("--out", compare_out, "with several generalization suites: the Markdown file to write (default: print)");
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -1220,6 +1354,29 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*report) {
+      const std::string run_dir = report_dirs.front();
+      const bool gen = fs::is_directory(fs::path(run_dir) / "variants") || fs::is_directory(fs::path(run_dir) / "worlds");
+      if (report_dirs.size() > 1 || gen) {
+        std::vector<std::vector<follow::orchestrator::LabelledRun>> suites;
+        for (const auto& d : report_dirs) {
+          if (!fs::is_directory(fs::path(d) / "variants") && !fs::is_directory(fs::path(d) / "worlds"))
+            die(d + ": not a generalization suite's folder (no worlds/ or variants/); only those compare side by side");
+          suites.push_back(read_generalization(d));
+          if (suites.back().size() != suites.front().size())
+            die(d + ": holds " + std::to_string(suites.back().size()) + " runs, " + report_dirs.front() + " " +
+                std::to_string(suites.front().size()) + ": compare suites of the same episodes");
+        }
+        if (suites.size() == 1) {
+          write_generalization_report(run_dir, suites.front());
+          return 0;
+        }
+        std::string dirs;
+        for (const auto& d : report_dirs) dirs += (dirs.empty() ? "" : ", ") + d;
+        const std::string md = follow::orchestrator::generalization_markdown(suites, "Suites: " + dirs + ".");
+        if (compare_out.empty()) std::printf("%s", md.c_str());
+        else std::ofstream(compare_out) << md;
+        return 0;
+      }
       if (!fs::exists(fs::path(run_dir) / "config.json")) {  // a suite: one run directory a test
         std::vector<fs::path> runs;
         for (const auto& e : fs::directory_iterator(run_dir))
@@ -1259,19 +1416,33 @@ int main(int argc, char** argv) {
     }
     if (scenario_names.empty()) scenario_names = {training ? "train_base_square" : eval->parsed() ? "paper" : "test_base_square"};
     std::vector<std::string> names;
+    bool generalization = false;
     for (const auto& n : scenario_names) {
       if (n == "paper") {
         names.insert(names.end(), std::begin(kPaperTests), std::end(kPaperTests));
+      } else if (n == "generalization" && eval->parsed()) {
+        generalization = true;  // its scenarios are written once the run directory is known
       } else {
         names.push_back(n);
       }
     }
+    if (generalization && !names.empty()) die("eval generalization is a suite of its own: name no other scenario with it");
     std::vector<follow::scenario::Scenario> suite;
     for (const auto& n : names) suite.push_back(follow::scenario::load_scenario(follow::scenario::resolve_scenario(n)));
     // Training on several scenarios is one run of their mix; an evaluation of several, a suite.
     std::vector<const follow::scenario::Scenario*> mix;
     if (training)
       for (const auto& sc : suite) {
+        if (sc.tag("split") == "test")
+          die("train " + sc.name + ": a scenario of the test split of family " + sc.tag("family") +
+              ", held out for the final evaluation; train on its train split (follow_scenarios generate " +
+              sc.tag("family") + " --split train ...)");
+        if (!sc.derived_from.empty() && !allow_lookalikes) {
+          std::string tests;
+          for (const auto& t : sc.derived_from) tests += (tests.empty() ? "" : ", ") + t;
+          die("train " + sc.name + ": a look-alike of " + tests + " (derived_from in " + sc.file +
+              "); pass --allow-lookalikes to train on it all the same");
+        }
         if (const std::string why = mix_mismatch(suite.front(), sc); !why.empty())
           die("train " + suite.front().name + " " + sc.name + ": a mix shares one reward, termination and control period, and " + why);
         mix.push_back(&sc);
@@ -1339,9 +1510,15 @@ int main(int argc, char** argv) {
       if (teacher_coef <= 0.0) die("--safe-teacher needs a teacher (--teacher-coef > 0)");
       settings.agent_args.insert(settings.agent_args.end(), {"--teacher-world", world_files(mix, envs)});
     }
-    const bool several = !training && suite.size() > 1;
     // One run directory a scenario; a suite's runs lie in one folder with its own report.
-    const fs::path suite_dir = out.empty() ? fs::path("runs") / ("suite-" + label) : fs::path(out);
+    const fs::path suite_dir =
+        out.empty() ? fs::path("runs") / ((generalization ? "generalization-" : "suite-") + label) : fs::path(out);
+    std::vector<follow::orchestrator::LabelledRun> labels;  // the generalization suite's, a run each
+    if (generalization) {
+      if (fs::exists(suite_dir / "summary.json")) die((suite_dir / "summary.json").string() + " exists: choose a new --out");
+      labels = generalization_scenarios(family_name, worlds, suite_dir, suite);
+    }
+    const bool several = !training && suite.size() > 1;
     auto dir_of = [&](const std::string& name, std::uint64_t scenario_seed) {
       if (several) return suite_dir / name;
       return out.empty() ? fs::path("runs") / (name + "-" + label + "-seed" + std::to_string(seed.value_or(scenario_seed)))
@@ -1382,7 +1559,13 @@ int main(int argc, char** argv) {
       done.push_back(run.summary());
       if (rc != 0) break;
     }
-    if (several) write_suite_report(suite_dir, done);
+    if (generalization) {
+      for (std::size_t i = 0; i < done.size(); ++i) labels[i].summary = done[i];
+      labels.resize(done.size());
+      write_generalization_report(suite_dir, labels);
+    } else if (several) {
+      write_suite_report(suite_dir, done);
+    }
     if (rc != 0 || !*replay) return rc;
     return compare_replay(fs::path(replay_dir) / "actions.jsonl", dir_of(suite.front().name, suite.front().seed) / "actions.jsonl");
   } catch (const std::exception& e) {

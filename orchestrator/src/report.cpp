@@ -1,8 +1,11 @@
 #include "orchestrator/report.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 namespace follow::orchestrator {
@@ -137,6 +140,158 @@ std::string suite_markdown(const std::vector<RunSummary>& rows, const std::strin
   o << line;
   if (compared > 0) o << " Lower than the paper's on " << beaten << " of " << compared << " tests.";
   o << "\n";
+  return o.str();
+}
+
+RunSummary pooled(const std::vector<RunSummary>& runs, const std::string& name) {
+  RunSummary s;
+  s.scenario = name;
+  s.policy = runs.empty() ? std::string() : runs.front().policy;
+  for (const auto& r : runs) {
+    s.episodes += r.episodes;
+    s.failures += r.failures;
+    s.retried += r.retried;
+    for (const auto& [cause, n] : r.causes) s.causes[cause] += n;
+    s.mean_accumulated_reward += r.mean_accumulated_reward * r.episodes;
+    s.mean_length += r.mean_length * r.episodes;
+    s.mean_distance_error += r.mean_distance_error * r.episodes;
+    s.mean_in_view += r.mean_in_view * r.episodes;
+  }
+  if (s.episodes > 0) {
+    s.failure_rate = static_cast<double>(s.failures) / s.episodes;
+    s.mean_accumulated_reward /= s.episodes;
+    s.mean_length /= s.episodes;
+    s.mean_distance_error /= s.episodes;
+    s.mean_in_view /= s.episodes;
+  }
+  s.failure_rate_95 = wilson_interval(s.failures, s.episodes);
+  return s;
+}
+
+std::vector<const LabelledRun*> worst_worlds(const std::vector<LabelledRun>& suite, std::size_t count) {
+  std::vector<const LabelledRun*> w;
+  for (const auto& r : suite)
+    if (r.group == "worlds" && r.summary.failures > 0) w.push_back(&r);
+  std::stable_sort(w.begin(), w.end(), [](const LabelledRun* a, const LabelledRun* b) {
+    return a->summary.failures != b->summary.failures ? a->summary.failures > b->summary.failures
+                                                      : a->summary.scenario < b->summary.scenario;
+  });
+  if (w.size() > count) w.resize(count);
+  return w;
+}
+
+namespace {
+
+std::string cell(const RunSummary& s) {
+  if (s.episodes == 0) return "-";
+  char b[96];
+  std::snprintf(b, sizeof b, "%.2f (%.2f-%.2f)", s.failure_rate, s.failure_rate_95.low, s.failure_rate_95.high);
+  return b;
+}
+
+std::string tag_of(const LabelledRun& r, const std::string& key) {
+  for (const auto& [k, v] : r.tags)
+    if (k == key) return v;
+  return "?";
+}
+
+// One table: a row per label, a column per suite, the pooled failure rate of the runs
+// each row selects.
+void table(std::ostringstream& o, const std::vector<std::vector<LabelledRun>>& suites, const std::string& head,
+           const std::vector<std::string>& rows,
+           const std::function<bool(const LabelledRun&, const std::string&)>& selects, bool with_paper) {
+  o << "| " << head << " | episodes |" << (with_paper ? " paper |" : "");
+  for (const auto& s : suites) o << " " << (s.empty() ? std::string("?") : s.front().summary.policy) << " |";
+  o << "\n|---|---|" << (with_paper ? "---|" : "");
+  for (std::size_t i = 0; i < suites.size(); ++i) o << "---|";
+  o << "\n";
+  for (const auto& row : rows) {
+    std::vector<RunSummary> cells;
+    for (const auto& suite : suites) {
+      std::vector<RunSummary> picked;
+      for (const auto& r : suite)
+        if (selects(r, row)) picked.push_back(r.summary);
+      cells.push_back(pooled(picked, row));
+    }
+    o << "| " << row << " | " << (cells.empty() ? 0 : cells.front().episodes) << " |";
+    if (with_paper) {
+      const auto p = paper_failure_rate(row);
+      char b[16] = "-";
+      if (p) std::snprintf(b, sizeof b, "%.2f", *p);
+      o << " " << b << " |";
+    }
+    for (const auto& c : cells) o << " " << cell(c) << " |";
+    o << "\n";
+  }
+  o << "\n";
+}
+
+}  // namespace
+
+std::string generalization_markdown(const std::vector<std::vector<LabelledRun>>& suites, const std::string& note) {
+  std::ostringstream o;
+  o << "# Generalization: ";
+  for (std::size_t i = 0; i < suites.size(); ++i)
+    o << (i ? ", " : "") << (suites[i].empty() ? std::string("?") : suites[i].front().summary.policy);
+  o << "\n\n" << note << "\n\nEvery cell: failure rate (95% Wilson interval) over the same episodes for every "
+                            "column.\n\n";
+  if (suites.empty()) return o.str();
+  const auto& first = suites.front();
+  int worlds = 0;
+  std::string family;
+  for (const auto& r : first)
+    if (r.group == "worlds") ++worlds, family = tag_of(r, "family") + " " + tag_of(r, "split");
+  if (worlds > 0) {
+    o << "## Held-out worlds: " << worlds << " worlds of " << family << " split\n\n";
+    table(o, suites, "worlds", {"all held-out worlds"}, [](const LabelledRun& r, const std::string&) { return r.group == "worlds"; },
+          false);
+    o << "Mean accumulated reward (Eq. 1) over them:";
+    for (const auto& s : suites) {
+      std::vector<RunSummary> w;
+      for (const auto& r : s)
+        if (r.group == "worlds") w.push_back(r.summary);
+      const RunSummary p = pooled(w, "worlds");
+      char b[96];
+      std::snprintf(b, sizeof b, " %s %.1f (length %.1f);", p.policy.c_str(), p.mean_accumulated_reward, p.mean_length);
+      o << b;
+    }
+    o << "\n\n";
+    for (const char* key : {"room", "path", "turns", "timing", "obstacles", "light", "walls", "person_height", "room_size"}) {
+      std::vector<std::string> values;
+      std::set<std::string> seen;
+      for (const auto& r : first)
+        if (r.group == "worlds" && seen.insert(tag_of(r, key)).second) values.push_back(tag_of(r, key));
+      std::sort(values.begin(), values.end());
+      o << "### By " << key << "\n\n";
+      const std::string k = key;
+      table(o, suites, key, values,
+            [k](const LabelledRun& r, const std::string& v) { return r.group == "worlds" && tag_of(r, k) == v; }, false);
+    }
+    o << "### The worlds that failed most\n\n| policy | world (failures of its episodes: causes) |\n|---|---|\n";
+    for (const auto& s : suites) {
+      o << "| " << (s.empty() ? std::string("?") : s.front().summary.policy) << " | ";
+      bool any = false;
+      for (const LabelledRun* r : worst_worlds(s, 6)) {
+        o << (any ? "; " : "") << r->summary.scenario << " (" << tag_of(*r, "room") << ", " << tag_of(*r, "path") << ") "
+          << r->summary.failures << "/" << r->summary.episodes << ": " << causes_text(r->summary);
+        any = true;
+      }
+      o << (any ? "" : "none failed") << " |\n";
+    }
+    o << "\n";
+  }
+  for (const auto& [group, title] : {std::pair<std::string, std::string>{"fresh", "The paper's five tests, fresh seeds"},
+                                     {"varied", "The paper's five tests, fresh seeds, robot speed and action duration varied"}}) {
+    std::vector<std::string> tests;
+    for (const auto& r : first)
+      if (r.group == group) tests.push_back(r.base);
+    if (tests.empty()) continue;
+    o << "## " << title << "\n\n";
+    tests.push_back("all five");
+    const std::string g = group;
+    table(o, suites, "test", tests,
+          [g](const LabelledRun& r, const std::string& t) { return r.group == g && (t == "all five" || r.base == t); }, true);
+  }
   return o.str();
 }
 

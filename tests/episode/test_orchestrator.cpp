@@ -377,14 +377,17 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
         std::vector<std::string>{"eval", "test_base_square", "--envs", "65", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "no_such_scenario", "--out", dir_.string()},
         std::vector<std::string>{"train", "--resume", "/nonexistent/latest.pt", "--out", dir_.string()},
-        std::vector<std::string>{"train", "train_base_square", "train_l_room_both_ways", "--envs", "1", "--out",
+        std::vector<std::string>{"train", "train_base_square", "train_l_room_both_ways", "--allow-lookalikes", "--envs", "1", "--out",
                                  dir_.string()},
         std::vector<std::string>{"train", "--teacher-coef", "1", "--teacher-decay", "200", "100", "--out", dir_.string()},
         std::vector<std::string>{"train", "--teacher-decay", "100", "200", "--out", dir_.string()},
         std::vector<std::string>{"train", "--safe-teacher", "--out", dir_.string()},
         std::vector<std::string>{"train", "--teacher-drive", "0.5", "1000", "--out", dir_.string()},
         std::vector<std::string>{"train", "--teacher-coef", "1", "--teacher-drive", "1.5", "1000", "--out", dir_.string()},
-        std::vector<std::string>{"train", "--pg-coef", "0", "--out", dir_.string()}}) {
+        std::vector<std::string>{"train", "--pg-coef", "0", "--out", dir_.string()},
+        std::vector<std::string>{"train", "train_randomized_turns", "--out", dir_.string()},
+        std::vector<std::string>{"eval", "generalization", "test_base_square", "--out", dir_.string()},
+        std::vector<std::string>{"eval", "generalization", "--family", "no_such_family", "--out", dir_.string()}}) {
     auto run = start(args);
     const auto status = run.wait_for(20s);
     ASSERT_TRUE(status.has_value());
@@ -486,7 +489,7 @@ TEST_F(Training, TheTeacherCanDriveTheLearnersEpisodes) {
 TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
   const auto run = dir_ / "train";
   // With the teacher that keeps clear: each environment's learner gets its own world.
-  auto t = start({"train", "train_base_square", "train_l_room_both_ways", "--episodes", "6", "--envs", "2",
+  auto t = start({"train", "train_base_square", "train_l_room_both_ways", "--allow-lookalikes", "--episodes", "6", "--envs", "2",
                   "--rollout", "5", "--teacher-coef", "1", "--safe-teacher", "--out", run.string()});
   const auto st = t.wait_for(240s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");

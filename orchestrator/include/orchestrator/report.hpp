@@ -48,4 +48,25 @@ std::string to_markdown(const RunSummary& s, const std::string& config_note);
 /// has one, with the failure causes per test.
 std::string suite_markdown(const std::vector<RunSummary>& rows, const std::string& config_note);
 
+/// One run of a generalization suite with its scenario's labels. `group` is "worlds"
+/// (a held-out procedural world), "fresh" (a paper test under fresh seeds) or "varied"
+/// (the same with the robot-speed and action-duration variations).
+struct LabelledRun {
+  RunSummary summary;
+  std::string group;
+  std::string base;  ///< the paper test a fresh or varied run comes from
+  std::vector<std::pair<std::string, std::string>> tags;
+};
+
+/// The runs' episodes pooled into one summary named `name` (means weighted by episodes).
+RunSummary pooled(const std::vector<RunSummary>& runs, const std::string& name);
+
+/// The generalization report over one or more policies' suites on the same episodes (one
+/// column each): the held-out worlds pooled and broken down by every label, the worlds
+/// that failed most, then the paper's five tests with fresh seeds and with the variations.
+std::string generalization_markdown(const std::vector<std::vector<LabelledRun>>& suites, const std::string& note);
+
+/// The worlds of a suite, most failures first (ties by name), at most `count`.
+std::vector<const LabelledRun*> worst_worlds(const std::vector<LabelledRun>& suite, std::size_t count);
+
 }  // namespace follow::orchestrator
