@@ -57,10 +57,11 @@ if(BUILD_TESTING)
     TIMEOUT 180)
 
   follow_find_node(ORCHESTRATOR_EXE orchestrator)
+  find_program(FOLLOW_SCENARIOS_EXE follow_scenarios HINTS "${orchestrator_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
   follow_add_gtest(test_orchestrator
     SOURCES episode/test_orchestrator.cpp
     DEPS follow_dds::follow_dds follow_dds::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
          orchestrator::orchestrator_core
-    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" FOLLOW_SCENARIOS="${FOLLOW_SCENARIOS_EXE}"
     TIMEOUT 300)
 endif()

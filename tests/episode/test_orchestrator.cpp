@@ -369,6 +369,66 @@ TEST_F(Orchestrator, PlainEvalRunsTheShippedPolicyOnThePapersFiveTests) {
   EXPECT_TRUE(fs::exists(dir_ / "plots" / "suite.png"));
 }
 
+// Held-out procedural worlds through the graph: the oracle follows them as the
+// generator's in-process check said it would (the suite's oracle failure rate is at most
+// 0.05 by construction), and the generalization suite runs and reports every protocol.
+TEST_F(Orchestrator, TheOracleFollowsHeldOutWorldsThroughTheGraphAsTheirCheckSays) {
+  const fs::path worlds = dir_ / "worlds", runs = dir_ / "runs";
+  follow::proc::Child gen({FOLLOW_SCENARIOS, "generate", "rooms-v1", "--split", "test", "--count", "3", "--out",
+                           worlds.string()});
+  const auto g = gen.wait_for(120s);
+  ASSERT_TRUE(g && g->ok()) << (g ? g->describe() : "did not finish");
+  std::vector<std::string> args = {"eval"};
+  int allowed = 0;  // failures the check saw in its 10 episodes, of which the suite runs the first 4
+  for (const char* s : {"rooms-v1-20000", "rooms-v1-20001", "rooms-v1-20002"}) {
+    args.push_back((worlds / (std::string(s) + ".yaml")).string());
+    const std::string check = slurp(worlds / (std::string(s) + ".check.json"));
+    const std::string key = "\"successes\": ";
+    const auto at = check.find(key);
+    ASSERT_NE(at, std::string::npos) << check;
+    allowed += 10 - std::stoi(check.substr(at + key.size()));
+  }
+  for (const char* a : {"--policy", "oracle", "--envs", "2", "--out"}) args.push_back(a);
+  args.push_back(runs.string());
+  auto run = start(args);
+  const auto st = run.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
+  int episodes = 0, failures = 0;
+  for (const char* s : {"rooms-v1-20000", "rooms-v1-20001", "rooms-v1-20002"}) {
+    for (const auto& e : follow::reward::read_episode_csv((runs / s / "episodes.csv").string()).episodes) {
+      ++episodes;
+      failures += e.failed ? 1 : 0;
+    }
+  }
+  EXPECT_EQ(episodes, 12);
+  EXPECT_LE(failures, allowed) << "the graph's oracle failed more than the generator's check";
+  EXPECT_LE(failures, 0.05 * episodes);
+}
+
+TEST_F(Orchestrator, TheGeneralizationSuiteRunsEveryProtocolAndReportsThemSideBySide) {
+  auto run = start({"eval", "generalization", "--worlds", "1", "--episodes", "1", "--policy", "oracle", "--envs", "1",
+                    "--out", dir_.string()});
+  const auto st = run.wait_for(280s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
+  const std::string report = slurp(dir_ / "report.md");
+  for (const char* part : {"## Held-out worlds: 1 worlds of rooms-v1 test split", "### By room", "### By path",
+                           "## The paper's five tests, fresh seeds", "robot speed and action duration varied",
+                           "| test_trapezoid | 1 | 0.46 |", "| all five | 5 | - |"})
+    EXPECT_NE(report.find(part), std::string::npos) << part << "\n" << report;
+  EXPECT_TRUE(fs::exists(dir_ / "worlds" / "rooms-v1-20000.world"));
+  const std::string varied = slurp(dir_ / "test_eight-varied" / "config.json");
+  EXPECT_NE(varied.find("test_eight-varied.yaml"), std::string::npos) << varied;
+  EXPECT_NE(slurp(dir_ / "variants" / "test_eight-fresh.yaml").find("seed: 104001"), std::string::npos);
+  // The report rebuilds from the folder, and two suites compare side by side.
+  follow::proc::SpawnOptions o;
+  o.capture_stdout = true;
+  follow::proc::Child again({ORCHESTRATOR, "report", dir_.string(), dir_.string()}, o);
+  const std::string both = again.read_output(60s);
+  const auto r = again.wait_for(60s);
+  ASSERT_TRUE(r && r->ok()) << (r ? r->describe() : "did not finish");
+  EXPECT_NE(both.find("| test | episodes | paper | oracle | oracle |"), std::string::npos) << both;
+}
+
 TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"eval", "no_such_scenario", "--out", dir_.string()},
