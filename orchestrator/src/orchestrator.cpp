@@ -1349,7 +1349,9 @@ int main(int argc, char** argv) {
       for (const auto& dir : follow::scenario::scenario_search_path())
         for (const auto& f : follow::scenario::list_scenario_files(dir)) {
           const auto s = follow::scenario::load_scenario(f);
-          std::printf("%-24s %5d episodes  %s\n", s.name.c_str(), s.episodes, f.c_str());
+          std::string note;
+          for (const auto& t : s.derived_from) note += (note.empty() ? "  LOOK-ALIKE of " : ", ") + t;
+          std::printf("%-24s %5d episodes  %s%s\n", s.name.c_str(), s.episodes, f.c_str(), note.c_str());
         }
       return 0;
     }

@@ -189,6 +189,7 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
     std::ostringstream index;
     index << "seed,scenario,draws,oracle_successes,oracle_episodes";
     bool header = false;
+    int draws = 0;
     const auto t0 = std::chrono::steady_clock::now();
     for (std::uint64_t seed = first; seed <= last; ++seed) {
       const CheckedScenario c = generate_checked(f, split, seed, robot, staging.string());
@@ -206,6 +207,7 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
       actor::write_scenario_map(scenario::load_scenario((staging / c.generated.yaml_file).string()),
                                 (staging / (c.generated.name + ".png")).string(), {25.0, 0.5});
       names.push_back(c.generated.yaml_file);
+      draws += c.draws;
       if (!quiet) {
         auto tag = [&](const char* key) {
           for (const auto& [k, v] : c.generated.tags)
@@ -222,6 +224,13 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
     fs::create_directories(target);
     for (const auto& e : fs::directory_iterator(staging)) fs::rename(e.path(), target / e.path().filename());
     fs::remove_all(staging);
+    if (!quiet) {
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::fprintf(stderr,
+                   "follow_scenarios: %d scenario(s) generated and checked in %.1f s (%.2f s each): %d draws, %d oracle "
+                   "episodes\n",
+                   count, s, s / count, draws, draws * f.check_episodes);
+    }
   } catch (...) {
     std::error_code ignored;
     fs::remove_all(staging, ignored);

@@ -280,15 +280,6 @@ bool draw_polygon(const Family& f, const Room& room, std::mt19937_64& rng, int m
   return true;
 }
 
-Waypoint pose_at(double t, const Vec& p, double yaw) {
-  Waypoint w;
-  w.time = t;
-  w.X_WA = Eigen::Isometry3d::Identity();
-  w.X_WA.translation() = Eigen::Vector3d(p.x(), p.y(), 0.0);
-  w.X_WA.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  return w;
-}
-
 // Gazebo-style: the person walks each side in a straight line, then turns on the spot,
 // a waypoint pair at every corner (Catmull-Rom, tension 0, overshoots them as Gazebo does).
 Trajectory on_the_spot_script(const Polygon& p, double speed, double turn_rate) {
@@ -301,15 +292,15 @@ Trajectory on_the_spot_script(const Polygon& p, double speed, double turn_rate) 
     return std::atan2(d.y(), d.x());
   };
   double yaw = heading(0);
-  t.waypoints.push_back(pose_at(time, p[0], yaw));
+  t.waypoints.push_back(planar_waypoint(time, p[0], yaw));
   for (std::size_t i = 1; i <= n; ++i) {
     time += (p[i % n] - p[i - 1]).norm() / speed;
-    t.waypoints.push_back(pose_at(time, p[i % n], yaw));
+    t.waypoints.push_back(planar_waypoint(time, p[i % n], yaw));
     const double next = heading(i % n);
     const double turn = std::remainder(next - yaw, 2 * M_PI);
     time += std::max(0.5, std::abs(turn) / turn_rate);
     yaw += turn;  // unwrapped, so the spline turns the short way
-    t.waypoints.push_back(pose_at(time, p[i % n], yaw));
+    t.waypoints.push_back(planar_waypoint(time, p[i % n], yaw));
   }
   return t;
 }
@@ -490,14 +481,7 @@ void static_model(std::ostringstream& s, const std::string& name, const Vec& c, 
 // ---------------------------------------------------------------- public
 
 Family load_family(const std::string& path) {
-  if (!fs::exists(path)) throw ScenarioError(path + ": family file does not exist");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                        ": not valid YAML: " + e.msg);
-  }
+  YAML::Node root = detail::load_yaml(path, "family file");
   const Reader r(path);
   if (!root.IsMap()) r.fail(root, "family", "expected a mapping of keys");
   r.only(root, "", {"family", "version", "description", "splits", "room", "obstacles", "path", "appearance", "episodes",

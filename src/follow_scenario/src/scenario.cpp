@@ -78,14 +78,7 @@ ActorScript read_trajectory(const Reader& r, const YAML::Node& t, const ActorScr
 }  // namespace
 
 Scenario load_scenario(const std::string& path) {
-  if (!fs::exists(path)) throw ScenarioError(path + ": scenario file does not exist");
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::ParserException& e) {
-    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
-                        ": not valid YAML: " + e.msg);
-  }
+  YAML::Node root = detail::load_yaml(path, "scenario file");
   const Reader r(path);
   if (!root.IsMap()) r.fail(root, "scenario", "expected a mapping of keys");
   r.only(root, "", {"name", "description", "world", "actor", "episodes", "seed", "control_period", "person",

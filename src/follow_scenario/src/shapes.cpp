@@ -13,7 +13,9 @@ void check(const PathOptions& o) {
   if (!(o.spacing > 0.0)) throw std::invalid_argument("waypoint spacing must be > 0 m");
 }
 
-Waypoint waypoint(double t, const Eigen::Vector2d& p, double yaw) {
+}  // namespace
+
+Waypoint planar_waypoint(double t, const Eigen::Vector2d& p, double yaw) {
   Waypoint w;
   w.time = t;
   w.X_WA = Eigen::Isometry3d::Identity();
@@ -21,8 +23,6 @@ Waypoint waypoint(double t, const Eigen::Vector2d& p, double yaw) {
   w.X_WA.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return w;
 }
-
-}  // namespace
 
 Trajectory path_trajectory(const std::vector<Eigen::Vector2d>& dense_in, const PathOptions& o) {
   check(o);
@@ -56,7 +56,7 @@ Trajectory path_trajectory(const std::vector<Eigen::Vector2d>& dense_in, const P
       back = pts[std::max(k - 1, 0)];
     }
     const Eigen::Vector2d d = ahead - back;
-    traj.waypoints.push_back(waypoint(o.start_time + (length * k / n) / o.speed, pts[k], std::atan2(d.y(), d.x())));
+    traj.waypoints.push_back(planar_waypoint(o.start_time + (length * k / n) / o.speed, pts[k], std::atan2(d.y(), d.x())));
   }
   return traj;
 }

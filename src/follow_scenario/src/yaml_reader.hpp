@@ -7,12 +7,26 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <set>
 #include <string>
 
 #include "follow_scenario/scenario.hpp"
 
 namespace follow::scenario::detail {
+
+/// The YAML document of `path`; throws ScenarioError naming a missing file (as `what`)
+/// or the line and column of a syntax error. Keep it non-const: a const node answers a
+/// missing key with an invalid node that throws, where a plain one gives an undefined one.
+inline YAML::Node load_yaml(const std::string& path, const std::string& what) {
+  if (!std::filesystem::exists(path)) throw ScenarioError(path + ": " + what + " does not exist");
+  try {
+    return YAML::LoadFile(path);
+  } catch (const YAML::ParserException& e) {
+    throw ScenarioError(path + ":" + std::to_string(e.mark.line + 1) + ":" + std::to_string(e.mark.column + 1) +
+                        ": not valid YAML: " + e.msg);
+  }
+}
 
 class Reader {
  public:

@@ -18,6 +18,9 @@ struct PathOptions {
   double start_time = 0.0;
 };
 
+/// A waypoint at time `t` at `p` on the floor, facing `yaw` (rad about +z).
+Waypoint planar_waypoint(double t, const Eigen::Vector2d& p, double yaw);
+
 /// Waypoints along polygon `points` (x, y in the world frame), with rounded corners.
 /// Throws std::invalid_argument for fewer than 2 points or a non-positive speed.
 Trajectory polygon_trajectory(const std::vector<Eigen::Vector2d>& points, const PathOptions& options);
