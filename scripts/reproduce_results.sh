@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -263,6 +263,20 @@ seventh() {
   suite shipped "$out/follow_a2c.pt"
 }
 
+# The held-out suite (orchestrator eval generalization) for the shipped policy and every
+# baseline, on the same episodes, and their table side by side.
+generalization() {
+  local p dirs=()
+  for p in shipped oracle safe-oracle vision random; do
+    local args=()
+    [ "$p" != shipped ] && args=(--policy "$p")
+    [ -e "$out/generalization-$p/report.md" ] ||
+      timed "generalization-$p" orchestrator eval generalization "${args[@]}" --envs 2 --out "$out/generalization-$p"
+    dirs+=("$out/generalization-$p")
+  done
+  orchestrator report "${dirs[@]}" --out "$out/generalization.md"
+}
+
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
@@ -275,6 +289,7 @@ case "$part" in
   fifth) fifth ;;
   sixth) sixth ;;
   seventh) seventh ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh or all)" >&2; exit 2 ;;
+  generalization) generalization ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh; generalization ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh, generalization or all)" >&2; exit 2 ;;
 esac

@@ -132,6 +132,10 @@ OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel
 
 CheckedScenario generate_checked(const scenario::Family& f, const std::string& split, std::uint64_t seed,
                                  const sim::RobotModel& robot, const std::string& dir) {
+  const scenario::Split& sp = scenario::find_split(f, split);
+  if (!sp.contains(seed))  // refused here, so that what generate_scenario throws below is a draw that did not fit
+    throw scenario::ScenarioError("family " + f.name + ": seed " + std::to_string(seed) + " is outside its " + sp.name +
+                                  " split [" + std::to_string(sp.first) + ", " + std::to_string(sp.last) + "]");
   const int needed = static_cast<int>(std::ceil(f.check_min_success * f.check_episodes - 1e-9));
   std::string last;
   for (int draw = 0; draw < f.check_draws; ++draw) {
@@ -140,7 +144,6 @@ CheckedScenario generate_checked(const scenario::Family& f, const std::string& s
     try {
       c.generated = scenario::generate_scenario(f, split, seed, draw);
     } catch (const scenario::ScenarioError& e) {
-      if (std::string(e.what()).find("is outside") != std::string::npos) throw;
       last = e.what();
       continue;  // no path fitted this room: draw again
     }

@@ -43,5 +43,50 @@ TEST(Summary, CountsCausesAndMeans) {
   EXPECT_NE(to_json(s).find("\"failure_causes\":{\"collision_wall\":1,\"person_lost\":1}"), std::string::npos);
 }
 
+RunSummary run(const std::string& name, const std::string& policy, int episodes, int failures, double reward) {
+  RunSummary s;
+  s.scenario = name;
+  s.policy = policy;
+  s.episodes = episodes;
+  s.failures = failures;
+  s.failure_rate = static_cast<double>(failures) / episodes;
+  s.failure_rate_95 = wilson_interval(failures, episodes);
+  s.mean_accumulated_reward = reward;
+  if (failures > 0) s.causes["person_lost"] = failures;
+  return s;
+}
+
+TEST(Generalization, PoolsEpisodesAndWeightsMeansByThem) {
+  const RunSummary p = pooled({run("a", "x", 4, 1, 100.0), run("b", "x", 12, 3, 20.0)}, "both");
+  EXPECT_EQ(p.scenario, "both");
+  EXPECT_EQ(p.episodes, 16);
+  EXPECT_EQ(p.failures, 4);
+  EXPECT_DOUBLE_EQ(p.failure_rate, 0.25);
+  EXPECT_DOUBLE_EQ(p.mean_accumulated_reward, (4 * 100.0 + 12 * 20.0) / 16);
+  EXPECT_EQ(p.causes.at("person_lost"), 4);
+  EXPECT_EQ(pooled({}, "none").episodes, 0);
+}
+
+TEST(Generalization, BreaksWorldsDownByLabelAndSetsPoliciesSideBySide) {
+  auto suite = [](const std::string& policy, int l_failures) {
+    std::vector<LabelledRun> s;
+    s.push_back({run("w1", policy, 4, l_failures, 10), "worlds", "", {{"family", "rooms-v1"}, {"split", "test"}, {"room", "l"}, {"path", "loop"}}});
+    s.push_back({run("w2", policy, 4, 0, 10), "worlds", "", {{"family", "rooms-v1"}, {"split", "test"}, {"room", "u"}, {"path", "loop"}}});
+    s.push_back({run("test_eight-fresh", policy, 50, 5, 10), "fresh", "test_eight", {}});
+    s.push_back({run("test_eight-varied", policy, 50, 10, 10), "varied", "test_eight", {}});
+    return s;
+  };
+  const std::string md = generalization_markdown({suite("mine", 3), suite("oracle", 0)}, "note");
+  for (const char* part : {"# Generalization: mine, oracle", "## Held-out worlds: 2 worlds of rooms-v1 test split",
+                           "| all held-out worlds | 8 | 0.38 (", "| l | 4 | 0.75 (", "| u | 4 | 0.00 (",
+                           "| loop | 8 | 0.38 (", "| mine | w1 (l, loop) 3/4: person_lost 3 |", "| oracle | none failed |",
+                           "| test_eight | 50 | 0.51 | 0.10 (", "| test_eight | 50 | 0.51 | 0.20 (", "| all five | 50 | - |"})
+    EXPECT_NE(md.find(part), std::string::npos) << part << "\n" << md;
+  const auto mine = suite("mine", 3);
+  const auto worst = worst_worlds(mine, 5);
+  ASSERT_EQ(worst.size(), 1u);
+  EXPECT_EQ(worst.front()->summary.scenario, "w1");
+}
+
 }  // namespace
 }  // namespace follow::orchestrator
