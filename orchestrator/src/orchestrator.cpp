@@ -751,6 +751,17 @@ class Run {
   }
 
   // The same for a run directory on disk, its scenario and policy from its config.json.
+  /// A finished run's summary read from its directory, which is left as it is.
+  static follow::orchestrator::RunSummary read_summary(const fs::path& dir) {
+    const fs::path config = dir / "config.json";
+    const std::string text = read_text(config);
+    const auto csv = follow::reward::read_episode_csv((dir / "episodes.csv").string());
+    for (const auto& p : csv.problems) std::fprintf(stderr, "orchestrator: %s\n", p.c_str());
+    return follow::orchestrator::summarise(json_string(text, "scenario", config), json_string(text, "policy", config),
+                                           latest_attempts(csv.episodes),
+                                           follow::orchestrator::count_retries((dir / "run_log.jsonl").string()));
+  }
+
   static follow::orchestrator::RunSummary summarise_dir(const fs::path& dir) {
     const fs::path config = dir / "config.json";
     const std::string text = read_text(config);
@@ -1130,7 +1141,7 @@ std::vector<follow::orchestrator::LabelledRun> read_generalization(const fs::pat
   std::sort(runs.begin(), runs.end());
   for (const auto& r : runs) {
     follow::orchestrator::LabelledRun l;
-    l.summary = Run::summarise_dir(r);
+    l.summary = Run::read_summary(r);
     const std::string name = r.filename().string();
     for (const char* group : {"fresh", "varied"}) {
       const std::string suffix = std::string("-") + group;
