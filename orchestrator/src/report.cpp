@@ -26,6 +26,23 @@ int count_retries(const std::string& run_log) {
   return n;
 }
 
+namespace {
+
+// Sums over episodes made means, and the failure rate with its interval.
+RunSummary finished(RunSummary s) {
+  if (s.episodes > 0) {
+    s.failure_rate = static_cast<double>(s.failures) / s.episodes;
+    s.mean_accumulated_reward /= s.episodes;
+    s.mean_length /= s.episodes;
+    s.mean_distance_error /= s.episodes;
+    s.mean_in_view /= s.episodes;
+  }
+  s.failure_rate_95 = wilson_interval(s.failures, s.episodes);
+  return s;
+}
+
+}  // namespace
+
 RunSummary summarise(const std::string& scenario, const std::string& policy,
                      const std::vector<reward::EpisodeMetrics>& episodes, int retried) {
   RunSummary s;
@@ -41,15 +58,7 @@ RunSummary summarise(const std::string& scenario, const std::string& policy,
     s.mean_distance_error += e.mean_distance_error;
     s.mean_in_view += e.in_view_fraction;
   }
-  if (s.episodes > 0) {
-    s.failure_rate = static_cast<double>(s.failures) / s.episodes;
-    s.mean_accumulated_reward /= s.episodes;
-    s.mean_length /= s.episodes;
-    s.mean_distance_error /= s.episodes;
-    s.mean_in_view /= s.episodes;
-  }
-  s.failure_rate_95 = wilson_interval(s.failures, s.episodes);
-  return s;
+  return finished(s);
 }
 
 std::optional<double> paper_failure_rate(const std::string& scenario) {
@@ -157,15 +166,7 @@ RunSummary pooled(const std::vector<RunSummary>& runs, const std::string& name) 
     s.mean_distance_error += r.mean_distance_error * r.episodes;
     s.mean_in_view += r.mean_in_view * r.episodes;
   }
-  if (s.episodes > 0) {
-    s.failure_rate = static_cast<double>(s.failures) / s.episodes;
-    s.mean_accumulated_reward /= s.episodes;
-    s.mean_length /= s.episodes;
-    s.mean_distance_error /= s.episodes;
-    s.mean_in_view /= s.episodes;
-  }
-  s.failure_rate_95 = wilson_interval(s.failures, s.episodes);
-  return s;
+  return finished(s);
 }
 
 std::vector<const LabelledRun*> worst_worlds(const std::vector<LabelledRun>& suite, std::size_t count) {
