@@ -8,7 +8,7 @@ find_package(Eigen3 REQUIRED)
 include(CTest)
 
 follow_add_library(follow_scenario
-  SOURCES src/world.cpp src/scenario.cpp src/shapes.cpp src/random.cpp src/procedural.cpp
+  SOURCES src/world.cpp src/scenario.cpp src/shapes.cpp src/random.cpp src/family.cpp src/procedural.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS sdformat12::sdformat12 yaml-cpp)
 target_compile_definitions(follow_scenario PRIVATE

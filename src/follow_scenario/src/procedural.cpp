@@ -21,27 +21,6 @@ using Polygon = std::vector<Vec>;
 constexpr double kDeg = M_PI / 180.0;
 constexpr double kWallThickness = 0.2;
 
-// ---------------------------------------------------------------- family file
-
-std::vector<std::string> read_names(const Reader& r, const YAML::Node& map, const std::string& key,
-                                    const std::string& path, std::vector<std::string> fallback,
-                                    const std::vector<std::string>& known) {
-  const YAML::Node n = map[key];
-  if (!n.IsDefined()) return fallback;
-  if (!n.IsSequence() || n.size() == 0) r.fail(n, path, "expected a non-empty list");
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < n.size(); ++i) {
-    const std::string v = r.get<std::string>(n, i, path);
-    if (std::find(known.begin(), known.end(), v) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      r.fail(n[i], path, "'" + v + "' is not one of " + list);
-    }
-    out.push_back(v);
-  }
-  return out;
-}
-
 // ---------------------------------------------------------------- geometry
 
 double cross(const Vec& a, const Vec& b) { return a.x() * b.y() - a.y() * b.x(); }
@@ -105,7 +84,7 @@ Room draw_room(const Family& f, const std::string& shape, std::mt19937_64& rng) 
   Room room;
   room.shape = shape;
   const double W = uniform(rng, f.room_size.lo, f.room_size.hi);
-  double H = std::max(f.room_size.lo, W * uniform(rng, 0.6, 1.0));
+  const double H = std::max(f.room_size.lo, W * uniform(rng, 0.6, 1.0));
   Polygon p;
   if (room.shape == "rectangle") {
     p = rect(0, 0, W, H);
@@ -125,13 +104,11 @@ Room draw_room(const Family& f, const std::string& shape, std::mt19937_64& rng) 
     const double corridor = uniform(rng, 1.5, 3.0), cw = uniform(rng, 1.8, 2.4);
     const double wa = std::max(4.0, (W - corridor) * uniform(rng, 0.4, 0.6)), wb = std::max(4.0, W - corridor - wa);
     const double ha = std::max(4.5, H * uniform(rng, 0.7, 1.0)), hb = std::max(4.5, H * uniform(rng, 0.7, 1.0));
-    const double lo = std::max(0.0, std::max(ha, hb) / 2 - ha / 2);  // room a from lo to lo + ha
-    const double lob = std::max(ha, hb) / 2 - hb / 2;
-    const double yc = std::max(ha, hb) / 2 - cw / 2;  // the corridor's south side
+    // Both rooms and the corridor centred on one line: each one's south side.
+    const double mid = std::max(ha, hb) / 2, ya = mid - ha / 2, yb = mid - hb / 2, yc = mid - cw / 2;
     const double x1 = wa, x2 = wa + corridor, x3 = wa + corridor + wb;
-    p = {{0, lo},      {x1, lo},       {x1, yc},       {x2, yc},     {x2, lob},      {x3, lob},
-         {x3, lob + hb}, {x2, lob + hb}, {x2, yc + cw}, {x1, yc + cw}, {x1, lo + ha}, {0, lo + ha}};
-    H = std::max(ha, hb);
+    p = {{0, ya},        {x1, ya},       {x1, yc},       {x2, yc},     {x2, yb},      {x3, yb},
+         {x3, yb + hb}, {x2, yb + hb}, {x2, yc + cw}, {x1, yc + cw}, {x1, ya + ha}, {0, ya + ha}};
   }
   // Centre it on the origin and turn it by a drawn yaw.
   Vec lo = p.front(), hi = p.front();
@@ -151,8 +128,7 @@ Room draw_room(const Family& f, const std::string& shape, std::mt19937_64& rng) 
 struct Path {
   std::string kind;
   Trajectory trajectory;
-  std::vector<Vec> dense;  // the ground track, for the clearance checks
-  bool closed = true;
+  std::vector<Vec> dense;  // the ground track of one loop (every kind is closed), for the clearance checks
   int turns_left = 0, turns_right = 0;
   double max_turn_deg = 0;
   bool pause = false, speed_changes = false;
@@ -189,18 +165,16 @@ std::vector<Vec> resample(const std::vector<Vec>& pts, double step) {
   return out;
 }
 
-// The path fits the room: the person keeps `wall` m from the walls, and the cut a
+// The closed path fits the room: the person keeps `wall` m from the walls, and the cut a
 // follower 2-3 m behind makes across a bend keeps the robot's footprint off them.
-bool fits(const Room& room, const std::vector<Vec>& track, bool closed, double wall) {
+bool fits(const Room& room, const std::vector<Vec>& track, double wall) {
   const std::vector<Vec> pts = resample(track, 0.1);
   for (const auto& p : pts)
     if (wall_clearance(room.outline, p) < wall) return false;
   const int n = static_cast<int>(pts.size());
   for (int lag : {20, 30}) {
     for (int i = 0; i < n; ++i) {
-      const int j = i - lag;
-      if (j < 0 && !closed) continue;
-      const Vec a = pts[static_cast<std::size_t>((j + n) % n)], b = pts[static_cast<std::size_t>(i)];
+      const Vec a = pts[static_cast<std::size_t>((i - lag + n) % n)], b = pts[static_cast<std::size_t>(i)];
       for (int k = 1; k < 10; ++k)
         if (wall_clearance(room.outline, a + (b - a) * (k / 10.0)) < 0.5) return false;
     }
@@ -334,12 +308,13 @@ void vary_timing(const Family& f, std::mt19937_64& rng, Path& path, double speed
 }
 
 bool draw_path(const Family& f, const Room& room, const std::string& kind, std::mt19937_64& rng, Path& path) {
-  path.kind = kind;
+  path.kind = kind;  // named in the error when nothing fits
   const double speed = uniform(rng, f.person_speed.lo, f.person_speed.hi);
   PathOptions o;
   o.speed = speed;
   for (int attempt = 0; attempt < 1000; ++attempt) {
-    path = Path{path.kind, {}, {}, true, 0, 0, 0, false, false};
+    path = Path{};
+    path.kind = kind;
     if (path.kind == "loop") {
       Polygon p;
       if (!draw_polygon(f, room, rng, 3, 7, p)) continue;
@@ -355,7 +330,6 @@ bool draw_path(const Family& f, const Room& room, const std::string& kind, std::
       const double half = uniform(rng, 2.5, std::max(2.6, std::max(room.width, room.depth) / 2 - 1.0));
       path.trajectory = eight_trajectory(c, half, uniform(rng, -M_PI, M_PI), o);
       path.turns_left = path.turns_right = 1;
-      path.max_turn_deg = 0;
     } else if (path.kind == "curve") {  // r(theta) = R (1 + a2 cos(2 theta + p2) + a3 cos(3 theta + p3))
       const Vec c = inner_point(room, rng, 2.0);
       const double R = uniform(rng, 1.8, std::max(1.9, std::max(room.width, room.depth) / 2 - 1.0));
@@ -368,9 +342,7 @@ bool draw_path(const Family& f, const Room& room, const std::string& kind, std::
         const double r = R * (1 + a2 * std::cos(2 * th + p2) + a3 * std::cos(3 * th + p3));
         dense.push_back(c + r * Vec(std::cos(th), std::sin(th)));
       }
-      PathOptions closed = o;
-      closed.closed = true;
-      path.trajectory = path_trajectory(dense, closed);
+      path.trajectory = path_trajectory(dense, o);  // o.closed: the curve closes on itself
       (dir > 0 ? path.turns_left : path.turns_right) = 1;
     } else {  // out_and_back: out along one line, round, and back toward the follower beside it
       const Vec a = inner_point(room, rng, 1.5);
@@ -378,13 +350,13 @@ bool draw_path(const Family& f, const Room& room, const std::string& kind, std::
       const Vec u(std::cos(yaw), std::sin(yaw));
       const Vec n = (rng() % 2 ? 1.0 : -1.0) * Vec(-u.y(), u.x());
       const Polygon p{a, a + len * u, a + len * u + side * n, a + side * n};
-      o.corner_cut = 0.45 * side;
-      path.trajectory = polygon_trajectory(p, o);
-      o.corner_cut = PathOptions{}.corner_cut;
+      PathOptions narrow = o;  // the turns at the ends are round, not cut square
+      narrow.corner_cut = 0.45 * side;
+      path.trajectory = polygon_trajectory(p, narrow);
       count_turns(path, turns(p));
     }
     path.dense = track_of(path.trajectory);
-    if (!fits(room, path.dense, path.closed, f.wall_clearance)) continue;
+    if (!fits(room, path.dense, f.wall_clearance)) continue;
     if (path.kind != "gazebo_script") vary_timing(f, rng, path, speed);
     return true;
   }
@@ -425,7 +397,7 @@ std::vector<Obstacle> place_obstacles(const Family& f, const Room& room, const P
   std::vector<std::pair<Vec, Vec>> chords;
   for (std::size_t lag : {10u, 15u}) {
     for (std::size_t i = lag; i < track.size(); ++i) chords.emplace_back(track[i - lag], track[i]);
-    if (path.closed && track.size() > lag)
+    if (track.size() > lag)
       for (std::size_t i = 0; i < lag; ++i) chords.emplace_back(track[track.size() - lag + i], track[i]);
   }
   for (int k = 0; k < wanted; ++k) {
@@ -478,108 +450,8 @@ void static_model(std::ostringstream& s, const std::string& name, const Vec& c, 
 
 }  // namespace
 
-// ---------------------------------------------------------------- public
-
-Family load_family(const std::string& path) {
-  YAML::Node root = detail::load_yaml(path, "family file");
-  const Reader r(path);
-  if (!root.IsMap()) r.fail(root, "family", "expected a mapping of keys");
-  r.only(root, "", {"family", "version", "description", "splits", "room", "obstacles", "path", "appearance", "episodes",
-                    "feasibility"});
-  Family f;
-  f.file = path;
-  f.name = r.get<std::string>(root, "family", "family", "");
-  if (f.name.empty()) r.fail(root, "family", "missing: name the family (e.g. rooms-v1)");
-  if (f.name.find_first_of("/ \t") != std::string::npos) r.fail(root["family"], "family", "'" + f.name + "' must not hold '/' or spaces");
-  f.version = static_cast<int>(r.number(root, "version", "version", 1, 1, 1e6));
-  f.description = r.get<std::string>(root, "description", "description", "");
-
-  const YAML::Node sp = root["splits"];
-  if (!sp.IsDefined() || !sp.IsMap() || sp.size() == 0) r.fail(sp.IsDefined() ? sp : root, "splits", "expected a mapping of split: [first, last] seeds");
-  for (const auto& kv : sp) {
-    const std::string name = kv.first.as<std::string>(), key = "splits." + name;
-    if (!kv.second.IsSequence() || kv.second.size() != 2) r.fail(kv.second, key, "expected [first, last] seeds");
-    Split s{name, r.get<std::uint64_t>(kv.second, 0, key), r.get<std::uint64_t>(kv.second, 1, key)};
-    if (s.last < s.first) r.fail(kv.second, key, "the last seed " + std::to_string(s.last) + " is below the first " + std::to_string(s.first));
-    for (const auto& other : f.splits)
-      if (s.first <= other.last && other.first <= s.last)
-        r.fail(kv.second, key, "overlaps split " + other.name + " [" + std::to_string(other.first) + ", " + std::to_string(other.last) + "]");
-    f.splits.push_back(s);
-  }
-
-  const YAML::Node room = root["room"];
-  r.only(room, "room", {"shapes", "size", "wall_height", "wall_brightness", "floor_brightness"});
-  f.room_shapes = read_names(r, room, "shapes", "room.shapes", f.room_shapes, {"rectangle", "l", "u", "t", "rooms"});
-  f.room_size = r.range(room, "size", "room.size", f.room_size, 6.0, 40.0);
-  f.wall_height = r.number(room, "wall_height", "room.wall_height", f.wall_height, 1.0, 10.0);
-  f.wall_brightness = r.range(room, "wall_brightness", "room.wall_brightness", f.wall_brightness, 0.0, 1.0);
-  f.floor_brightness = r.range(room, "floor_brightness", "room.floor_brightness", f.floor_brightness, 0.0, 1.0);
-
-  const YAML::Node ob = root["obstacles"];
-  r.only(ob, "obstacles", {"count", "size", "path_clearance"});
-  f.obstacle_count = r.range(ob, "count", "obstacles.count", f.obstacle_count, 0, 30);
-  f.obstacle_size = r.range(ob, "size", "obstacles.size", f.obstacle_size, 0.1, 3.0);
-  f.obstacle_path_clearance = r.number(ob, "path_clearance", "obstacles.path_clearance", f.obstacle_path_clearance, 0.3, 5.0);
-
-  const YAML::Node pa = root["path"];
-  r.only(pa, "path", {"kinds", "turn_deg", "speed", "pause_probability", "pause_s", "speed_change", "wall_clearance"});
-  f.path_kinds = read_names(r, pa, "kinds", "path.kinds", f.path_kinds, {"loop", "eight", "curve", "out_and_back", "gazebo_script"});
-  f.turn_deg = r.range(pa, "turn_deg", "path.turn_deg", f.turn_deg, 5.0, 175.0);
-  f.person_speed = r.range(pa, "speed", "path.speed", f.person_speed, 0.1, 2.0);
-  f.pause_probability = r.number(pa, "pause_probability", "path.pause_probability", f.pause_probability, 0.0, 1.0);
-  f.pause_s = r.range(pa, "pause_s", "path.pause_s", f.pause_s, 0.1, 30.0);
-  f.speed_change = r.range(pa, "speed_change", "path.speed_change", f.speed_change, 0.3, 3.0);
-  f.wall_clearance = r.number(pa, "wall_clearance", "path.wall_clearance", f.wall_clearance, 0.5, 5.0);
-
-  const YAML::Node ap = root["appearance"];
-  r.only(ap, "appearance", {"person_height", "light_intensity", "light_elevation_deg"});
-  f.person_height = r.range(ap, "person_height", "appearance.person_height", f.person_height, 1.0, 2.2);
-  f.light_intensity = r.range(ap, "light_intensity", "appearance.light_intensity", f.light_intensity, 0.05, 1.25);
-  f.light_elevation_deg = r.range(ap, "light_elevation_deg", "appearance.light_elevation_deg", f.light_elevation_deg, 5.0, 90.0);
-
-  f.episodes = static_cast<int>(r.number(root, "episodes", "episodes", f.episodes, 1, 1e6));
-  const YAML::Node fe = root["feasibility"];
-  r.only(fe, "feasibility", {"episodes", "min_success", "draws"});
-  f.check_episodes = static_cast<int>(r.number(fe, "episodes", "feasibility.episodes", f.check_episodes, 1, 1e4));
-  f.check_min_success = r.number(fe, "min_success", "feasibility.min_success", f.check_min_success, 0.0, 1.0);
-  f.check_draws = static_cast<int>(r.number(fe, "draws", "feasibility.draws", f.check_draws, 1, 1e4));
-  return f;
-}
-
-std::string resolve_family(const std::string& name_or_path) {
-  if (name_or_path.find('/') != std::string::npos || fs::path(name_or_path).extension() == ".yaml") {
-    if (fs::exists(name_or_path)) return name_or_path;
-    throw ScenarioError(name_or_path + ": family file does not exist");
-  }
-  std::string searched;
-  for (const auto& dir : scenario_search_path()) {
-    const fs::path p = fs::path(dir) / "families" / (name_or_path + ".yaml");
-    if (fs::exists(p)) return p.string();
-    searched += (searched.empty() ? "" : ", ") + (fs::path(dir) / "families").string();
-  }
-  throw ScenarioError("unknown scenario family '" + name_or_path + "' (searched " + searched + ")");
-}
-
-const Split& find_split(const Family& family, const std::string& name) {
-  std::string known;
-  for (const auto& s : family.splits) {
-    if (s.name == name) return s;
-    known += (known.empty() ? "" : ", ") + s.name;
-  }
-  throw ScenarioError(family.file + ": family " + family.name + " has no split '" + name + "' (its splits: " + known + ")");
-}
-
-const Split& split_of(const Family& family, std::uint64_t seed) {
-  for (const auto& s : family.splits)
-    if (s.contains(seed)) return s;
-  throw ScenarioError(family.file + ": seed " + std::to_string(seed) + " lies in no split of family " + family.name);
-}
-
 GeneratedScenario generate_scenario(const Family& f, const std::string& split_name, std::uint64_t seed, int draw) {
-  const Split& split = find_split(f, split_name);
-  if (!split.contains(seed))
-    throw ScenarioError("family " + f.name + ": seed " + std::to_string(seed) + " is outside its " + split.name +
-                        " split [" + std::to_string(split.first) + ", " + std::to_string(split.last) + "]");
+  const Split& split = split_for(f, split_name, seed);
   const auto episode = static_cast<std::uint32_t>(draw);
   // The room's shape and the path's kind are the seed's, whatever the draw: a kind that is
   // harder to fit is drawn again, not drawn less often.
@@ -703,7 +575,7 @@ GeneratedScenario generate_scenario(const Family& f, const std::string& split_na
     << " split, seed " << seed << " (draw " << draw << "): a " << room.shape << " room, a " << path.kind
     << " path, " << obstacles.size() << " obstacle(s).\n"
     << "world: " << g.world_file << "\nepisodes: " << f.episodes << "\nseed: " << seed << "\ncontrol_period: 0.5\n"
-    << "person: {speed: " << num(path.trajectory.waypoints.size() > 1 ? track_length(path.dense) / path.trajectory.duration() : 0.55)
+    << "person: {speed: " << num(track_length(path.dense) / path.trajectory.duration())
     << ", stride_length: 1.3, height: " << num(height, 2) << ", shirt: " << rgb_list(shirt)
     << ", trousers: " << rgb_list(trousers) << "}\n"
     << "robot_start: {behind: 2.0}\nrandomize:\n  person_speed_scale: [0.9, 1.1]\n  start_phase: [0.0, 1.0]\ntags:\n";

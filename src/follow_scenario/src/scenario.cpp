@@ -75,6 +75,18 @@ ActorScript read_trajectory(const Reader& r, const YAML::Node& t, const ActorScr
   return script;
 }
 
+Tags read_tags(const Reader& r, const YAML::Node& root) {
+  Tags tags;
+  const YAML::Node t = root["tags"];
+  if (!t.IsDefined()) return tags;
+  if (!t.IsMap()) r.fail(t, "tags", "expected a mapping of labels");
+  for (const auto& kv : t) {
+    if (!kv.second.IsScalar()) r.fail(kv.second, "tags." + kv.first.as<std::string>(), "expected a single value");
+    tags.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
+  }
+  return tags;
+}
+
 }  // namespace
 
 Scenario load_scenario(const std::string& path) {
@@ -171,20 +183,27 @@ Scenario load_scenario(const std::string& path) {
     for (std::size_t i = 0; i < d.size(); ++i)
       s.derived_from.push_back(r.get<std::string>(d, i, "derived_from[" + std::to_string(i) + "]"));
   }
-  if (const YAML::Node t = root["tags"]; t.IsDefined()) {
-    if (!t.IsMap()) r.fail(t, "tags", "expected a mapping of labels");
-    for (const auto& kv : t) {
-      if (!kv.second.IsScalar()) r.fail(kv.second, "tags." + kv.first.as<std::string>(), "expected a single value");
-      s.tags.emplace_back(kv.first.as<std::string>(), kv.second.as<std::string>());
-    }
-  }
+  s.tags = read_tags(r, root);
   return s;
 }
 
-std::string Scenario::tag(const std::string& key) const {
+std::string Scenario::derived_from_text() const {
+  std::string text;
+  for (const auto& t : derived_from) text += (text.empty() ? "" : ", ") + t;
+  return text;
+}
+
+std::string find_tag(const Tags& tags, const std::string& key) {
   for (const auto& [k, v] : tags)
     if (k == key) return v;
   return {};
+}
+
+Tags load_scenario_tags(const std::string& path) {
+  YAML::Node root = detail::load_yaml(path, "scenario file");
+  const Reader r(path);
+  if (!root.IsMap()) r.fail(root, "scenario", "expected a mapping of keys");
+  return read_tags(r, root);
 }
 
 std::vector<std::string> list_scenario_files(const std::string& dir) {
@@ -225,7 +244,7 @@ std::string resolve_scenario(const std::string& name_or_path) {
 
 std::string scenario_variant_yaml(const std::string& file, const ScenarioVariant& v) {
   (void)load_scenario(file);  // the original is valid
-  YAML::Node root = YAML::LoadFile(file);
+  YAML::Node root = detail::load_yaml(file, "scenario file");
   root["name"] = v.name;
   root["world"] = fs::absolute(fs::path(file).parent_path() / root["world"].as<std::string>()).lexically_normal().string();
   if (v.seed) root["seed"] = *v.seed;

@@ -82,6 +82,10 @@ std::string resolve_family(const std::string& name_or_path);
 /// The split named `name`; throws ScenarioError naming the family's splits.
 const Split& find_split(const Family& family, const std::string& name);
 
+/// The split named `split` when `seed` lies in it; throws ScenarioError naming the split's
+/// range otherwise (or the family's splits, for an unknown name).
+const Split& split_for(const Family& family, const std::string& split, std::uint64_t seed);
+
 /// The split `seed` lies in; throws ScenarioError when it lies in none.
 const Split& split_of(const Family& family, std::uint64_t seed);
 

@@ -80,6 +80,12 @@ struct TerminationConfig {
   bool collisions = true;
 };
 
+/// Free-form labels of a scenario, in file order.
+using Tags = std::vector<std::pair<std::string, std::string>>;
+
+/// The value of `key` in `tags`, or "" when absent.
+std::string find_tag(const Tags& tags, const std::string& key);
+
 struct Scenario {
   std::string file;
   std::string name;
@@ -103,14 +109,20 @@ struct Scenario {
   TerminationConfig termination;
   /// The tests this scenario was shaped after (a training look-alike); empty for most.
   std::vector<std::string> derived_from;
+  /// derived_from as one line, "test_a, test_b"; "" for a scenario that copies no test.
+  std::string derived_from_text() const;
   /// Labels in file order (procedural worlds: family, split, room, path, ...).
-  std::vector<std::pair<std::string, std::string>> tags;
+  Tags tags;
   /// The tag's value, or "" when absent.
-  std::string tag(const std::string& key) const;
+  std::string tag(const std::string& key) const { return find_tag(tags, key); }
 };
 
 /// Loads and validates a scenario file; throws ScenarioError "FILE:LINE:COL: key: what".
 Scenario load_scenario(const std::string& path);
+
+/// The tags of scenario file `path`, read without loading its world (a report over many
+/// runs needs their labels only); throws ScenarioError as load_scenario does.
+Tags load_scenario_tags(const std::string& path);
 
 /// The scenario files (*.yaml) of a directory, sorted by name.
 std::vector<std::string> list_scenario_files(const std::string& dir);
