@@ -9,14 +9,9 @@
 namespace follow::sim {
 
 EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, const RenderOptions& render)
-    : scenario_(scenario),
-      robot_(robot),
-      players_(actor::script_players(scenario)),
-      episode_(players_.front()),
-      physics_(scenario.world, robot),
-      renderer_(make_osmesa_renderer(scenario.world, render)),
-      appearance_(default_appearance(scenario.world, scenario)),
-      control_period_(scenario.control_period) {}
+    : EpisodeSim(scenario, robot) {
+  renderer_ = make_osmesa_renderer(scenario.world, render);
+}
 
 EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot)
     : scenario_(scenario),
