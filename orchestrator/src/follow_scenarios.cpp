@@ -24,11 +24,7 @@ namespace fs = std::filesystem;
 
 void print_summary(const sc::Scenario& s) {
   const follow::actor::ScriptPlayer player(s.script, s.stride_length);
-  std::string note;
-  if (!s.derived_from.empty()) {
-    note = "  LOOK-ALIKE of";
-    for (const auto& t : s.derived_from) note += " " + t;
-  }
+  const std::string note = s.derived_from.empty() ? "" : "  LOOK-ALIKE of " + s.derived_from_text();
   std::printf("%-24s %4d episodes  seed %-6llu %-20s loop %5.1f m / %5.1f s  %s%s\n", s.name.c_str(), s.episodes,
               static_cast<unsigned long long>(s.seed), fs::path(s.world.file).filename().c_str(), player.length(),
               player.duration(), s.file.c_str(), note.c_str());

@@ -731,18 +731,24 @@ class Run {
 
  public:
   // summary.json, report.md and the plots of a run directory, from its CSV; returns the summary.
+  // Every episode line of a run's episodes.csv, each problem in it said on stderr.
+  static std::vector<follow::reward::EpisodeMetrics> read_episodes(const fs::path& dir) {
+    auto csv = follow::reward::read_episode_csv((dir / "episodes.csv").string());
+    for (const auto& p : csv.problems) std::fprintf(stderr, "orchestrator: %s\n", p.c_str());
+    return std::move(csv.episodes);
+  }
+
   static follow::orchestrator::RunSummary summarise_run(const fs::path& dir, const std::string& scenario,
                                                         const std::string& policy, int retried) {
-    const auto csv = follow::reward::read_episode_csv((dir / "episodes.csv").string());
-    for (const auto& p : csv.problems) std::fprintf(stderr, "orchestrator: %s\n", p.c_str());
-    const auto episodes = latest_attempts(csv.episodes);
+    const auto all = read_episodes(dir);
+    const auto episodes = latest_attempts(all);
     const auto summary = follow::orchestrator::summarise(scenario, policy, episodes, retried);
     std::ofstream(dir / "summary.json") << follow::orchestrator::to_json(summary) << "\n";
     const std::string report = follow::orchestrator::to_markdown(summary, "Run directory: " + dir.string() + ".");
     std::ofstream(dir / "report.md") << report;
     std::printf("%s", report.c_str());
     try {
-      write_plots(dir, scenario, policy, csv.episodes, episodes);
+      write_plots(dir, scenario, policy, all, episodes);
       write_clip(dir);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "orchestrator: %s\n", e.what());  // the report stands without them
@@ -750,18 +756,16 @@ class Run {
     return summary;
   }
 
-  // The same for a run directory on disk, its scenario and policy from its config.json.
   /// A finished run's summary read from its directory, which is left as it is.
   static follow::orchestrator::RunSummary read_summary(const fs::path& dir) {
     const fs::path config = dir / "config.json";
     const std::string text = read_text(config);
-    const auto csv = follow::reward::read_episode_csv((dir / "episodes.csv").string());
-    for (const auto& p : csv.problems) std::fprintf(stderr, "orchestrator: %s\n", p.c_str());
     return follow::orchestrator::summarise(json_string(text, "scenario", config), json_string(text, "policy", config),
-                                           latest_attempts(csv.episodes),
+                                           latest_attempts(read_episodes(dir)),
                                            follow::orchestrator::count_retries((dir / "run_log.jsonl").string()));
   }
 
+  // summarise_run for a run directory on disk, its scenario and policy from its config.json.
   static follow::orchestrator::RunSummary summarise_dir(const fs::path& dir) {
     const fs::path config = dir / "config.json";
     const std::string text = read_text(config);
@@ -1022,7 +1026,6 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
   return 0;
 }
 
-
 // The policy `eval` runs when none is named: the one shipped with a2c_agent.
 std::string shipped_policy() {
   const fs::path p = fs::path(follow::proc::executable_dir()) / ".." / ".." / "a2c_agent" / "share" / "a2c_agent" /
@@ -1152,7 +1155,8 @@ std::vector<follow::orchestrator::LabelledRun> read_generalization(const fs::pat
     }
     if (l.group.empty()) {
       l.group = "worlds";
-      l.tags = follow::scenario::load_scenario(json_string(read_text(r / "config.json"), "scenario_file", r / "config.json")).tags;
+      l.tags = follow::scenario::load_scenario_tags(
+          json_string(read_text(r / "config.json"), "scenario_file", r / "config.json"));
       worlds.push_back(l);
     } else {
       tests.push_back(l);
@@ -1360,8 +1364,7 @@ int main(int argc, char** argv) {
       for (const auto& dir : follow::scenario::scenario_search_path())
         for (const auto& f : follow::scenario::list_scenario_files(dir)) {
           const auto s = follow::scenario::load_scenario(f);
-          std::string note;
-          for (const auto& t : s.derived_from) note += (note.empty() ? "  LOOK-ALIKE of " : ", ") + t;
+          const std::string note = s.derived_from.empty() ? "" : "  LOOK-ALIKE of " + s.derived_from_text();
           std::printf("%-24s %5d episodes  %s%s\n", s.name.c_str(), s.episodes, f.c_str(), note.c_str());
         }
       return 0;
@@ -1450,12 +1453,9 @@ int main(int argc, char** argv) {
           die("train " + sc.name + ": a scenario of the test split of family " + sc.tag("family") +
               ", held out for the final evaluation; train on its train split (follow_scenarios generate " +
               sc.tag("family") + " --split train ...)");
-        if (!sc.derived_from.empty() && !allow_lookalikes) {
-          std::string tests;
-          for (const auto& t : sc.derived_from) tests += (tests.empty() ? "" : ", ") + t;
-          die("train " + sc.name + ": a look-alike of " + tests + " (derived_from in " + sc.file +
+        if (!sc.derived_from.empty() && !allow_lookalikes)
+          die("train " + sc.name + ": a look-alike of " + sc.derived_from_text() + " (derived_from in " + sc.file +
               "); pass --allow-lookalikes to train on it all the same");
-        }
         if (const std::string why = mix_mismatch(suite.front(), sc); !why.empty())
           die("train " + suite.front().name + " " + sc.name + ": a mix shares one reward, termination and control period, and " + why);
         mix.push_back(&sc);

@@ -132,10 +132,7 @@ OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel
 
 CheckedScenario generate_checked(const scenario::Family& f, const std::string& split, std::uint64_t seed,
                                  const sim::RobotModel& robot, const std::string& dir) {
-  const scenario::Split& sp = scenario::find_split(f, split);
-  if (!sp.contains(seed))  // refused here, so that what generate_scenario throws below is a draw that did not fit
-    throw scenario::ScenarioError("family " + f.name + ": seed " + std::to_string(seed) + " is outside its " + sp.name +
-                                  " split [" + std::to_string(sp.first) + ", " + std::to_string(sp.last) + "]");
+  (void)scenario::split_for(f, split, seed);  // so that what generate_scenario throws below is a draw that did not fit
   const int needed = static_cast<int>(std::ceil(f.check_min_success * f.check_episodes - 1e-9));
   std::string last;
   for (int draw = 0; draw < f.check_draws; ++draw) {
@@ -150,8 +147,8 @@ CheckedScenario generate_checked(const scenario::Family& f, const std::string& s
     const fs::path world = fs::path(dir) / c.generated.world_file, yaml = fs::path(dir) / c.generated.yaml_file;
     write_file(world, c.generated.sdf);
     write_file(yaml, c.generated.yaml);
-    const scenario::Scenario s = scenario::load_scenario(yaml.string());
-    c.check = check_with_oracle(s, robot, f.check_episodes);
+    c.scenario = scenario::load_scenario(yaml.string());
+    c.check = check_with_oracle(c.scenario, robot, f.check_episodes);
     std::ostringstream causes;
     for (const auto& [cause, n] : c.check.causes) causes << (causes.tellp() > 0 ? ", " : "") << "\"" << cause << "\": " << n;
     std::ostringstream js;
@@ -191,6 +188,10 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
   try {
     std::ostringstream index;
     index << "seed,scenario,draws,oracle_successes,oracle_episodes";
+    // The labels that differ between the worlds of one split, as index.csv's last columns.
+    auto indexed = [](const std::string& k) {
+      return k != "seed" && k != "family" && k != "split" && k != "version" && k != "draw";
+    };
     bool header = false;
     int draws = 0;
     const auto t0 = std::chrono::steady_clock::now();
@@ -198,25 +199,20 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
       const CheckedScenario c = generate_checked(f, split, seed, robot, staging.string());
       if (!header) {
         for (const auto& [k, v] : c.generated.tags)
-          if (k != "seed" && k != "family" && k != "split" && k != "version" && k != "draw") index << "," << k;
+          if (indexed(k)) index << "," << k;
         index << "\n";
         header = true;
       }
       index << seed << "," << c.generated.name << "," << c.draws << "," << c.check.successes << "," << c.check.episodes;
       for (const auto& [k, v] : c.generated.tags)
-        if (k != "seed" && k != "family" && k != "split" && k != "version" && k != "draw") index << "," << v;
+        if (indexed(k)) index << "," << v;
       index << "\n";
       write_file(staging / (c.generated.name + ".check.json"), c.check_json);
-      actor::write_scenario_map(scenario::load_scenario((staging / c.generated.yaml_file).string()),
-                                (staging / (c.generated.name + ".png")).string(), {25.0, 0.5});
+      actor::write_scenario_map(c.scenario, (staging / (c.generated.name + ".png")).string(), {25.0, 0.5});
       names.push_back(c.generated.yaml_file);
       draws += c.draws;
       if (!quiet) {
-        auto tag = [&](const char* key) {
-          for (const auto& [k, v] : c.generated.tags)
-            if (k == key) return v;
-          return std::string("?");
-        };
+        auto tag = [&](const char* key) { return scenario::find_tag(c.generated.tags, key); };
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         std::fprintf(stderr, "follow_scenarios: %s: %s room, %s path, obstacles %s; draw %d kept, oracle %d/%d [%zu/%d, %.1f s]\n",
                      c.generated.name.c_str(), tag("room").c_str(), tag("path").c_str(), tag("obstacles").c_str(), c.draws - 1, c.check.successes, c.check.episodes,

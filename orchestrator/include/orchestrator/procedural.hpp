@@ -29,6 +29,7 @@ OracleCheck check_with_oracle(const scenario::Scenario& scenario, const sim::Rob
 /// One kept scenario: its files in a folder, the draw that was kept and the check.
 struct CheckedScenario {
   scenario::GeneratedScenario generated;
+  scenario::Scenario scenario;  ///< the kept draw as loaded back from its files in the folder
   int draws = 0;  ///< draws tried, the kept one included
   OracleCheck check;
   std::string check_json;  ///< the check's figures, as written beside the scenario
