@@ -15,7 +15,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   cyclonedds-dev cyclonedds-tools
   # configuration and command lines
-  libyaml-cpp-dev libcli11-dev
+  libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   # tests
   googletest libgtest-dev libgmock-dev
   # simulation, rendering, learning

@@ -6,21 +6,20 @@ find_package(follow_scenario REQUIRED)
 find_package(reward_monitor REQUIRED)
 find_package(sim_bridge REQUIRED)
 find_package(actor_driver REQUIRED)
+find_package(follow_policies REQUIRED)
+find_package(a2c_agent REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(follow_scenarios REQUIRED)
 include(CTest)
 
+# The pure tier: reports, the graph check, the sequencer and supervisor (time handed in),
+# and the run directory's files.
 follow_add_library(orchestrator_core
-  SOURCES src/report.cpp src/graph.cpp
-  PUBLIC_DEPS reward_monitor::reward_monitor_core)
-
-# The classical vision baseline: OpenCV's HOG person detector and the oracle's controller.
-follow_add_library(orchestrator_vision
-  SOURCES src/vision.cpp
-  PUBLIC_DEPS sim_bridge::sim_bridge_episode
-  PRIVATE_DEPS opencv_core opencv_imgproc opencv_objdetect)
-target_include_directories(orchestrator_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  SOURCES src/report.cpp src/graph.cpp src/sequencer.cpp src/supervisor.cpp src/run_dir.cpp
+  PUBLIC_DEPS reward_monitor::reward_monitor_core follow_episode::follow_episode
+  PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
 # Plots of a run, drawn with OpenCV.
 follow_add_library(orchestrator_plots
@@ -32,28 +31,27 @@ target_include_directories(orchestrator_plots SYSTEM PRIVATE ${OpenCV_INCLUDE_DI
 follow_add_library(orchestrator_procedural
   SOURCES src/procedural.cpp
   PUBLIC_DEPS follow_scenario::follow_scenario sim_bridge::sim_bridge_episode
-  PRIVATE_DEPS reward_monitor::reward_monitor_core actor_driver::actor_driver_map opencv_imgproc opencv_imgcodecs)
+  PRIVATE_DEPS reward_monitor::reward_monitor_core follow_policies::follow_policies actor_driver::actor_driver_map opencv_imgproc opencv_imgcodecs)
 target_include_directories(orchestrator_procedural SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 follow_add_executable(follow_scenarios
   SOURCES src/follow_scenarios.cpp
   DEPS orchestrator_procedural actor_driver::actor_driver_map CLI11::CLI11)
 
+# The command: main.cpp is its command line; launch plans the nodes, run runs them (DDS
+# and processes only), summaries and bench write what runs leave behind.
 follow_add_executable(orchestrator
-  SOURCES src/orchestrator.cpp
-  DEPS orchestrator_core orchestrator_plots orchestrator_procedural follow_dds::follow_node sim_bridge::sim_bridge_core actor_driver::actor_driver_core CLI11::CLI11)
+  SOURCES src/main.cpp src/launch.cpp src/run.cpp src/summaries.cpp src/bench.cpp
+  DEPS orchestrator_core orchestrator_plots orchestrator_procedural follow_dds::follow_node sim_bridge::sim_bridge_core
+       a2c_agent::a2c_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-
-follow_add_executable(baseline_policy
-  SOURCES src/baseline_policy.cpp
-  DEPS orchestrator_vision sim_bridge::sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
 
 follow_add_gtest(test_procedural SOURCES test/test_procedural.cpp DEPS orchestrator_procedural TIMEOUT 300
   DEFINITIONS FOLLOW_SCENARIOS_DIR="${FOLLOW_SCENARIOS_DIR}")
 follow_add_gtest(test_report SOURCES test/test_report.cpp DEPS orchestrator_core)
 follow_add_gtest(test_graph SOURCES test/test_graph.cpp DEPS orchestrator_core)
+follow_add_gtest(test_supervisor SOURCES test/test_supervisor.cpp DEPS orchestrator_core)
+follow_add_gtest(test_run_dir SOURCES test/test_run_dir.cpp DEPS orchestrator_core)
 follow_add_gtest(test_plots SOURCES test/test_plots.cpp DEPS orchestrator_plots opencv_imgcodecs)
-follow_add_gtest(test_vision SOURCES test/test_vision.cpp DEPS orchestrator_vision
-  DEFINITIONS FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
 
 follow_export_package()

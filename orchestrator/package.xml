@@ -2,7 +2,7 @@
 <package format="3">
   <name>orchestrator</name>
   <version>0.1.0</version>
-  <description>The process users type at in place of roslaunch: spawns and supervises the nodes of an environment, sequences episodes, and writes the run directory; and the baseline policies.</description>
+  <description>The process users type at in place of roslaunch: spawns and supervises the nodes of an environment, sequences episodes, and writes the run directory.</description>
   <maintainer email="maintainers@person-following.invalid">Person-following workspace maintainers</maintainer>
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
@@ -12,10 +12,12 @@
   <depend>reward_monitor</depend>
   <depend>sim_bridge</depend>
   <depend>actor_driver</depend>
+  <depend>follow_policies</depend>
+  <depend>a2c_agent</depend>
   <depend>cli11</depend>
+  <depend>nlohmann-json3-dev</depend>
   <depend>follow_scenarios</depend>
   <depend>libopencv-dev</depend>
-  <exec_depend>a2c_agent</exec_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -50,18 +50,42 @@ if(BUILD_TESTING)
     TIMEOUT 120)
 
   follow_find_node(SIM_BRIDGE_EXE sim_bridge)
+  find_package(follow_policies REQUIRED)
   follow_add_gtest(test_lockstep_graph
     SOURCES episode/test_lockstep_graph.cpp
-    DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode orchestrator::orchestrator_core
+    DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode follow_policies::follow_policies orchestrator::orchestrator_core
     DEFINITIONS SIM_BRIDGE="${SIM_BRIDGE_EXE}" ACTOR_DRIVER="${ACTOR_DRIVER_EXE}" REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 180)
 
   follow_find_node(ORCHESTRATOR_EXE orchestrator)
+  find_package(a2c_agent REQUIRED)
   find_program(FOLLOW_SCENARIOS_EXE follow_scenarios HINTS "${orchestrator_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
   follow_add_gtest(test_orchestrator
     SOURCES episode/test_orchestrator.cpp
     DEPS follow_dds::follow_dds follow_dds::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
-         orchestrator::orchestrator_core
+         orchestrator::orchestrator_core a2c_agent::a2c_config
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" FOLLOW_SCENARIOS="${FOLLOW_SCENARIOS_EXE}"
     TIMEOUT 300)
+  follow_add_gtest(test_training
+    SOURCES episode/test_training.cpp
+    DEPS follow_dds::follow_dds follow_dds::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
+         a2c_agent::a2c_config
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
+    TIMEOUT 300)
+
+  # The vision follower on frames the simulator renders (follow_policies itself stays off
+  # the simulator, so its test of real frames lives here).
+  find_package(follow_scenarios REQUIRED)
+  follow_add_gtest(test_vision
+    SOURCES policies/test_vision.cpp
+    DEPS follow_policies::follow_vision sim_bridge::sim_bridge_core
+    DEFINITIONS FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
+
+  # The policy nodes run where no simulator is: neither links Bullet or OSMesa, whatever
+  # a change to a library they use pulls in.
+  find_program(A2C_AGENT_EXE a2c_agent HINTS "${a2c_agent_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  find_program(BASELINE_POLICY_EXE baseline_policy HINTS "${follow_policies_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
+  add_test(NAME policy_nodes_link_no_simulator
+    COMMAND ${CMAKE_COMMAND} "-DEXECUTABLES=${A2C_AGENT_EXE};${BASELINE_POLICY_EXE}"
+            "-DFORBIDDEN=libBullet;libLinearMath;libOSMesa" -P "${CMAKE_CURRENT_SOURCE_DIR}/policies/check_no_link.cmake")
 endif()

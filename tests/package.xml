@@ -12,6 +12,7 @@
   <test_depend>reward_monitor</test_depend>
   <test_depend>actor_driver</test_depend>
   <test_depend>sim_bridge</test_depend>
+  <test_depend>follow_policies</test_depend>
   <test_depend>orchestrator</test_depend>
   <test_depend>a2c_agent</test_depend>
   <test_depend>cyclonedds</test_depend>

@@ -15,6 +15,8 @@
 #include "actor_driver/scenario_map.hpp"
 #include "reward_monitor/judge.hpp"
 #include "reward_monitor/reward.hpp"
+#include "follow_episode/actions.hpp"
+#include "follow_policies/oracle.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 namespace follow::orchestrator {
@@ -93,13 +95,9 @@ void write_scenario_sheet(const std::vector<std::string>& files, const std::vect
 
 OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel& robot, int episodes) {
   reward::RewardParams rp;
-  rp.A = s.reward.A, rp.B = s.reward.B, rp.C = s.reward.C, rp.d = s.reward.d;
-  rp.alpha = reward::parse_alpha_mode(s.reward.alpha);
+  rp = s.reward;
   reward::TerminationParams tp;
-  tp.lost_distance = s.termination.lost_distance;
-  tp.lost_steps_limit = s.termination.lost_steps;
-  tp.max_steps = s.termination.max_steps;
-  tp.fail_on_collision = s.termination.collisions;
+  tp = s.termination;
   tp.camera_hfov = robot.camera.horizontal_fov;
   reward::EpisodeJudge judge(tp);
   sim::EpisodeSim env(s, robot);
@@ -112,8 +110,8 @@ OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel
     double accumulated = 0;
     while (!v.finished()) {
       const auto& st = env.state();
-      const int a = sim::oracle_action(st.robot, st.person.X_WH.translation());
-      const auto& next = env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
+      const int a = policies::oracle_action(st.robot, st.person.X_WH.translation());
+      const auto& next = env.step(episode::kPaperActions[a].linear, episode::kPaperActions[a].angular);
       const reward::RewardTerms terms =
           reward::compute_reward(rp, {next.robot.x, next.robot.y, next.robot.yaw}, pose2(next.person.X_WH));
       accumulated += terms.reward;

@@ -18,14 +18,6 @@ Interval wilson_interval(int successes, int trials, double z) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-int count_retries(const std::string& run_log) {
-  std::ifstream in(run_log);
-  std::string line;
-  int n = 0;
-  while (std::getline(in, line)) n += line.find("\"event\":\"retry\"") != std::string::npos;
-  return n;
-}
-
 namespace {
 
 // Sums over episodes made means, and the failure rate with its interval.

@@ -8,9 +8,11 @@
   <buildtool_depend>cmake</buildtool_depend>
   <build_depend>follow_cmake</build_depend>
   <depend>follow_dds</depend>
-  <depend>sim_bridge</depend>
+  <depend>follow_episode</depend>
+  <depend>follow_policies</depend>
   <depend>follow_interfaces</depend>
   <depend>cli11</depend>
+  <depend>nlohmann-json3-dev</depend>
   <depend>libtorch-dev</depend>
   <test_depend>gtest</test_depend>
   <export>

@@ -3,6 +3,7 @@ project(follow_dds CXX)
 find_package(follow_cmake REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(follow_interfaces REQUIRED)
+find_package(follow_episode REQUIRED)
 include(CTest)
 
 follow_add_library(follow_dds
@@ -11,7 +12,7 @@ follow_add_library(follow_dds
 # What every node shares on top of the transport: conversions, heartbeat, shutdown.
 follow_add_library(follow_node
   SOURCES src/node/convert.cpp src/node/status.cpp src/node/shutdown.cpp src/node/env_link.cpp
-  PUBLIC_DEPS follow_dds follow_interfaces::follow_interfaces)
+  PUBLIC_DEPS follow_dds follow_interfaces::follow_interfaces follow_episode::follow_episode)
 
 follow_generate_fastdds(TARGET follow_bench_types NO_EXPORT
   IDL_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/bench/idl"
@@ -27,4 +28,4 @@ follow_add_gtest(test_pubsub SOURCES test/test_pubsub.cpp
 
 follow_add_gtest(test_convert SOURCES test/test_convert.cpp DEPS follow_node)
 
-follow_export_package(DEPENDENCIES fastrtps follow_interfaces)
+follow_export_package(DEPENDENCIES fastrtps follow_interfaces follow_episode)

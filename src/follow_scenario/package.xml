@@ -7,6 +7,7 @@
   <license>Apache-2.0</license>
   <buildtool_depend>cmake</buildtool_depend>
   <build_depend>follow_cmake</build_depend>
+  <depend>follow_episode</depend>
   <depend>follow_scenarios</depend>
   <depend>sdformat</depend>
   <depend>yaml-cpp</depend>

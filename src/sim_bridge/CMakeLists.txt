@@ -5,6 +5,7 @@ find_package(follow_description REQUIRED)
 find_package(follow_scenario REQUIRED)
 find_package(actor_driver REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_policies REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Bullet REQUIRED)
 find_package(urdfdom REQUIRED)
@@ -27,12 +28,12 @@ add_compile_definitions(FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds"
 
 # One environment in one process (node, tools and benchmarks share it).
 follow_add_library(sim_bridge_episode
-  SOURCES src/episode_sim.cpp src/teacher.cpp
+  SOURCES src/episode_sim.cpp
   PUBLIC_DEPS sim_bridge_core actor_driver::actor_driver_core)
 
 follow_add_executable(sim_frames
   SOURCES src/sim_frames.cpp
-  DEPS sim_bridge_episode actor_driver::actor_driver_map follow_dds::follow_node opencv_imgcodecs opencv_imgproc opencv_videoio CLI11::CLI11)
+  DEPS sim_bridge_episode follow_policies::follow_policies actor_driver::actor_driver_map follow_dds::follow_node opencv_imgcodecs opencv_imgproc opencv_videoio CLI11::CLI11)
 
 follow_add_executable(sim_bridge
   SOURCES src/sim_bridge_node.cpp
@@ -40,14 +41,13 @@ follow_add_executable(sim_bridge
 
 follow_add_executable(sim_bench
   SOURCES bench/sim_bench.cpp
-  DEPS sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
+  DEPS sim_bridge_episode follow_policies::follow_policies follow_dds::follow_node CLI11::CLI11)
 
 foreach(t robot_model physics renderer)
   follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS sim_bridge_core
     DEFINITIONS FOLLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 endforeach()
 
-follow_add_gtest(test_teacher SOURCES test/test_teacher.cpp DEPS sim_bridge_episode)
 follow_add_gtest(test_episode_sim SOURCES test/test_episode_sim.cpp DEPS sim_bridge_episode)
 
 follow_export_package(DEPENDENCIES follow_scenario actor_driver)

@@ -22,6 +22,8 @@
 #include "geometry_msgs/msg/TwistPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "follow_episode/actions.hpp"
+#include "follow_policies/oracle.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 namespace {
@@ -97,11 +99,11 @@ TEST(LockstepGraph, OracleEpisodeThroughThreeNodeProcesses) {
     }
     follow::sim::BasePose robot{od.pose().pose().position().x(), od.pose().pose().position().y(),
                                 follow::node::yaw_of(od.pose().pose().orientation())};
-    const int a = follow::sim::oracle_action(
+    const int a = follow::policies::oracle_action(
         robot, Eigen::Vector3d(pp.pose().position().x(), pp.pose().position().y(), 0));
     geometry_msgs::msg::Twist tw;
-    tw.linear().x(follow::sim::kPaperActions[a].linear);
-    tw.angular().z(follow::sim::kPaperActions[a].angular);
+    tw.linear().x(follow::episode::kPaperActions[a].linear);
+    tw.angular().z(follow::episode::kPaperActions[a].angular);
     cmd.write(tw);
   }
   EXPECT_EQ(judged, 30);
@@ -149,6 +151,37 @@ TEST(LockstepGraph, RealTimeModeStepsOnItsOwnAndBadCommandsAreRejected) {
   EXPECT_NEAR(fastest, 0.8, 1e-6);  // it took the valid command (until a wall stopped it)
   EXPECT_FALSE(sim.poll().has_value());  // still running after the NaN
   for (auto* c : {&sim, &actor}) EXPECT_TRUE(c->stop().ok());
+}
+
+}  // namespace
+
+namespace {
+
+// A step waiting for a person who never comes (no actor_driver) still hears episode
+// control: the RESET of another episode abandons it and is handled, where the node used to
+// wait for the person for ever.
+TEST(LockstepGraph, ASimBridgeWaitingForThePersonStillHandlesTheNextReset) {
+  const int domain = 140 + static_cast<int>((getpid() + 41) % 80);
+  auto sim = spawn_node({SIM_BRIDGE, "train_base_square"}, "/env0", domain);
+  follow::dds::Participant p(participant_options("test_orchestrator", domain, "/env0"));
+  auto control = p.make_writer<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault);
+  auto status = p.make_reader<follow_msgs::msg::NodeStatusPubSubType>(topics::kNodeStatus, QosPreset::kDefault, 64);
+  control.wait_for_matched(1, 30s);
+  follow_msgs::msg::EpisodeControl c;
+  c.command(C::RESET);
+  c.episode(0);
+  c.seed(5);
+  c.scenario("train_base_square");
+  control.write(c);
+  ASSERT_TRUE(follow::testing::wait_for_resets(status, {"sim_bridge"}, 1, 20s));
+  c.command(C::START);
+  control.write(c);  // it publishes the clock and waits for the person's pose at t0
+  c.command(C::RESET);
+  c.episode(1);
+  control.write(c);
+  EXPECT_TRUE(follow::testing::wait_for_resets(status, {"sim_bridge"}, 2, 20s))
+      << "the RESET of episode 1 was not handled while the node waited for the person";
+  EXPECT_FALSE(sim.poll().has_value()) << "sim_bridge died";
 }
 
 }  // namespace

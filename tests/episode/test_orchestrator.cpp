@@ -3,130 +3,18 @@
 // SIGKILL mid-run has its environment restarted and its episode run again, none lost or
 // counted twice; a stalled episode runs again; bad input fails at once, before anything is
 // spawned.
-#include <gtest/gtest.h>
-#include <unistd.h>
+#include "orchestrator_fixture.hpp"
 
-#include <algorithm>
-#include <csignal>
-#include <filesystem>
-#include <fstream>
-#include <map>
-#include <optional>
-#include <set>
-#include <sstream>
-#include <thread>
-
-#include "follow_dds/participant.hpp"
-#include "follow_dds/process.hpp"
-#include "follow_dds/topics.hpp"
-#include "follow_node/convert.hpp"
-#include "follow_msgs/msg/StepRewardPubSubTypes.h"
+#include "follow_node/env_link.hpp"
 #include "orchestrator/report.hpp"
+#include "orchestrator/run_dir.hpp"
 #include "reward_monitor/episode_csv.hpp"
 
 namespace {
 
+using namespace follow::testing;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-// Children of `parent` whose command name is `comm`.
-std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {
-  std::vector<pid_t> out;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(e.path() / "stat");
-    std::string pid, cmd, state;
-    pid_t ppid = 0;
-    if (!(stat >> pid >> cmd >> state >> ppid)) continue;
-    if (ppid == parent && cmd == "(" + comm + ")") out.push_back(std::stoi(pid));
-  }
-  return out;
-}
-
-// The step rewards of /env0 in a DDS domain of the test's choosing, heard before the run
-// starts: a test acts on a run's processes at a step it names.
-class StepListener {
- public:
-  explicit StepListener(int domain)
-      : participant_(options(domain)),
-        rewards_(participant_.make_reader<follow_msgs::msg::StepRewardPubSubType>(
-            "/env0/" + std::string(follow::topics::kStepReward), follow::dds::QosPreset::kDefault, 64)) {}
-  /// Once `step` of `episode` is judged, sends `sig` to the children of `parent` named
-  /// `comm`; the ones it reached (none if that step did not come within 60 s).
-  std::vector<pid_t> signal_at(std::uint32_t episode, std::uint32_t step, pid_t parent, const std::string& comm,
-                               int sig) {
-    const auto deadline = std::chrono::steady_clock::now() + 60s;
-    std::vector<pid_t> hit;
-    follow_msgs::msg::StepReward r;
-    while (hit.empty() && std::chrono::steady_clock::now() < deadline) {
-      while (hit.empty() && rewards_.take(r))
-        if (r.episode() == episode && r.step() == step)
-          for (pid_t p : children_named(parent, comm))
-            if (::kill(p, sig) == 0) hit.push_back(p);
-      rewards_.wait_for_data(20ms);
-    }
-    return hit;
-  }
-  /// The latest stamp among the step rewards heard since (ns; -1 when none).
-  std::int64_t latest_stamp_ns() {
-    std::int64_t latest = -1;
-    follow_msgs::msg::StepReward r;
-    while (rewards_.take(r)) latest = std::max(latest, follow::node::to_ns(r.header().stamp()));
-    return latest;
-  }
-
- private:
-  static follow::dds::ParticipantOptions options(int domain) {
-    follow::dds::ParticipantOptions po;
-    po.name = "test_listener";
-    po.domain_id = domain;
-    po.localhost_only = true;
-    return po;
-  }
-  follow::dds::Participant participant_;
-  follow::dds::Reader<follow_msgs::msg::StepRewardPubSubType> rewards_;
-};
-
-// The attempts on record for each episode of a run's CSV lines.
-std::map<std::uint32_t, std::set<std::uint32_t>> attempts_of(const std::vector<follow::reward::EpisodeMetrics>& episodes) {
-  std::map<std::uint32_t, std::set<std::uint32_t>> attempts;
-  for (const auto& e : episodes) attempts[e.id.episode].insert(e.id.attempt);
-  return attempts;
-}
-
-// The number after "key": in a JSON file (0 when it is not there).
-std::uint64_t counter(const fs::path& json, const std::string& key) {
-  const std::string s = slurp(json), k = "\"" + key + "\":";
-  const auto at = s.find(k);
-  return at == std::string::npos ? 0 : std::stoull(s.substr(at + k.size()));
-}
-
-class Orchestrator : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("orchestrator_" + std::to_string(getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  /// The orchestrator with `args`, in the DDS domain it claims, or in `domain` when given.
-  follow::proc::Child start(std::vector<std::string> args, std::optional<int> domain = std::nullopt) {
-    args.insert(args.begin(), ORCHESTRATOR);
-    follow::proc::SpawnOptions o;
-    o.env = {"ROS_LOCALHOST_ONLY=1"};
-    if (domain) o.env.push_back("ROS_DOMAIN_ID=" + std::to_string(*domain));
-    return follow::proc::Child(args, o);
-  }
-  fs::path dir_;
-};
 
 TEST_F(Orchestrator, OracleEpisodesLeaveACompleteRunDirectory) {
   auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "3", "--out", dir_.string()});
@@ -429,6 +317,34 @@ TEST_F(Orchestrator, TheGeneralizationSuiteRunsEveryProtocolAndReportsThemSideBy
   EXPECT_NE(both.find("| test | episodes | paper | oracle | oracle |"), std::string::npos) << both;
 }
 
+// A sampled evaluation draws each episode's actions from a stream of its own, seeded from
+// the run's seed and the episode: another seed gives other episodes, the same seed the same
+// ones, and an episode is the same whichever environment runs it and beside how many others.
+TEST_F(Orchestrator, SampledEvaluationIsSeededPerEpisodeWhateverRunsBesideIt) {
+  auto sampled = [&](const std::string& name, int seed, int envs) {
+    const fs::path out = dir_ / name;
+    auto run = start({"eval", "test_base_square", "--sample", "--episodes", "3", "--envs", std::to_string(envs), "--seed",
+                      std::to_string(seed), "--out", out.string()});
+    const auto st = run.wait_for(240s);
+    EXPECT_TRUE(st && st->ok()) << name << ": " << (st ? st->describe() : "did not finish");
+    return follow::node::read_episode_log((out / "actions.jsonl").string());
+  };
+  const auto one = sampled("seed1", 1, 1), again = sampled("seed1-again", 1, 1), beside = sampled("seed1-envs3", 1, 3),
+             other = sampled("seed2", 2, 1);
+  ASSERT_EQ(one.size(), 3u);
+  ASSERT_EQ(beside.size(), 3u);
+  ASSERT_EQ(other.size(), 3u);
+  int differ = 0;
+  for (const auto& [episode, r] : one) {
+    EXPECT_EQ(again.at(episode).actions, r.actions) << "episode " << episode << " did not repeat itself";
+    EXPECT_EQ(again.at(episode).observation_hash, r.observation_hash) << "episode " << episode;
+    EXPECT_EQ(beside.at(episode).actions, r.actions) << "episode " << episode << " changed with 3 environments";
+    EXPECT_EQ(beside.at(episode).observation_hash, r.observation_hash) << "episode " << episode;
+    differ += other.at(episode).actions != r.actions;
+  }
+  EXPECT_EQ(differ, 3) << "seed 2 repeated seed 1's actions";
+}
+
 TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
   for (const std::vector<std::string>& args :
        {std::vector<std::string>{"eval", "no_such_scenario", "--out", dir_.string()},
@@ -455,137 +371,6 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
     EXPECT_TRUE(children_named(run.pid(), "sim_bridge").empty());
     EXPECT_FALSE(fs::exists(dir_)) << "a run directory was made for bad input";
   }
-}
-
-// Training over DDS with the A2C agent as the policy process: short runs, counted in
-// episodes, that check the files and the supervision, not what is learnt.
-class Training : public Orchestrator {};
-
-TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
-  const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
-  auto t = start({"train", "--episodes", "12", "--envs", "2", "--rollout", "5", "--checkpoint-every", "4",
-                  "--out", run.string()});
-  const auto st = t.wait_for(240s);
-  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
-  for (const char* f : {"latest.pt", "latest.json", "policy.pt", "train_log.csv"})
-    EXPECT_TRUE(fs::exists(run / "agent" / f)) << f;
-  EXPECT_TRUE(fs::exists(run / "plots" / "training.png"));
-  EXPECT_GE(counter(run / "agent" / "latest.json", "episodes"), 8u);
-  EXPECT_GE(counter(run / "agent" / "latest.json", "updates"), 1u);
-  const std::string log = slurp(run / "agent" / "train_log.csv");
-  EXPECT_EQ(log.rfind("update,env_steps,episodes,policy_loss", 0), 0u) << log;
-  EXPECT_EQ(log.find("nan"), std::string::npos) << log;
-  EXPECT_GE(follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes.size(), 12u);
-
-  // The policy file evaluates like any other policy.
-  auto e = start({"eval", "test_base_square", "--policy", (run / "agent" / "policy.pt").string(), "--episodes", "2",
-                  "--out", eval.string()});
-  const auto se = e.wait_for(120s);
-  ASSERT_TRUE(se && se->ok()) << (se ? se->describe() : "did not finish");
-  EXPECT_EQ(follow::reward::read_episode_csv((eval / "episodes.csv").string()).episodes.size(), 2u);
-
-  // Resuming goes on counting: episodes, steps and updates continue from the checkpoint.
-  const auto before = counter(run / "agent" / "latest.json", "env_steps");
-  auto r = start({"train", "--episodes", "4", "--envs", "2", "--rollout", "5", "--resume",
-                  (run / "agent" / "latest.pt").string(), "--out", again.string()});
-  const auto sr = r.wait_for(240s);
-  ASSERT_TRUE(sr && sr->ok()) << (sr ? sr->describe() : "did not finish");
-  EXPECT_NE(slurp(again / "logs" / "policy.log").find("a2c_agent: resumed"), std::string::npos);
-  EXPECT_GT(counter(again / "agent" / "latest.json", "env_steps"), before);
-  const auto resumed = follow::reward::read_episode_csv((again / "episodes.csv").string());
-  ASSERT_FALSE(resumed.episodes.empty());
-  for (const auto& ep : resumed.episodes)
-    EXPECT_GE(ep.id.episode, counter(run / "agent" / "latest.json", "episodes")) << "episode numbers start again";
-}
-
-// The auxiliary and teacher losses learn from the ground truth the learner reads beside
-// the frames: with no labels paired with the frames their losses would be 0.
-TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
-  const auto run = dir_ / "train";
-  auto t = start({"train", "--episodes", "6", "--envs", "2", "--rollout", "5", "--teacher-coef", "1", "--aux-coef",
-                  "0.5", "--out", run.string()});
-  const auto st = t.wait_for(240s);
-  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
-  std::istringstream log(slurp(run / "agent" / "train_log.csv"));
-  std::string line;
-  std::getline(log, line);
-  ASSERT_EQ(line.substr(line.rfind(",aux_loss")), ",aux_loss,teacher_loss,teacher_agreement");
-  int rows = 0;
-  while (std::getline(log, line)) {
-    std::vector<double> v;
-    std::istringstream cells(line);
-    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
-    ASSERT_EQ(v.size(), 13u) << line;
-    EXPECT_GT(v[10], 0.0) << "aux_loss: " << line;
-    EXPECT_GT(v[11], 0.0) << "teacher_loss: " << line;
-    EXPECT_GE(v[12], 0.0) << line;
-    EXPECT_LE(v[12], 1.0) << line;
-    ++rows;
-  }
-  EXPECT_GE(rows, 2);
-}
-
-// --teacher-drive 1: the teacher takes every step of training, so the learner's episodes
-// are the oracle's, which follows the person to the end; an untrained learner's own draws
-// lose the person within some 20 steps.
-TEST_F(Training, TheTeacherCanDriveTheLearnersEpisodes) {
-  const auto run = dir_ / "train";
-  auto t = start({"train", "--episodes", "2", "--envs", "2", "--rollout", "10", "--teacher-coef", "1", "--pg-coef",
-                  "0", "--teacher-drive", "1", "1000000", "--out", run.string()});
-  const auto st = t.wait_for(240s);
-  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
-  const auto episodes = follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes;
-  ASSERT_GE(episodes.size(), 2u);
-  for (const auto& e : episodes) {
-    EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed after " << e.length << " steps";
-    EXPECT_EQ(e.length, 150) << "episode " << e.id.episode;
-  }
-  const std::string config = slurp(run / "config.json");
-  EXPECT_NE(config.find("\"--pg-coef\",\"0\",\"--teacher-drive\",\"1\",\"1000000\""), std::string::npos) << config;
-}
-
-// Several scenarios named together train one run on their mix: environment k runs the
-// (k mod n)th, each episode's CSV line names its own, and the run is named after them all.
-TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
-  const auto run = dir_ / "train";
-  // With the teacher that keeps clear: each environment's learner gets its own world.
-  auto t = start({"train", "train_base_square", "train_l_room_both_ways", "--allow-lookalikes", "--episodes", "6", "--envs", "2",
-                  "--rollout", "5", "--teacher-coef", "1", "--safe-teacher", "--out", run.string()});
-  const auto st = t.wait_for(240s);
-  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
-  std::map<std::string, int> per_scenario;
-  for (const auto& e : follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes)
-    ++per_scenario[e.id.scenario];
-  EXPECT_GE(per_scenario["train_base_square"], 1) << "no episode of the first scenario";
-  EXPECT_GE(per_scenario["train_l_room_both_ways"], 1) << "no episode of the second scenario";
-  EXPECT_EQ(per_scenario.size(), 2u);
-  const std::string config = slurp(run / "config.json");
-  EXPECT_NE(config.find("\"scenario\":\"train_base_square+train_l_room_both_ways\""), std::string::npos) << config;
-  EXPECT_NE(config.find("train_l_room_both_ways.yaml\"]"), std::string::npos) << config;
-  const auto worlds = config.find("\"--teacher-world\",\"");
-  ASSERT_NE(worlds, std::string::npos) << config;
-  const std::string list = config.substr(worlds, config.find('"', worlds + 19) - worlds);
-  EXPECT_LT(list.find("/training_room.world,"), list.find("/training_l_room.world")) << list;
-}
-
-TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {
-  const auto run = dir_ / "train";
-  auto t = start({"train", "--episodes", "30", "--envs", "2", "--rollout", "5", "--checkpoint-every", "3",
-                  "--stall-timeout", "15", "--out", run.string()});
-  const auto deadline = std::chrono::steady_clock::now() + 120s;
-  bool killed = false;
-  while (!killed && std::chrono::steady_clock::now() < deadline) {
-    if (counter(run / "agent" / "latest.json", "episodes") >= 6)
-      for (pid_t p : children_named(t.pid(), "a2c_agent")) killed = ::kill(p, SIGKILL) == 0;
-    std::this_thread::sleep_for(20ms);
-  }
-  ASSERT_TRUE(killed) << "no checkpoint with 6 episodes, or no learner to kill";
-  const auto st = t.wait_for(240s);
-  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
-  EXPECT_NE(slurp(run / "logs" / "policy.log").find("a2c_agent: resumed"), std::string::npos)
-      << slurp(run / "logs" / "policy.log");
-  EXPECT_NE(slurp(run / "run_log.jsonl").find("\"node\":\"policy\""), std::string::npos);
-  EXPECT_GE(counter(run / "agent" / "latest.json", "episodes"), 6u);
 }
 
 }  // namespace

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
@@ -106,6 +105,18 @@ class RewardMonitorProcess : public ::testing::Test {
     if (!follow::testing::take_within(*reward_, r, 10s)) ADD_FAILURE() << "no step reward within 10 s";
     return r;
   }
+  // Waits (with a deadline, not a fixed sleep) for a heartbeat that satisfies `pred`.
+  template <class Pred>
+  bool status_where(Pred pred, std::chrono::duration<double> timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    follow_msgs::msg::NodeStatus st;
+    while (std::chrono::steady_clock::now() < deadline) {
+      while (status_->take(st))
+        if (pred(st)) return true;
+      status_->wait_for_data(std::chrono::milliseconds(50));
+    }
+    return false;
+  }
 
   int domain_ = 0;
   std::uint32_t resets_ = 0;
@@ -183,12 +194,15 @@ TEST_F(RewardMonitorProcess, CollisionFailsAndMalformedInputIsRejectedNotFatal) 
   p.pose().position().x(2.0);
   p.pose().orientation() = follow::node::from_yaw(0.0);
   person_->write(p);
-  std::this_thread::sleep_for(300ms);
-  follow_msgs::msg::StepReward none;
-  EXPECT_FALSE(reward_->take(none)) << "a step was answered from unpaired or rejected parts";
+  // The NaN pose has reached the node (its heartbeat counts it rejected) before the
+  // valid step below is sent: the first answer after the initial state must be that
+  // step's. An answer from the unpaired or rejected parts would come before it.
+  ASSERT_TRUE(status_where([](const follow_msgs::msg::NodeStatus& st) { return st.rejected_messages() >= 1; }, 10s))
+      << "the node never counted the NaN pose rejected";
 
   step(3 * kStep, 2.0, 0.0, 1 /* WALL */);
   const auto r = next_reward();
+  EXPECT_EQ(follow::node::to_ns(r.header().stamp()), 3 * kStep) << "a step was answered from unpaired or rejected parts";
   EXPECT_EQ(r.step(), 1u);
   EXPECT_EQ(r.status(), S::FAILURE);
   EXPECT_EQ(r.cause(), S::CAUSE_COLLISION_WALL);
@@ -198,14 +212,13 @@ TEST_F(RewardMonitorProcess, CollisionFailsAndMalformedInputIsRejectedNotFatal) 
   EXPECT_TRUE(m.failed());
   EXPECT_EQ(m.cause(), S::CAUSE_COLLISION_WALL);
 
-  // The node is alive and counted what it refused.
-  std::this_thread::sleep_for(400ms);
-  follow_msgs::msg::NodeStatus s, latest;
-  bool any = false;
-  while (status_->take(s)) { latest = s; any = true; }
-  ASSERT_TRUE(any);
-  EXPECT_EQ(latest.node(), "reward_monitor");
-  EXPECT_GE(latest.rejected_messages(), 1u);
+  // The node is alive: it goes on reporting, after the episode, with what it refused counted.
+  const std::uint32_t ended = m.episode();
+  ASSERT_TRUE(status_where(
+      [&](const follow_msgs::msg::NodeStatus& st) {
+        return st.node() == "reward_monitor" && st.rejected_messages() >= 1 && st.episode() == ended;
+      },
+      10s));
   EXPECT_FALSE(node_->poll().has_value());
 }
 

@@ -38,8 +38,6 @@ RunSummary summarise(const std::string& scenario, const std::string& policy,
 /// scenario name; nothing for any other scenario.
 std::optional<double> paper_failure_rate(const std::string& scenario);
 
-/// The episodes a run ran again: the retry events in its run_log.jsonl (0 without one).
-int count_retries(const std::string& run_log);
 
 std::string to_json(const RunSummary& s);
 /// A Markdown report in the layout of the paper's Tables 5 and 6.

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "a2c_agent/returns.hpp"
+#include "follow_episode/random.hpp"
 
 namespace follow::a2c {
 
@@ -242,7 +243,7 @@ int choose_action(const torch::Tensor& logits, bool greedy, std::mt19937_64& rng
       if (v[i] > v[best]) best = i;
     return best;
   }
-  const double u = std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+  const double u = episode::uniform(rng, 0.0, 1.0);
   double acc = 0.0;
   for (int i = 0; i < n; ++i) {
     acc += v[i];
@@ -314,9 +315,6 @@ void save_checkpoint(Learner& learner, const TrainingState& st, const std::strin
                                            static_cast<std::int64_t>(st.updates)},
                                           torch::kInt64));
   archive.write("best_score", torch::tensor(st.best_score, torch::kFloat64));
-  archive.write("rng", torch::from_blob(const_cast<char*>(st.rng.data()), {static_cast<std::int64_t>(st.rng.size())},
-                                        torch::kUInt8)
-                           .clone());
   write_atomically(archive, path);
 }
 
@@ -351,8 +349,6 @@ TrainingState load_checkpoint(Learner& learner, const std::string& path) {
   st.env_steps = static_cast<std::uint64_t>(counters[1].item<std::int64_t>());
   st.updates = static_cast<std::uint64_t>(counters[2].item<std::int64_t>());
   st.best_score = read_tensor(archive, "best_score", path).item<double>();
-  const torch::Tensor rng = read_tensor(archive, "rng", path).contiguous();
-  st.rng.assign(reinterpret_cast<const char*>(rng.data_ptr<std::uint8_t>()), static_cast<std::size_t>(rng.numel()));
   return st;
 }
 

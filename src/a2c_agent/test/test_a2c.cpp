@@ -115,11 +115,8 @@ TEST_F(A2C, AResumedCheckpointContinuesExactlyAsTheRunItCameFrom) {
   const Rollout r = fixed_rollout(tiny(), 4, 2);
   Learner a(A2CNet(tiny()), A2CConfig{});
   a.update(r, {0, 0});
-  std::mt19937_64 rng(9);
-  std::ostringstream rng_text;
-  rng_text << rng;
   const std::string path = (dir_ / "latest.pt").string();
-  save_checkpoint(a, TrainingState{12, 3456, 1, 800.5, rng_text.str()}, path);
+  save_checkpoint(a, TrainingState{12, 3456, 1, 800.5}, path);
   EXPECT_FALSE(fs::exists(path + ".tmp"));
 
   torch::manual_seed(99);  // other initial weights: all must come from the file
@@ -129,9 +126,6 @@ TEST_F(A2C, AResumedCheckpointContinuesExactlyAsTheRunItCameFrom) {
   EXPECT_EQ(st.env_steps, 3456u);
   EXPECT_EQ(st.updates, 1u);
   EXPECT_DOUBLE_EQ(st.best_score, 800.5);
-  std::mt19937_64 restored;
-  std::istringstream(st.rng) >> restored;
-  EXPECT_EQ(restored(), rng());
   // The next update (Adam's moments included) gives the same weights in both.
   a.update(r, {0, 0});
   b.update(r, {0, 0});

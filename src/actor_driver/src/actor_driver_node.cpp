@@ -7,6 +7,7 @@
 
 #include "actor_driver/script_player.hpp"
 #include "follow_dds/participant.hpp"
+#include "follow_episode/reset_gate.hpp"
 #include "follow_dds/topics.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
@@ -50,23 +51,22 @@ class ActorDriverNode {
       while (control_.take(c)) on_control(c);
       rosgraph_msgs::msg::Clock tick;
       while (clock_.take(tick)) on_clock(node::to_ns(tick.clock()));
-      status_.report(node::NodeState::kRunning, {episode_index_, attempt_, steps_, resets_, rejected_,
+      status_.report(node::NodeState::kRunning, {episode_index_, attempt_, steps_, gate_.handled(), rejected_,
                                                  clock_.matched() > 0 && control_.matched() > 0});
     }
-    status_.report(node::NodeState::kStopping, {episode_index_, attempt_, steps_, resets_, rejected_}, "shutdown", true);
+    status_.report(node::NodeState::kStopping, {episode_index_, attempt_, steps_, gate_.handled(), rejected_}, "shutdown", true);
     return 0;
   }
 
  private:
   void on_control(const follow_msgs::msg::EpisodeControl& c) {
     if (c.command() == control::RESET) {
-      if (resets_ > 0 && episode_index_ == c.episode() && attempt_ == c.attempt()) return;  // a repeat
+      if (!gate_.accept({c.episode(), c.attempt()})) return;  // a repeat
       episode_index_ = c.episode();
       attempt_ = c.attempt();
       variation_ = draw_variation(scenario_.randomize, c.seed(), c.episode(), players_.size());
       reset_pending_ = true;  // the episode's clock origin is its next tick
       steps_ = 0;
-      ++resets_;
     } else if (c.command() == control::START) {
       start_pending_ = true;
     } else if (c.command() != control::STOP) {
@@ -130,7 +130,7 @@ class ActorDriverNode {
   std::int64_t origin_ns_ = 0;
   std::uint32_t attempt_ = 0;
   std::uint32_t steps_ = 0;
-  std::uint32_t resets_ = 0;
+  episode::ResetGate gate_;
   std::uint64_t rejected_ = 0;
 
   dds::Reader<rosgraph_msgs::msg::ClockPubSubType> clock_;

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "follow_scenario/random.hpp"
+#include "follow_episode/random.hpp"
 
 namespace follow::actor {
 
@@ -111,12 +111,12 @@ PersonState ScriptPlayer::at(double script_time) const {
 
 EpisodeVariation draw_variation(const scenario::Randomization& r, std::uint64_t seed, std::uint32_t episode,
                                 std::size_t scripts) {
-  auto rng = scenario::component_rng(seed, episode, "actor_driver");
+  auto rng = episode::component_rng(seed, episode, "actor_driver");
   EpisodeVariation v;
-  v.speed_scale = scenario::uniform(rng, r.person_speed_scale.lo, r.person_speed_scale.hi);
-  v.start_phase = scenario::uniform(rng, r.start_phase.lo, r.start_phase.hi);
+  v.speed_scale = episode::uniform(rng, r.person_speed_scale.lo, r.person_speed_scale.hi);
+  v.start_phase = episode::uniform(rng, r.start_phase.lo, r.start_phase.hi);
   if (scripts > 1)  // drawn last: a scenario of one script sees the same draws as before
-    v.script = std::min(scripts - 1, static_cast<std::size_t>(scenario::uniform(rng, 0.0, static_cast<double>(scripts))));
+    v.script = std::min(scripts - 1, static_cast<std::size_t>(episode::uniform(rng, 0.0, static_cast<double>(scripts))));
   return v;
 }
 

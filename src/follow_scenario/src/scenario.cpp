@@ -167,16 +167,17 @@ Scenario load_scenario(const std::string& path) {
   s.reward.B = r.number(rw, "B", "reward.B", 5, -1e6, 1e6);
   s.reward.C = r.number(rw, "C", "reward.C", 10, -1e6, 1e6);
   s.reward.d = r.number(rw, "d", "reward.d", 2.0, 0.0, 100);
-  s.reward.alpha = r.get<std::string>(rw, "alpha", "reward.alpha", "bearing");
-  if (s.reward.alpha != "bearing" && s.reward.alpha != "heading")
-    r.fail(rw["alpha"], "reward.alpha", "'" + s.reward.alpha + "' is not bearing or heading");
+  const std::string alpha = r.get<std::string>(rw, "alpha", "reward.alpha", "bearing");
+  if (alpha != "bearing" && alpha != "heading")
+    r.fail(rw["alpha"], "reward.alpha", "'" + alpha + "' is not bearing or heading");
+  s.reward.alpha = episode::parse_alpha_mode(alpha);
 
   const YAML::Node tm = root["termination"];
   r.only(tm, "termination", {"lost_distance", "lost_steps", "max_steps", "collisions"});
   s.termination.lost_distance = r.number(tm, "lost_distance", "termination.lost_distance", 5.0, 0.1, 100);
-  s.termination.lost_steps = static_cast<int>(r.number(tm, "lost_steps", "termination.lost_steps", 10, 1, 1e6));
+  s.termination.lost_steps_limit = static_cast<int>(r.number(tm, "lost_steps", "termination.lost_steps", 10, 1, 1e6));
   s.termination.max_steps = static_cast<int>(r.number(tm, "max_steps", "termination.max_steps", 150, 1, 1e7));
-  s.termination.collisions = r.get<bool>(tm, "collisions", "termination.collisions", true);
+  s.termination.fail_on_collision = r.get<bool>(tm, "collisions", "termination.collisions", true);
 
   if (const YAML::Node d = root["derived_from"]; d.IsDefined()) {
     if (!d.IsSequence()) r.fail(d, "derived_from", "expected a list of test scenario names");

@@ -6,36 +6,6 @@
 
 namespace follow::reward {
 
-const char* to_string(Status status) {
-  switch (status) {
-    case Status::kRunning: return "running";
-    case Status::kSuccess: return "success";
-    case Status::kFailure: return "failure";
-  }
-  return "unknown";
-}
-
-const char* to_string(Cause cause) {
-  switch (cause) {
-    case Cause::kNone: return "none";
-    case Cause::kStepLimit: return "step_limit";
-    case Cause::kPersonLost: return "person_lost";
-    case Cause::kCollisionWall: return "collision_wall";
-    case Cause::kCollisionObstacle: return "collision_obstacle";
-    case Cause::kCollisionPerson: return "collision_person";
-    case Cause::kAborted: return "aborted";
-  }
-  return "unknown";
-}
-
-Cause parse_cause(std::string_view text) {
-  for (Cause c : {Cause::kNone, Cause::kStepLimit, Cause::kPersonLost, Cause::kCollisionWall,
-                  Cause::kCollisionObstacle, Cause::kCollisionPerson, Cause::kAborted}) {
-    if (text == to_string(c)) return c;
-  }
-  throw std::invalid_argument("'" + std::string(text) + "' is not a termination cause");
-}
-
 void validate(const TerminationParams& p) {
   auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
   if (!(p.lost_distance > 0.0)) bad("lost_distance must be > 0 m, got " + std::to_string(p.lost_distance));

@@ -6,16 +6,6 @@
 
 namespace follow::reward {
 
-AlphaMode parse_alpha_mode(std::string_view text) {
-  if (text == "bearing") return AlphaMode::kBearing;
-  if (text == "heading" || text == "heading_difference") return AlphaMode::kHeadingDifference;
-  throw std::invalid_argument("alpha mode '" + std::string(text) + "' is not 'bearing' or 'heading'");
-}
-
-const char* to_string(AlphaMode mode) {
-  return mode == AlphaMode::kBearing ? "bearing" : "heading";
-}
-
 double wrap_angle(double a) {
   a = std::remainder(a, 2.0 * M_PI);  // [-pi, pi]
   return a <= -M_PI ? a + 2.0 * M_PI : a;

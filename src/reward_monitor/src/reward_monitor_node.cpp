@@ -59,10 +59,8 @@ void RewardMonitorNode::on_control(const EpisodeControl& c) {
     case control::RESET:
       // A repeat of the RESET just handled (the sender says it again until every node has
       // it) must not throw away the episode's first parts.
-      if (resets_ > 0 && monitor_.episode().episode == c.episode() && monitor_.episode().attempt == c.attempt())
-        break;
+      if (!gate_.accept({c.episode(), c.attempt()})) break;
       monitor_.reset({c.episode(), c.attempt(), c.seed(), c.scenario()});
-      ++resets_;
       break;
     case control::START:
       break;  // judging begins with the initial state the simulator publishes on reset
@@ -169,11 +167,11 @@ int RewardMonitorNode::spin() {
     const std::uint64_t unpaired = counts.incomplete_dropped + counts.stale + counts.repeated + counts.overflow;
     const auto state = monitor_.state() == MonitorState::kRunning ? node::NodeState::kRunning : node::NodeState::kReady;
     const bool connected = odom_.matched() > 0 && person_.matched() > 0 && contacts_.matched() > 0 && control_.matched() > 0;
-    status_.report(state, {monitor_.episode().episode, monitor_.episode().attempt, static_cast<std::uint32_t>(monitor_.steps()), resets_,
+    status_.report(state, {monitor_.episode().episode, monitor_.episode().attempt, static_cast<std::uint32_t>(monitor_.steps()), gate_.handled(),
                            rejected_ + unpaired, connected});
   }
   status_.report(node::NodeState::kStopping,
-                 {monitor_.episode().episode, monitor_.episode().attempt, static_cast<std::uint32_t>(monitor_.steps()), resets_, rejected_},
+                 {monitor_.episode().episode, monitor_.episode().attempt, static_cast<std::uint32_t>(monitor_.steps()), gate_.handled(), rejected_},
                  "shutdown", true);
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "follow_dds/participant.hpp"
+#include "follow_episode/reset_gate.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_msgs/msg/ContactsPubSubTypes.h"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
@@ -47,7 +48,7 @@ class RewardMonitorNode {
   EpisodeMonitor monitor_;
   std::unique_ptr<EpisodeCsv> csv_;
   std::uint64_t rejected_ = 0;
-  std::uint32_t resets_ = 0;
+  episode::ResetGate gate_;
   std::string last_problem_;
 };
 

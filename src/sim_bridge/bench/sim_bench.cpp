@@ -26,6 +26,8 @@
 #include "geometry_msgs/msg/TwistPubSubTypes.h"
 #include "nav_msgs/msg/OdometryPubSubTypes.h"
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
+#include "follow_episode/actions.hpp"
+#include "follow_policies/oracle.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 namespace {
@@ -74,9 +76,9 @@ int main(int argc, char** argv) {
     }
     std::vector<double> physics_ms, env_ms;
     for (int i = 0; i < steps; ++i) {
-      const int a = sim::oracle_action(env.state().robot, env.state().person.X_WH.translation());
+      const int a = follow::policies::oracle_action(env.state().robot, env.state().person.X_WH.translation());
       const auto t0 = Clock::now();
-      env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
+      env.step(follow::episode::kPaperActions[a].linear, follow::episode::kPaperActions[a].angular);
       physics_ms.push_back(ms_since(t0));
       env.render(rgb);
       env_ms.push_back(ms_since(t0));

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <tuple>
 
-#include "follow_scenario/random.hpp"
+#include "follow_episode/random.hpp"
 
 namespace follow::sim {
 
@@ -23,10 +23,10 @@ EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& rob
       control_period_(scenario.control_period) {}
 
 std::pair<double, double> draw_actuation(const scenario::Scenario& s, std::uint64_t seed, std::uint32_t episode) {
-  auto rng = scenario::component_rng(seed, episode, "sim_bridge.actuation");
+  auto rng = episode::component_rng(seed, episode, "sim_bridge.actuation");
   const auto& r = s.randomize;
-  const double scale = scenario::uniform(rng, r.robot_speed_scale.lo, r.robot_speed_scale.hi);
-  const double period = r.control_period ? scenario::uniform(rng, r.control_period->lo, r.control_period->hi)
+  const double scale = episode::uniform(rng, r.robot_speed_scale.lo, r.robot_speed_scale.hi);
+  const double period = r.control_period ? episode::uniform(rng, r.control_period->lo, r.control_period->hi)
                                          : s.control_period;
   return {scale, period};
 }
@@ -65,19 +65,11 @@ const SimStep& EpisodeSim::step(double linear, double angular, const actor::Pers
 void EpisodeSim::render(std::vector<std::uint8_t>& rgb) {
   if (!renderer_) throw std::logic_error("this EpisodeSim was made without a camera");
   FrameState f;
-  f.X_WC = state_.robot.isometry() * robot_.camera.X_BC;
+  f.X_WC = isometry(state_.robot) * robot_.camera.X_BC;
   f.X_WH = state_.person.X_WH;
   f.walk_phase = state_.person.walk_phase;
   f.appearance = appearance_;
   renderer_->render(f, rgb);
-}
-
-int oracle_action(const BasePose& robot, const Eigen::Vector3d& person, double distance, double turn_threshold) {
-  const double dx = person.x() - robot.x, dy = person.y() - robot.y;
-  const double bearing = std::remainder(std::atan2(dy, dx) - robot.yaw, 2 * M_PI);
-  if (std::abs(bearing) > turn_threshold) return bearing > 0 ? 1 : 2;
-  if (std::hypot(dx, dy) > distance) return 0;
-  return bearing > 0 ? 1 : 2;
 }
 
 }  // namespace follow::sim

@@ -46,10 +46,10 @@ struct ContactCollector : btCollisionWorld::ContactResultCallback {
 
 }  // namespace
 
-Eigen::Isometry3d BasePose::isometry() const {
+Eigen::Isometry3d isometry(const BasePose& pose) {
   Eigen::Isometry3d X = Eigen::Isometry3d::Identity();
-  X.translation() = Eigen::Vector3d(x, y, 0.0);
-  X.linear() = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  X.translation() = Eigen::Vector3d(pose.x, pose.y, 0.0);
+  X.linear() = Eigen::AngleAxisd(pose.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   return X;
 }
 

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "follow_scenario/random.hpp"
+#include "follow_episode/random.hpp"
 
 namespace follow::sim {
 
@@ -30,23 +30,23 @@ Appearance default_appearance(const scenario::World& world, const scenario::Scen
 namespace {
 Appearance vary(Appearance a, const scenario::World& world, const scenario::Randomization& r, std::uint64_t seed,
                 std::uint32_t episode) {
-  auto rng = scenario::component_rng(seed, episode, "sim_bridge.appearance");
-  a.light_scale *= scenario::uniform(rng, r.light_intensity.lo, r.light_intensity.hi);
-  const double yaw = scenario::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
-  const double tilt = scenario::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
+  auto rng = episode::component_rng(seed, episode, "sim_bridge.appearance");
+  a.light_scale *= episode::uniform(rng, r.light_intensity.lo, r.light_intensity.hi);
+  const double yaw = episode::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
+  const double tilt = episode::uniform(rng, -r.light_direction_jitter, r.light_direction_jitter);
   a.light_direction = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                        Eigen::AngleAxisd(tilt, Eigen::Vector3d::UnitY()) * a.light_direction)
                           .normalized();
   auto tint = [&](double jitter) {
-    return scenario::Colour{1 + scenario::uniform(rng, -jitter, jitter), 1 + scenario::uniform(rng, -jitter, jitter),
-                            1 + scenario::uniform(rng, -jitter, jitter), 1};
+    return scenario::Colour{1 + episode::uniform(rng, -jitter, jitter), 1 + episode::uniform(rng, -jitter, jitter),
+                            1 + episode::uniform(rng, -jitter, jitter), 1};
   };
   a.wall_tint = tint(r.wall_colour_jitter);
   a.floor_tint = tint(r.floor_colour_jitter);
   if (r.clothing_colours) {
     auto colour = [&]() {
-      return scenario::Colour{scenario::uniform(rng, 0.05, 0.95), scenario::uniform(rng, 0.05, 0.95),
-                              scenario::uniform(rng, 0.05, 0.95), 1};
+      return scenario::Colour{episode::uniform(rng, 0.05, 0.95), episode::uniform(rng, 0.05, 0.95),
+                              episode::uniform(rng, 0.05, 0.95), 1};
     };
     a.shirt = colour();
     a.trousers = colour();
@@ -55,8 +55,8 @@ Appearance vary(Appearance a, const scenario::World& world, const scenario::Rand
     for (const auto& s : world.solids)
       a.solid_colours.push_back(s.role != scenario::SolidRole::kObstacle
                                     ? s.colour
-                                    : scenario::Colour{scenario::uniform(rng, 0.05, 0.95), scenario::uniform(rng, 0.05, 0.95),
-                                                       scenario::uniform(rng, 0.05, 0.95), 1});
+                                    : scenario::Colour{episode::uniform(rng, 0.05, 0.95), episode::uniform(rng, 0.05, 0.95),
+                                                       episode::uniform(rng, 0.05, 0.95), 1});
   }
   return a;
 }

@@ -14,6 +14,8 @@
 #include <thread>
 
 #include "follow_dds/participant.hpp"
+#include "follow_episode/reset_gate.hpp"
+#include "follow_episode/stamp_pairer.hpp"
 #include "follow_dds/topics.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_msgs/msg/ContactsPubSubTypes.h"
@@ -73,8 +75,7 @@ class SimBridgeNode {
     if (options_.realtime_factor > 0) return spin_realtime();
     while (!node::shutdown_requested()) {
       waiter_.wait(100ms);
-      follow_msgs::msg::EpisodeControl c;
-      while (control_.take(c)) on_control(c);
+      drain_control();
       geometry_msgs::msg::Twist cmd;
       while (cmd_.take(cmd)) on_command(cmd);
       report();
@@ -86,7 +87,7 @@ class SimBridgeNode {
  private:
   node::Progress progress() const {
     const bool connected = cmd_.matched() > 0 && person_.matched() > 0 && gait_.matched() > 0 && control_.matched() > 0;
-    return {episode_, attempt_, steps_, resets_, rejected_, connected};
+    return {episode_, attempt_, steps_, gate_.handled(), rejected_, connected};
   }
   std::int64_t period_ns() const {
     return static_cast<std::int64_t>(std::llround(env_.control_period() * 1e9));
@@ -104,7 +105,6 @@ class SimBridgeNode {
     // scenario's first one at once. It does not count as a RESET handled, so an
     // orchestrator's RESET of episode 0 is not taken for a repeat.
     prepare_episode(env_.scenario().seed, 0);
-    --resets_;
     start_episode();
     auto next = std::chrono::steady_clock::now();
     const auto period = std::chrono::duration<double>(env_.control_period() / options_.realtime_factor);
@@ -114,8 +114,7 @@ class SimBridgeNode {
       while (cmd_.take(cmd)) {
         if (valid(cmd)) held = cmd;
       }
-      follow_msgs::msg::EpisodeControl c;
-      while (control_.take(c)) on_control(c);
+      drain_control();
       if (!advance(held.linear().x(), held.angular().z())) break;
       report();
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
@@ -144,9 +143,18 @@ class SimBridgeNode {
     return true;
   }
 
+  // Episode control said while a step waited for the person, then what came since.
+  void drain_control() {
+    std::vector<follow_msgs::msg::EpisodeControl> deferred;
+    deferred.swap(deferred_);
+    for (const auto& c : deferred) on_control(c);
+    follow_msgs::msg::EpisodeControl c;
+    while (control_.take(c)) on_control(c);
+  }
+
   void on_control(const follow_msgs::msg::EpisodeControl& c) {
     if (c.command() == control::RESET) {
-      if (resets_ > 0 && episode_ == c.episode() && attempt_ == c.attempt()) return;  // a repeat
+      if (!gate_.accept({c.episode(), c.attempt()})) return;  // a repeat
       attempt_ = c.attempt();
       prepare_episode(c.seed(), c.episode());
       if (options_.realtime_factor > 0) start_episode();  // nobody steps it: it runs at once
@@ -177,7 +185,6 @@ class SimBridgeNode {
     episode_active_ = false;
     env_.reset(seed, episode);
     prepared_ = true;
-    ++resets_;
   }
 
   void start_episode() {
@@ -198,7 +205,7 @@ class SimBridgeNode {
     const std::int64_t t = now_ns_ + period_ns();
     publish_clock(t);
     const auto person = wait_person(t);
-    if (!person) return false;
+    if (!person) return !node::shutdown_requested();  // shut down, or the step abandoned
     env_.step(linear, angular, *person);
     ++steps_;
     publish_observation(t);
@@ -212,17 +219,15 @@ class SimBridgeNode {
     clock_.write(c);
   }
 
-  // The person's pose and gait stamped exactly t (two topics, so they come in either
-  // order: both are awaited); older ones are dropped.
+  // The person's pose and gait stamped exactly t, paired by stamp (two topics, so they
+  // come in either order); older ones are dropped. Episode control said meanwhile is
+  // kept for drain_control(), and a STOP or a new RESET abandons the step (nullopt).
   std::optional<actor::PersonState> wait_person(std::int64_t t) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(options_.person_timeout);
     auto resend = std::chrono::steady_clock::now() + 1s;
-    std::optional<actor::PersonState> pose;
-    std::optional<follow_msgs::msg::PersonGait> gait;
     while (!node::shutdown_requested()) {
       geometry_msgs::msg::PoseStamped p;
-      while (!pose && person_.take(p)) {
-        if (node::to_ns(p.header().stamp()) != t) continue;  // another step's: never paired with this one
+      while (person_.take(p)) {
         if (!node::is_valid(p.pose())) {
           reject("a person pose with a non-finite value on " + person_.topic());
           continue;
@@ -231,24 +236,34 @@ class SimBridgeNode {
         st.X_WH.translation() = Eigen::Vector3d(p.pose().position().x(), p.pose().position().y(), 0.0);
         st.X_WH.linear() =
             Eigen::AngleAxisd(node::yaw_of(p.pose().orientation()), Eigen::Vector3d::UnitZ()).toRotationMatrix();
-        pose = st;
+        person_parts_.add<0>(node::to_ns(p.header().stamp()), st);
       }
       follow_msgs::msg::PersonGait g;
-      while (!gait && gait_.take(g)) {
-        if (node::to_ns(g.header().stamp()) != t) continue;
+      while (gait_.take(g)) {
         if (!std::isfinite(g.phase()) || !std::isfinite(g.distance()) || !std::isfinite(g.speed())) {
           reject("a person gait with a non-finite value on " + gait_.topic());
           continue;
         }
-        gait = g;
+        person_parts_.add<1>(node::to_ns(g.header().stamp()), g);
       }
-      if (pose && gait) {
-        pose->walk_phase = gait->phase();
-        pose->walking = gait->walking();
-        pose->distance = gait->distance();
-        pose->speed = gait->speed();
+      while (auto both = person_parts_.pop()) {
+        if (both->time != t) continue;  // another step's: never paired with this one
+        actor::PersonState pose = *std::get<0>(both->parts);
+        const auto& gait = *std::get<1>(both->parts);
+        pose.walk_phase = gait.phase();
+        pose.walking = gait.walking();
+        pose.distance = gait.distance();
+        pose.speed = gait.speed();
         return pose;
       }
+      follow_msgs::msg::EpisodeControl c;
+      bool abandon = false;
+      while (control_.take(c)) {
+        deferred_.push_back(c);
+        abandon = abandon || c.command() == control::STOP ||
+                  (c.command() == control::RESET && !gate_.is_current({c.episode(), c.attempt()}));
+      }
+      if (abandon) return std::nullopt;
       if (std::chrono::steady_clock::now() > resend) {
         // A tick the actor never heard (it matched late): say it again; actor_driver
         // answers every tick, and a repeat of the same time changes nothing.
@@ -306,7 +321,7 @@ class SimBridgeNode {
       tf.transforms().push_back(ts);
     };
     transform("world", "odom", Eigen::Isometry3d::Identity());
-    transform("odom", "base_footprint", s.robot.isometry());
+    transform("odom", "base_footprint", isometry(s.robot));
     transform("base_footprint", cam.frame, cam.X_BC);
     tf_.write(tf);
 
@@ -344,13 +359,15 @@ class SimBridgeNode {
   node::StatusReporter status_;
   dds::Waiter waiter_;
   dds::Waiter person_waiter_;
+  episode::StampPairer<actor::PersonState, follow_msgs::msg::PersonGait> person_parts_;
+  std::vector<follow_msgs::msg::EpisodeControl> deferred_;  // said while a step waited for the person
   sensor_msgs::msg::Image image_msg_;
   std::vector<std::uint8_t> rgb_;
   std::int64_t now_ns_ = 0;
   std::uint32_t episode_ = 0;
   std::uint32_t steps_ = 0;
   std::uint64_t rejected_ = 0;
-  std::uint32_t resets_ = 0;
+  episode::ResetGate gate_;
   std::uint32_t attempt_ = 0;
   bool prepared_ = false;
   bool started_once_ = false;

@@ -17,6 +17,8 @@
 
 #include "actor_driver/scenario_map.hpp"
 #include "follow_node/env_link.hpp"
+#include "follow_episode/actions.hpp"
+#include "follow_policies/oracle.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 int main(int argc, char** argv) {
@@ -79,9 +81,9 @@ int main(int argc, char** argv) {
     };
     for (int k = 0; k <= steps; ++k) {
       if (k > 0) {
-        const int a = actions.empty() ? sim::oracle_action(env.state().robot, env.state().person.X_WH.translation())
+        const int a = actions.empty() ? follow::policies::oracle_action(env.state().robot, env.state().person.X_WH.translation())
                                       : actions[static_cast<std::size_t>(k - 1)] - '0';
-        env.step(sim::kPaperActions[a].linear, sim::kPaperActions[a].angular);
+        env.step(follow::episode::kPaperActions[a].linear, follow::episode::kPaperActions[a].angular);
       }
       path.push_back(to_px(env.state().robot.x, env.state().robot.y));
       const bool keep = k % every == 0;

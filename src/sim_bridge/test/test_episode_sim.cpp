@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "follow_scenario/scenario.hpp"
+#include "follow_episode/actions.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 namespace follow::sim {
@@ -16,7 +17,7 @@ scenario::Scenario base_test() {
 
 double walked(EpisodeSim& env, int steps) {
   const BasePose start = env.state().robot;
-  for (int k = 0; k < steps; ++k) env.step(kPaperActions[0].linear, 0.0);
+  for (int k = 0; k < steps; ++k) env.step(episode::kPaperActions[0].linear, 0.0);
   return std::hypot(env.state().robot.x - start.x, env.state().robot.y - start.y);
 }
 

@@ -14,57 +14,11 @@
 #include <string>
 #include <vector>
 
+#include "a2c_agent/config.hpp"
 #include "a2c_agent/model.hpp"
 
 namespace follow::a2c {
 
-struct A2CConfig {
-  double learning_rate = 1e-4;
-  float gamma = 0.99f;
-  float entropy_coef = 0.01f;
-  float value_coef = 0.5f;
-  double max_grad_norm = 40.0;
-  std::int64_t rollout = 20;   ///< T: steps per environment between updates
-  float reward_scale = 0.1f;   ///< rewards are multiplied by this for learning only
-  /// Learning only (see learning_reward): Eq. 1 rewards below this count as this...
-  double reward_floor = -std::numeric_limits<double>::infinity();
-  /// ...and the last step of an episode a collision ended costs this much more. The
-  /// paper's: none.
-  double collision_penalty = 0.0;
-  /// The first this many updates of a learner train the critic head alone (the actor and
-  /// the shared encoder stay as they are): a fine-tune on a new task or reward lets the
-  /// critic catch up before its advantages move the policy. The paper's: none.
-  std::int64_t critic_warmup = 0;
-  /// Learning only: weight of an auxiliary loss in which a head on the LSTM's output
-  /// predicts the person's pose relative to the robot (aux_target) from the frames seen so
-  /// far, with the simulator's ground truth as the label. It shapes what the encoder
-  /// learns to see; the policy still acts on frames alone, and the head is not part of a
-  /// policy file. The paper's: none (0).
-  float aux_coef = 0.0f;
-  /// Learning only: weight of a privileged-teacher loss, the cross-entropy between the
-  /// policy and the oracle follower's action on the simulator's ground truth at each step
-  /// the agent itself visited (DAgger's labels on the learner's own rollouts). The policy
-  /// still acts on frames alone and still learns Eq. 1 by A2C beside it. The paper's: none.
-  float teacher_coef = 0.0f;
-  /// ...constant where both are 0; else it falls linearly from teacher_coef at
-  /// teacher_decay_start environment steps to 0 at teacher_decay_end, as in kickstarting:
-  /// the teacher gets the learner to see and follow the person, then Eq. 1 (and any
-  /// collision penalty) alone refine what the obstacle-blind teacher cannot teach.
-  std::uint64_t teacher_decay_start = 0;
-  std::uint64_t teacher_decay_end = 0;
-  /// Weight of the policy-gradient term. The paper's: 1. At 0, with a teacher, the actor
-  /// learns by imitation alone (DAgger on the learner's own rollouts); the critic still
-  /// learns Eq. 1's values and the entropy bonus still applies.
-  float pg_coef = 1.0f;
-  /// Learning only: the probability that the teacher's action is taken in place of the
-  /// learner's draw, falling linearly from this at 0 environment steps to 0 at
-  /// teacher_drive_end (DAgger's mixture of expert and learner). The learner then sees the
-  /// states of following (the person in view) from its first episode. Steps the teacher
-  /// drove are left out of the policy gradient; their labels and values still count. The
-  /// paper's: none (0).
-  double teacher_drive = 0.0;
-  std::uint64_t teacher_drive_end = 0;
-};
 
 /// The probability that the teacher drives a step after `env_steps` environment steps.
 double teacher_drive_probability(const A2CConfig& config, std::uint64_t env_steps);
@@ -147,7 +101,8 @@ class Learner {
   std::int64_t updates_ = 0;
 };
 
-/// An action from logits [A]: the arg max when greedy, else a draw from the softmax.
+/// An action from logits [A]: the arg max when greedy, else a draw from the softmax with
+/// one number of `rng` (episode::uniform, the same on every standard library).
 int choose_action(const torch::Tensor& logits, bool greedy, std::mt19937_64& rng);
 
 /// What a checkpoint holds beside the weights.
@@ -156,7 +111,6 @@ struct TrainingState {
   std::uint64_t env_steps = 0;  ///< actions taken, over all environments
   std::uint64_t updates = 0;
   double best_score = -1e300;   ///< best mean accumulated reward of recent episodes
-  std::string rng;              ///< the action-sampling generator, as text
 };
 
 /// Policy file: the network's configuration and weights only (what `eval` loads). With

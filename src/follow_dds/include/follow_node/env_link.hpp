@@ -15,6 +15,11 @@
 
 #include "follow_dds/participant.hpp"
 #include "follow_dds/waiter.hpp"
+#include "follow_episode/episode_log.hpp"
+#include "follow_episode/frame.hpp"
+#include "follow_episode/pose.hpp"
+#include "follow_episode/reset_gate.hpp"
+#include "follow_episode/stamp_pairer.hpp"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "follow_node/status.hpp"
@@ -25,22 +30,12 @@
 
 namespace follow::node {
 
-struct PlanarPose {
-  double x = 0.0, y = 0.0, yaw = 0.0;
-};
+using PlanarPose = episode::Pose2;
 
-/// What an episode looked like from the policy's side, for checking determinism: a hash
-/// of every frame and reward it received and the actions it took, in order.
-struct EpisodeRecord {
-  std::uint32_t episode = 0;
-  std::uint32_t attempt = 0;
-  std::uint64_t seed = 0;
-  std::uint32_t steps = 0;           ///< steps received, the initial state included
-  std::uint64_t observation_hash = 0;  ///< FNV-1a 64 over frames (bytes) and rewards (bits)
-  std::string actions;               ///< one digit an action
-};
+using episode::EpisodeLog;
+using episode::EpisodeRecord;
+using episode::read_episode_log;
 
-/// One complete step as a policy sees it.
 struct PolicyStep {
   std::int64_t time_ns = 0;
   std::uint32_t episode = 0;
@@ -51,30 +46,12 @@ struct PolicyStep {
   std::uint8_t status = 0; ///< StepReward status and cause
   std::uint8_t cause = 0;
   std::uint64_t seed = 0;  ///< the seed of the episode's RESET
-  sensor_msgs::msg::Image image;
+  episode::Frame image;  ///< rgb8, as the camera sent it (checked: encoding, step, size)
   std::optional<PlanarPose> robot;   ///< ground truth, with EnvLinkOptions::ground_truth
   std::optional<PlanarPose> person;
   /// With the last step of an episode (running == false): the episode's whole record.
   std::optional<EpisodeRecord> finished;
 };
-
-/// Appends episode records to a JSON-lines file, one line each, synced to disk.
-class EpisodeLog {
- public:
-  explicit EpisodeLog(const std::string& path);  ///< throws std::runtime_error naming it
-  ~EpisodeLog();
-  EpisodeLog(const EpisodeLog&) = delete;
-  EpisodeLog& operator=(const EpisodeLog&) = delete;
-  void append(const EpisodeRecord& r);
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
-
-/// Reads what EpisodeLog wrote: the last record of each episode (a retried episode's
-/// latest attempt). Throws std::runtime_error naming file and line on a malformed line.
-std::map<std::uint32_t, EpisodeRecord> read_episode_log(const std::string& path);
 
 struct EnvLinkOptions {
   std::string node_name = "policy";  ///< as the heartbeat names the node
@@ -109,13 +86,6 @@ class EnvLink {
   bool connected() const;
 
  private:
-  struct Slot {
-    std::optional<sensor_msgs::msg::Image> image;
-    std::optional<follow_msgs::msg::StepReward> reward;
-    std::optional<PlanarPose> robot;
-    std::optional<PlanarPose> person;
-  };
-  bool complete(const Slot& s) const;
   Progress progress() const;
 
   std::string namespace_;
@@ -127,10 +97,10 @@ class EnvLink {
   std::optional<dds::Reader<geometry_msgs::msg::PoseStampedPubSubType>> person_;
   dds::Writer<geometry_msgs::msg::TwistPubSubType> cmd_;
   StatusReporter status_;
-  std::map<std::int64_t, Slot> pending_;
+  episode::StampPairer<sensor_msgs::msg::Image, follow_msgs::msg::StepReward, PlanarPose, PlanarPose> pending_;
   EpisodeRecord record_;  ///< of the last RESET's episode: its id, and what was received and done so far
   std::optional<EpisodeRecord> ending_;  ///< the episode before the last RESET, not yet ended
-  std::uint32_t resets_ = 0;
+  episode::ResetGate gate_;
   std::uint64_t rejected_ = 0;
 };
 

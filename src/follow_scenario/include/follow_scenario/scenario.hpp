@@ -40,6 +40,7 @@
 #include <utility>
 #include <vector>
 
+#include "follow_episode/params.hpp"
 #include "follow_scenario/world.hpp"
 
 namespace follow::scenario {
@@ -68,17 +69,6 @@ struct Randomization {
   std::optional<Range> control_period;  ///< s per action, drawn per episode; none: the scenario's
 };
 
-struct RewardConfig {
-  double A = 10.0, B = 5.0, C = 10.0, d = 2.0;
-  std::string alpha = "bearing";
-};
-
-struct TerminationConfig {
-  double lost_distance = 5.0;
-  int lost_steps = 10;
-  int max_steps = 150;
-  bool collisions = true;
-};
 
 /// Free-form labels of a scenario, in file order.
 using Tags = std::vector<std::pair<std::string, std::string>>;
@@ -105,8 +95,8 @@ struct Scenario {
   std::uint64_t seed = 1;
   RobotStart robot_start;
   Randomization randomize;
-  RewardConfig reward;
-  TerminationConfig termination;
+  episode::RewardParams reward;
+  episode::TerminationParams termination;  ///< camera_hfov aside: the camera's, not the scenario's
   /// The tests this scenario was shaped after (a training look-alike); empty for most.
   std::vector<std::string> derived_from;
   /// derived_from as one line, "test_a, test_b"; "" for a scenario that copies no test.

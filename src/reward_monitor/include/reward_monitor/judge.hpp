@@ -8,38 +8,21 @@
 #include <cstdint>
 #include <string_view>
 
+#include "follow_episode/outcome.hpp"
 #include "reward_monitor/reward.hpp"
 
 namespace follow::reward {
 
-enum class Status : std::uint8_t { kRunning = 0, kSuccess = 1, kFailure = 2 };
-
-/// Values equal follow_msgs/StepReward's CAUSE_ constants.
-enum class Cause : std::uint8_t {
-  kNone = 0,
-  kStepLimit = 1,
-  kPersonLost = 2,
-  kCollisionWall = 3,
-  kCollisionObstacle = 4,
-  kCollisionPerson = 5,
-  kAborted = 6,
-};
+using episode::Cause;
+using episode::parse_cause;
+using episode::Status;
+using episode::to_string;
 
 /// What the robot touched during the step, the most severe first.
 enum class Contact : std::uint8_t { kNone, kWall, kObstacle, kPerson };
 
-const char* to_string(Status status);
-const char* to_string(Cause cause);
-/// Parses to_string(Cause) back; throws std::invalid_argument naming the text.
-Cause parse_cause(std::string_view text);
 
-struct TerminationParams {
-  double lost_distance = 5.0;                  ///< m; farther counts as lost
-  double camera_hfov = 58.0 * M_PI / 180.0;    ///< rad; the URDF camera's horizontal field of view
-  int lost_steps_limit = 10;                   ///< consecutive lost steps that fail the episode
-  int max_steps = 150;                         ///< steps of a successful episode
-  bool fail_on_collision = true;
-};
+using episode::TerminationParams;
 
 /// Throws std::invalid_argument naming the first parameter out of range.
 void validate(const TerminationParams& params);

@@ -9,29 +9,17 @@
 // takes the paper's literal wording, the angle between the person's and robot's x-axes.
 #include <string_view>
 
+#include "follow_episode/params.hpp"
+#include "follow_episode/pose.hpp"
+
 namespace follow::reward {
 
-/// A planar pose in the world frame W: position (m) and yaw about +z (rad).
-struct Pose2 {
-  double x = 0.0;
-  double y = 0.0;
-  double yaw = 0.0;
-};
+using episode::Pose2;
 
-enum class AlphaMode { kBearing, kHeadingDifference };
-
-/// Parses "bearing" or "heading"; throws std::invalid_argument naming the text.
-AlphaMode parse_alpha_mode(std::string_view text);
-const char* to_string(AlphaMode mode);
-
-/// Table 3 of the paper.
-struct RewardParams {
-  double A = 10.0;             ///< reward at the ideal distance, straight ahead
-  double B = 5.0;              ///< weight of the squared distance error, 1/m^2
-  double C = 10.0;             ///< weight of |alpha|, 1/rad
-  double d = 2.0;              ///< ideal following distance, m
-  AlphaMode alpha = AlphaMode::kBearing;
-};
+using episode::AlphaMode;
+using episode::parse_alpha_mode;
+using episode::RewardParams;
+using episode::to_string;
 
 /// One step's reward with its terms and the geometry it came from.
 struct RewardTerms {

@@ -1,20 +1,19 @@
 #pragma once
-// Pairs the robot's pose, the person's pose and the step's contacts by simulation time.
-// Parts carrying different times are never mixed: a step is complete only when every
-// part for exactly that time has arrived; parts of a time that a later complete step
-// overtook, parts older than the last step handed out, and repeats are counted, not used.
+// The robot's pose, the person's pose and the step's contacts, paired by simulation time
+// with the workspace's one stamp pairer (follow_episode/stamp_pairer.hpp): parts carrying
+// different times are never mixed; overtaken steps, stale parts and repeats are counted.
 #include <cstddef>
 #include <cstdint>
-#include <map>
 #include <optional>
 
+#include "follow_episode/stamp_pairer.hpp"
 #include "reward_monitor/judge.hpp"
 #include "reward_monitor/reward.hpp"
 
 namespace follow::reward {
 
-/// Simulation time in nanoseconds.
-using SimTime = std::int64_t;
+using episode::SimTime;
+using AssemblerCounts = episode::PairerCounts;
 
 struct AssembledStep {
   SimTime time = 0;
@@ -23,41 +22,25 @@ struct AssembledStep {
   Contact contact = Contact::kNone;
 };
 
-struct AssemblerCounts {
-  std::uint64_t incomplete_dropped = 0;  ///< times overtaken before all parts came
-  std::uint64_t stale = 0;               ///< parts older than the last step handed out
-  std::uint64_t repeated = 0;            ///< a part that came twice for one time
-  std::uint64_t overflow = 0;            ///< oldest times dropped past max_pending
-};
-
 class StepAssembler {
  public:
-  explicit StepAssembler(std::size_t max_pending = 64) : max_pending_(max_pending) {}
-  void add_robot(SimTime t, const Pose2& X_WR);
-  void add_person(SimTime t, const Pose2& X_WH);
-  void add_contact(SimTime t, Contact contact);
+  explicit StepAssembler(std::size_t max_pending = 64) : pairer_(max_pending) {}
+  void add_robot(SimTime t, const Pose2& X_WR) { pairer_.add<0>(t, X_WR); }
+  void add_person(SimTime t, const Pose2& X_WH) { pairer_.add<1>(t, X_WH); }
+  void add_contact(SimTime t, Contact contact) { pairer_.add<2>(t, contact); }
   /// The oldest complete step; incomplete steps older than it are dropped and counted.
-  std::optional<AssembledStep> pop();
+  std::optional<AssembledStep> pop() {
+    auto s = pairer_.pop();
+    if (!s) return std::nullopt;
+    return AssembledStep{s->time, *std::get<0>(s->parts), *std::get<1>(s->parts), *std::get<2>(s->parts)};
+  }
   /// Forgets everything pending (a new episode), keeping the counts.
-  void clear();
-  const AssemblerCounts& counts() const { return counts_; }
-  std::size_t pending() const { return pending_.size(); }
+  void clear() { pairer_.clear(); }
+  const AssemblerCounts& counts() const { return pairer_.counts(); }
+  std::size_t pending() const { return pairer_.pending(); }
 
  private:
-  struct Partial {
-    std::optional<Pose2> robot;
-    std::optional<Pose2> person;
-    std::optional<Contact> contact;
-    bool complete() const { return robot && person && contact; }
-  };
-  Partial* slot(SimTime t);
-  template <class T>
-  void put(std::optional<T>& field, const T& value);
-
-  std::size_t max_pending_;
-  std::map<SimTime, Partial> pending_;
-  std::optional<SimTime> last_popped_;
-  AssemblerCounts counts_;
+  episode::StampPairer<Pose2, Pose2, Contact> pairer_;
 };
 
 }  // namespace follow::reward

@@ -15,13 +15,6 @@
 
 namespace follow::sim {
 
-/// The paper's Table 1: forward, rotate left, rotate right.
-struct Action {
-  double linear = 0.0;
-  double angular = 0.0;
-};
-inline constexpr Action kPaperActions[3] = {{0.8, 0.0}, {0.05, 0.7}, {0.05, -0.7}};
-
 struct SimStep {
   double time = 0.0;  ///< s since the episode's reset
   BasePose robot;
@@ -74,11 +67,5 @@ class EpisodeSim {
 /// The base's speed scale and the action duration of `episode`, seeded from
 /// (seed, episode, "sim_bridge.actuation"): {scale, control period}.
 std::pair<double, double> draw_actuation(const scenario::Scenario& scenario, std::uint64_t seed, std::uint32_t episode);
-
-/// The oracle follower on ground truth: turn toward the person when it is more than
-/// `turn_threshold` rad off the heading, else walk when farther than `distance`, else
-/// turn toward it. An index into kPaperActions.
-int oracle_action(const BasePose& robot, const Eigen::Vector3d& person, double distance = 2.0,
-                  double turn_threshold = 0.25);
 
 }  // namespace follow::sim

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "follow_episode/pose.hpp"
 #include "follow_scenario/world.hpp"
 #include "sim_bridge/robot_model.hpp"
 
@@ -31,10 +32,9 @@ struct ContactEvent {
 };
 
 /// Planar pose of the base footprint.
-struct BasePose {
-  double x = 0.0, y = 0.0, yaw = 0.0;
-  Eigen::Isometry3d isometry() const;
-};
+using BasePose = episode::Pose2;
+/// The base footprint's frame in the world: X_WB.
+Eigen::Isometry3d isometry(const BasePose& pose);
 
 struct StepResult {
   BasePose pose;

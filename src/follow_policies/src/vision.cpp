@@ -1,13 +1,13 @@
-#include "orchestrator/vision.hpp"
+#include "follow_policies/vision.hpp"
 
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 #include <vector>
 
-#include "sim_bridge/episode_sim.hpp"
+#include "follow_policies/oracle.hpp"
 
-namespace follow::orchestrator {
+namespace follow::policies {
 
 namespace {
 // The HOG window is 64 x 128 with the person about 96 px of its 128 (the training crops'
@@ -60,7 +60,7 @@ int VisionFollower::action(const std::optional<Detection>& d) {
     last_distance_ = d->distance;
     lost_steps_ = 0;
     const Eigen::Vector3d person(d->distance * std::cos(d->bearing), d->distance * std::sin(d->bearing), 0.0);
-    return sim::oracle_action(sim::BasePose{0.0, 0.0, 0.0}, person);
+    return oracle_action(episode::Pose2{0.0, 0.0, 0.0}, person);
   }
   ++lost_steps_;
   if (last_bearing_ && lost_steps_ <= options_.lost_memory) {
@@ -77,4 +77,4 @@ void VisionFollower::reset() {
   lost_steps_ = 0;
 }
 
-}  // namespace follow::orchestrator
+}  // namespace follow::policies

@@ -1,6 +1,6 @@
-#include "follow_scenario/random.hpp"
+#include "follow_episode/random.hpp"
 
-namespace follow::scenario {
+namespace follow::episode {
 namespace {
 
 std::uint64_t splitmix64(std::uint64_t x) {
@@ -33,4 +33,4 @@ double uniform(std::mt19937_64& rng, double lo, double hi) {
   return lo + (hi - lo) * u;
 }
 
-}  // namespace follow::scenario
+}  // namespace follow::episode

@@ -1,15 +1,16 @@
 #pragma once
 // A teacher that keeps clear of walls and obstacles: the oracle follower on ground truth
-// (episode_sim.hpp), which knows nothing of obstacles, with a check of the way ahead on a
+// (oracle.hpp), which knows nothing of obstacles, with a check of the way ahead on a
 // plan view of the world's solids. Learning only: it labels the learner's steps.
 #include <Eigen/Core>
 #include <string>
 #include <vector>
 
 #include "follow_scenario/world.hpp"
-#include "sim_bridge/episode_sim.hpp"
+#include "follow_episode/pose.hpp"
+#include "follow_policies/oracle.hpp"
 
-namespace follow::sim {
+namespace follow::policies {
 
 /// The walls and obstacles of a world seen from above: boxes (by their yaw about z) and
 /// cylinders standing upright. The floor, and solids tilted out of upright, are left out.
@@ -53,7 +54,7 @@ struct SafeTeacherOptions {
 /// the person on a tie or where neither clears within half a turn. Or it is to turn toward
 /// a person farther than the following distance and less than 90 degrees off, whose way is
 /// blocked while the way ahead is clear: then walk on, past the obstacle.
-int safe_oracle_action(const BasePose& robot, const Eigen::Vector3d& person, const ClearanceMap& map,
+int safe_oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, const ClearanceMap& map,
                        const SafeTeacherOptions& options = {});
 
-}  // namespace follow::sim
+}  // namespace follow::policies

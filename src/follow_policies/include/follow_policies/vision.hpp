@@ -7,7 +7,7 @@
 #include <memory>
 #include <optional>
 
-namespace follow::orchestrator {
+namespace follow::policies {
 
 struct Detection {
   double bearing = 0.0;   ///< rad, positive to the left (ROS convention)
@@ -47,4 +47,4 @@ class VisionFollower {
   int lost_steps_ = 0;
 };
 
-}  // namespace follow::orchestrator
+}  // namespace follow::policies

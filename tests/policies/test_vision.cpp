@@ -1,6 +1,6 @@
 // The vision follower on frames the simulator renders: the person where the geometry puts
 // them, the detector's estimate of bearing and distance, and the controller on it.
-#include "orchestrator/vision.hpp"
+#include "follow_policies/vision.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include "sim_bridge/renderer.hpp"
 #include "sim_bridge/robot_model.hpp"
 
-namespace follow::orchestrator {
+namespace follow::policies {
 namespace {
 
 class Vision : public ::testing::Test {
@@ -87,4 +87,4 @@ TEST_F(Vision, TheControllerTurnsTowardThePersonAndSearchesWhereTheyWereLastSeen
 }
 
 }  // namespace
-}  // namespace follow::orchestrator
+}  // namespace follow::policies

@@ -3,9 +3,9 @@
 #include <cmath>
 #include <random>
 
-#include "sim_bridge/teacher.hpp"
+#include "follow_policies/clearance.hpp"
 
-namespace follow::sim {
+namespace follow::policies {
 namespace {
 
 scenario::Solid box(double x, double y, double sx, double sy, double yaw = 0.0) {
@@ -71,7 +71,7 @@ TEST(SafeTeacher, IsTheOracleWhereNothingIsInTheWay) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-5, 5), a(-M_PI, M_PI);
   for (int i = 0; i < 2000; ++i) {
-    const BasePose robot{u(rng), u(rng), a(rng)};
+    const episode::Pose2 robot{u(rng), u(rng), a(rng)};
     const Eigen::Vector3d person(u(rng), u(rng), 0);
     EXPECT_EQ(safe_oracle_action(robot, person, empty), oracle_action(robot, person));
     EXPECT_EQ(safe_oracle_action(robot, person, far), oracle_action(robot, person));
@@ -80,7 +80,7 @@ TEST(SafeTeacher, IsTheOracleWhereNothingIsInTheWay) {
 
 TEST(SafeTeacher, TurnsAwayFromAnObstacleAheadTheShorterWayRound) {
   // The person 4 m ahead; a box 0.6 m ahead, mostly right of the way.
-  const BasePose robot{0, 0, 0};
+  const episode::Pose2 robot{0, 0, 0};
   const Eigen::Vector3d person(4, 0, 0);
   ASSERT_EQ(oracle_action(robot, person), 0) << "the oracle walks into it";
   EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(1.0, -0.3, 0.4, 0.8)}))), 1);
@@ -93,7 +93,7 @@ TEST(SafeTeacher, TurnsAwayFromAnObstacleAheadTheShorterWayRound) {
 
 TEST(SafeTeacher, WalksOnPastAnObstacleThatBlocksTheWayToThePerson) {
   // Heading 0.5 rad left of the person, whose way is blocked by a box; the way ahead is clear.
-  const BasePose robot{0, 0, 0.5};
+  const episode::Pose2 robot{0, 0, 0.5};
   const Eigen::Vector3d person(4, 0, 0);
   ASSERT_EQ(oracle_action(robot, person), 2) << "the oracle turns back toward the box";
   EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(1.2, -0.2, 0.4, 0.4)}))), 0);
@@ -103,10 +103,10 @@ TEST(SafeTeacher, WalksOnPastAnObstacleThatBlocksTheWayToThePerson) {
 
 TEST(SafeTeacher, MovingAwayFromAWallItIsAlreadyTooCloseToIsAllowed) {
   // 0.3 m in front of a wall behind the robot, walking away from it toward the person.
-  const BasePose robot{0, 0, 0};
+  const episode::Pose2 robot{0, 0, 0};
   const Eigen::Vector3d person(4, 0, 0);
   EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(-0.4, 0, 0.2, 4)}))), 0);
 }
 
 }  // namespace
-}  // namespace follow::sim
+}  // namespace follow::policies

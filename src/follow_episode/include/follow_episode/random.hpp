@@ -6,7 +6,7 @@
 #include <random>
 #include <string_view>
 
-namespace follow::scenario {
+namespace follow::episode {
 
 /// A generator for `component` in `episode` of a run seeded with `seed`.
 std::mt19937_64 component_rng(std::uint64_t seed, std::uint32_t episode, std::string_view component);
@@ -14,4 +14,4 @@ std::mt19937_64 component_rng(std::uint64_t seed, std::uint32_t episode, std::st
 /// Uniform in [lo, hi] (lo when they are equal).
 double uniform(std::mt19937_64& rng, double lo, double hi);
 
-}  // namespace follow::scenario
+}  // namespace follow::episode

@@ -1,4 +1,4 @@
-#include "sim_bridge/teacher.hpp"
+#include "follow_policies/clearance.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include <map>
 #include <stdexcept>
 
-namespace follow::sim {
+namespace follow::policies {
 
 ClearanceMap::ClearanceMap(const scenario::World& world) {
   for (const auto& s : world.solids) {
@@ -73,7 +73,7 @@ bool way_clear(const ClearanceMap& map, double x, double y, double yaw, const Sa
 
 }  // namespace
 
-int safe_oracle_action(const BasePose& robot, const Eigen::Vector3d& person, const ClearanceMap& map,
+int safe_oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, const ClearanceMap& map,
                        const SafeTeacherOptions& o) {
   const int wanted = oracle_action(robot, person, o.follow_distance, o.turn_threshold);
   const double dx = person.x() - robot.x, dy = person.y() - robot.y;
@@ -101,4 +101,4 @@ int safe_oracle_action(const BasePose& robot, const Eigen::Vector3d& person, con
   return bearing >= 0 ? 1 : 2;
 }
 
-}  // namespace follow::sim
+}  // namespace follow::policies

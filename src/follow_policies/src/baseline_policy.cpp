@@ -29,10 +29,11 @@
 #include "follow_dds/waiter.hpp"
 #include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
-#include "follow_scenario/random.hpp"
-#include "orchestrator/vision.hpp"
-#include "sim_bridge/episode_sim.hpp"
-#include "sim_bridge/teacher.hpp"
+#include "follow_episode/actions.hpp"
+#include "follow_episode/random.hpp"
+#include "follow_policies/clearance.hpp"
+#include "follow_policies/oracle.hpp"
+#include "follow_policies/vision.hpp"
 
 namespace {
 
@@ -41,8 +42,8 @@ using namespace std::chrono_literals;
 
 struct Env {
   std::unique_ptr<follow::node::EnvLink> link;
-  std::unique_ptr<follow::orchestrator::VisionFollower> vision;
-  std::optional<follow::sim::ClearanceMap> map;  // safe-oracle: its world's walls and obstacles
+  std::unique_ptr<follow::policies::VisionFollower> vision;
+  std::optional<follow::policies::ClearanceMap> map;  // safe-oracle: its world's walls and obstacles
   std::mt19937_64 rng;
 };
 
@@ -54,8 +55,8 @@ class BaselinePolicy {
       : kind_(std::move(kind)) {
     if (!episode_log.empty()) log_ = std::make_unique<follow::node::EpisodeLog>(episode_log);
     if (kind_ == "replay") replay_ = follow::node::read_episode_log(actions);
-    std::vector<follow::sim::ClearanceMap> maps;
-    if (kind_ == "safe-oracle") maps = follow::sim::load_clearance_maps(worlds, namespaces.size(), "--world");
+    std::vector<follow::policies::ClearanceMap> maps;
+    if (kind_ == "safe-oracle") maps = follow::policies::load_clearance_maps(worlds, namespaces.size(), "--world");
     for (const auto& ns : namespaces) {
       Env e;
       // The vision follower sees the camera alone; the oracle reads the ground truth.
@@ -63,7 +64,7 @@ class BaselinePolicy {
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", truth});
       if (!maps.empty()) e.map.emplace(std::move(maps[envs_.size()]));
       if (kind_ == "vision")
-        e.vision = std::make_unique<follow::orchestrator::VisionFollower>(follow::orchestrator::VisionOptions{hfov});
+        e.vision = std::make_unique<follow::policies::VisionFollower>(follow::policies::VisionOptions{hfov});
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
     }
@@ -89,19 +90,17 @@ class BaselinePolicy {
     }
     if (s.episode != e.link->episode() || s.attempt != e.link->attempt()) return;  // not this episode's
     if (s.step == 0) {  // a new episode: its own random stream
-      e.rng = follow::scenario::component_rng(s.seed, s.episode * 1000u + s.attempt, "policy.random");
+      e.rng = follow::episode::component_rng(s.seed, s.episode * 1000u + s.attempt, "policy.random");
       if (e.vision) e.vision->reset();
     }
     int a = 0;
     if (kind_ == "oracle") {
-      a = follow::sim::oracle_action({s.robot->x, s.robot->y, s.robot->yaw},
-                                     Eigen::Vector3d(s.person->x, s.person->y, 0.0));
+      a = follow::policies::oracle_action(*s.robot, Eigen::Vector3d(s.person->x, s.person->y, 0.0));
     } else if (e.map) {
-      a = follow::sim::safe_oracle_action({s.robot->x, s.robot->y, s.robot->yaw},
-                                          Eigen::Vector3d(s.person->x, s.person->y, 0.0), *e.map);
+      a = follow::policies::safe_oracle_action(*s.robot, Eigen::Vector3d(s.person->x, s.person->y, 0.0), *e.map);
     } else if (e.vision) {
-      const auto d = e.vision->detect(s.image.data().data(), static_cast<int>(s.image.width()),
-                                      static_cast<int>(s.image.height()));
+      const auto d = e.vision->detect(s.image.rgb.data(), static_cast<int>(s.image.width),
+                                      static_cast<int>(s.image.height));
       a = e.vision->action(d);
       if (std::getenv("FOLLOW_POLICY_TRACE"))
         std::fprintf(stderr, "%s t=%lld step=%u person %s bearing=%.2f distance=%.2f score=%.2f action=%d\n",
@@ -122,7 +121,7 @@ class BaselinePolicy {
     } else {
       a = static_cast<int>(e.rng() % 3);
     }
-    e.link->act(follow::sim::kPaperActions[a].linear, follow::sim::kPaperActions[a].angular, a);
+    e.link->act(follow::episode::kPaperActions[a].linear, follow::episode::kPaperActions[a].angular, a);
     if (std::getenv("FOLLOW_POLICY_TRACE") && s.robot)
       std::fprintf(stderr, "%s t=%lld robot=(%.3f,%.3f,%.3f) person=(%.3f,%.3f) action=%d\n",
                    e.link->ros_namespace().c_str(), static_cast<long long>(s.time_ns), s.robot->x, s.robot->y,

@@ -3,14 +3,14 @@
 //   train: synchronous batched A2C. Each step waits for the next frame of every
 //          environment, runs one batched forward pass, samples the actions and publishes
 //          them; every T steps it updates from the rollout. Checkpoints (weights, optimizer,
-//          counters, sampling RNG) go to --out atomically every K episodes and at exit,
+//          counters) go to --out atomically every K episodes and at exit,
 //          with the policy file beside them.
 //   eval:  loads a policy file and acts on each environment as its frame arrives, greedy
 //          unless --sample; no optimizer in memory.
 // The LSTM state of an environment is reset at the first step of each of its episodes.
-#include <CLI/CLI.hpp>
-#include <malloc.h>
-
+// Every draw (a sampled action, the teacher taking over) comes from a stream of that
+// episode's own, seeded from the RESET's seed and the episode's index: an episode draws
+// the same numbers whichever environment runs it and whatever runs beside it.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -22,37 +22,28 @@
 #include <optional>
 #include <sstream>
 
+#include "agent_node.hpp"
+
 #include "a2c_agent/a2c.hpp"
 #include "a2c_agent/returns.hpp"
 #include "follow_dds/participant.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
-#include "sim_bridge/episode_sim.hpp"
-#include "sim_bridge/teacher.hpp"
+#include "follow_episode/actions.hpp"
+#include "follow_episode/outcome.hpp"
+#include "follow_episode/random.hpp"
+#include "follow_policies/clearance.hpp"
+#include "follow_policies/oracle.hpp"
 
 namespace {
 
+using follow::a2c::Options;
 namespace fs = std::filesystem;
 namespace a2c = follow::a2c;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-struct Options {
-  std::string mode = "train";
-  std::string out;       // train: checkpoints and train_log.csv
-  std::string policy;    // eval: the policy file
-  std::string resume;    // train: a checkpoint to go on from
-  std::string episode_log;  // append each finished episode's record here
-  bool sample = false;   // eval: sample instead of greedy
-  std::uint64_t seed = 1;
-  int checkpoint_every = 50;
-  a2c::A2CConfig config;
-  // train: the world of each environment (one for all, or one per namespace); with them
-  // the teacher keeps clear of their walls and obstacles
-  std::vector<std::string> teacher_worlds;
-  follow::sim::SafeTeacherOptions safe_teacher;
-};
 
 struct EnvSlot {
   std::unique_ptr<follow::node::EnvLink> link;
@@ -60,48 +51,49 @@ struct EnvSlot {
   std::optional<std::size_t> transition;          // rollout index awaiting its reward
   bool start = true;                              // the ready frame starts an episode
   double episode_return = 0.0;
-  std::optional<follow::sim::ClearanceMap> map;   // its world, for a teacher that keeps clear
+  std::optional<follow::policies::ClearanceMap> map;  // its world, for a teacher that keeps clear
+  std::mt19937_64 actions;  // the running episode's draws of sampled actions...
+  std::mt19937_64 drive;    // ...and of the teacher taking over
 };
 
 // The episode ended with this step, by the robot touching a wall, an obstacle or the person.
 bool collision_ended(const follow::node::PolicyStep& step) {
-  namespace R = follow_msgs::msg::StepReward_Constants;
-  return step.status == R::FAILURE && (step.cause == R::CAUSE_COLLISION_WALL || step.cause == R::CAUSE_COLLISION_OBSTACLE ||
-                                       step.cause == R::CAUSE_COLLISION_PERSON);
+  namespace e = follow::episode;
+  return step.status == static_cast<std::uint8_t>(e::Status::kFailure) &&
+         e::is_collision(static_cast<e::Cause>(step.cause));
 }
 
 class Agent {
  public:
   Agent(follow::dds::Participant& p, const std::vector<std::string>& namespaces, Options o)
-      : options_(std::move(o)), rng_(options_.seed) {
+      : options_(std::move(o)) {
     for (const auto& ns : namespaces) {
       EnvSlot e;
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", ground_truth()});
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
     }
-    if (!options_.teacher_worlds.empty()) {
-      auto maps = follow::sim::load_clearance_maps(options_.teacher_worlds, envs_.size(), "--teacher-world");
+    if (!options_.training.teacher_worlds.empty()) {
+      auto maps = follow::policies::load_clearance_maps(options_.training.teacher_worlds, envs_.size(), "--teacher-world");
       for (std::size_t k = 0; k < envs_.size(); ++k) envs_[k].map.emplace(std::move(maps[k]));
     }
     const auto n = static_cast<std::int64_t>(envs_.size());
     if (!options_.episode_log.empty()) episode_log_ = std::make_unique<follow::node::EpisodeLog>(options_.episode_log);
-    torch::manual_seed(options_.seed);
+    torch::manual_seed(options_.training.seed);
     if (options_.mode == "eval") {
       net_ = a2c::load_policy(options_.policy);
     } else {
-      learner_ = std::make_unique<a2c::Learner>(a2c::A2CNet(a2c::NetConfig{}), options_.config);
+      learner_ = std::make_unique<a2c::Learner>(a2c::A2CNet(a2c::NetConfig{}), options_.training.a2c);
       net_ = learner_->net();
-      if (!options_.resume.empty()) {
-        state_ = a2c::load_checkpoint(*learner_, options_.resume);
-        if (!state_.rng.empty()) std::istringstream(state_.rng) >> rng_;
+      if (!options_.training.resume.empty()) {
+        state_ = a2c::load_checkpoint(*learner_, options_.training.resume);
         std::fprintf(stderr, "a2c_agent: resumed %s: %llu episodes, %llu steps, %llu updates\n",
-                     options_.resume.c_str(), static_cast<unsigned long long>(state_.episodes),
+                     options_.training.resume.c_str(), static_cast<unsigned long long>(state_.episodes),
                      static_cast<unsigned long long>(state_.env_steps), static_cast<unsigned long long>(state_.updates));
         steps_at_start_ = state_.env_steps;  // steps/s counts this process's steps
       }
       const auto& c = net_->config();
-      rollout_ = std::make_unique<a2c::Rollout>(options_.config.rollout, n, c.height, c.width);
+      rollout_ = std::make_unique<a2c::Rollout>(options_.training.a2c.rollout, n, c.height, c.width);
       fs::create_directories(options_.out);
       log_.open(fs::path(options_.out) / "train_log.csv", std::ios::app);
       if (log_.tellp() == 0)
@@ -142,10 +134,10 @@ class Agent {
   void receive(std::size_t k, follow::node::PolicyStep step) {
     EnvSlot& e = envs_[k];
     const auto& c = net_->config();
-    if (step.image.height() != static_cast<std::uint32_t>(c.height) ||
-        step.image.width() != static_cast<std::uint32_t>(c.width))
-      throw std::runtime_error("frames on " + e.link->ros_namespace() + " are " + std::to_string(step.image.width()) +
-                               "x" + std::to_string(step.image.height()) + ", the policy's network takes " +
+    if (step.image.height != static_cast<std::uint32_t>(c.height) ||
+        step.image.width != static_cast<std::uint32_t>(c.width))
+      throw std::runtime_error("frames on " + e.link->ros_namespace() + " are " + std::to_string(step.image.width) +
+                               "x" + std::to_string(step.image.height) + ", the policy's network takes " +
                                std::to_string(c.width) + "x" + std::to_string(c.height));
     const bool first = step.step == 0;
     if (e.transition) {
@@ -153,7 +145,7 @@ class Agent {
       // (a node failed): it ends there with no reward.
       const std::size_t i = *e.transition;
       if (learner_) {
-        const auto& cfg = options_.config;
+        const auto& cfg = options_.training.a2c;
         rollout_->rewards[i] =
             first ? 0.0f
                   : follow::a2c::learning_reward(step.reward, collision_ended(step), cfg.reward_floor,
@@ -165,6 +157,8 @@ class Agent {
     if (first) {
       e.start = true;
       e.episode_return = 0.0;
+      e.actions = follow::episode::component_rng(step.seed, step.episode, "a2c_agent.actions");
+      e.drive = follow::episode::component_rng(step.seed, step.episode, "a2c_agent.teacher_drive");
     } else {
       e.episode_return += step.reward;
     }
@@ -173,7 +167,7 @@ class Agent {
       ++state_.episodes;
       recent_.push_back(e.episode_return);
       if (recent_.size() > 20) recent_.pop_front();
-      if (learner_ && options_.checkpoint_every > 0 && state_.episodes % options_.checkpoint_every == 0) checkpoint();
+      if (learner_ && options_.training.checkpoint_every > 0 && state_.episodes % options_.training.checkpoint_every == 0) checkpoint();
       e.ready.reset();
       return;
     }
@@ -195,7 +189,7 @@ class Agent {
     for (std::int64_t j = 0; j < n; ++j) {
       EnvSlot& e = envs_[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
       std::memcpy(frames.data_ptr<std::uint8_t>() + static_cast<std::size_t>(j) * frame_bytes,
-                  e.ready->image.data().data(), frame_bytes);
+                  e.ready->image.rgb.data(), frame_bytes);
       starts[j] = e.start;
     }
     const torch::Tensor index = torch::tensor(idx, torch::kInt64);
@@ -212,10 +206,10 @@ class Agent {
     lstm_.h.index_copy_(0, index, out.state.h);
     lstm_.c.index_copy_(0, index, out.state.c);
     const bool greedy = !learner_ && !options_.sample;
-    const double drive = learner_ ? a2c::teacher_drive_probability(options_.config, state_.env_steps) : 0.0;
+    const double drive = learner_ ? a2c::teacher_drive_probability(options_.training.a2c, state_.env_steps) : 0.0;
     for (std::int64_t j = 0; j < n; ++j) {
       EnvSlot& e = envs_[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
-      int a = a2c::choose_action(out.logits[j], greedy, rng_);
+      int a = a2c::choose_action(out.logits[j], greedy, e.actions);
       if (learner_) {
         const std::int64_t i = row_ * n + j;
         rollout_->frames[row_][j].copy_(frames[j]);
@@ -223,7 +217,7 @@ class Agent {
         if (ground_truth()) label(i, *e.ready, e.map ? &*e.map : nullptr);
         // DAgger's mixture: the teacher's action in place of the learner's draw, where it has one.
         const bool driven = drive > 0.0 && rollout_->aux_known.data_ptr<float>()[i] > 0.0f &&
-                            std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < drive;
+                            follow::episode::uniform(e.drive, 0.0, 1.0) < drive;
         if (driven) a = static_cast<int>(rollout_->teacher_actions.data_ptr<std::int64_t>()[i]);
         rollout_->own.data_ptr<float>()[i] = driven ? 0.0f : 1.0f;
         rollout_->actions[row_][j] = a;
@@ -231,7 +225,7 @@ class Agent {
       }
       e.start = false;
       e.ready.reset();
-      e.link->act(follow::sim::kPaperActions[a].linear, follow::sim::kPaperActions[a].angular, a);
+      e.link->act(follow::episode::kPaperActions[a].linear, follow::episode::kPaperActions[a].angular, a);
       ++state_.env_steps;
     }
     if (learner_) ++row_;
@@ -239,22 +233,27 @@ class Agent {
 
   // The auxiliary and teacher losses are learnt from the simulator's ground truth
   // (odometry and the person's pose); the policy itself sees frames only.
+  follow::policies::SafeTeacherOptions safe_teacher() const {
+    follow::policies::SafeTeacherOptions t;
+    t.clearance = options_.training.teacher_clearance;
+    return t;
+  }
+
   bool ground_truth() const {
-    return options_.mode == "train" && (options_.config.aux_coef > 0.0f || options_.config.teacher_coef > 0.0f);
+    return options_.mode == "train" && (options_.training.a2c.aux_coef > 0.0f || options_.training.a2c.teacher_coef > 0.0f);
   }
 
   // The labels of rollout entry i (time-major), where the step came with the ground truth.
-  void label(std::int64_t i, const follow::node::PolicyStep& step, const follow::sim::ClearanceMap* map) {
+  void label(std::int64_t i, const follow::node::PolicyStep& step, const follow::policies::ClearanceMap* map) {
     const auto& robot = step.robot;
     const auto& person = step.person;
     rollout_->aux_known.data_ptr<float>()[i] = robot && person ? 1.0f : 0.0f;
     if (!robot || !person) return;
     const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
     std::copy(t.begin(), t.end(), rollout_->aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
-    const follow::sim::BasePose pose{robot->x, robot->y, robot->yaw};
     const Eigen::Vector3d at(person->x, person->y, 0.0);
-    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] =
-        map ? follow::sim::safe_oracle_action(pose, at, *map, options_.safe_teacher) : follow::sim::oracle_action(pose, at);
+    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] = map ? follow::policies::safe_oracle_action(*robot, at, *map, safe_teacher())
+                                                                : follow::policies::oracle_action(*robot, at);
   }
 
   void update(const torch::Tensor& obs, const a2c::LstmState& s) {
@@ -285,9 +284,6 @@ class Agent {
   }
 
   void checkpoint() {
-    std::ostringstream rng;
-    rng << rng_;
-    state_.rng = rng.str();
     const fs::path dir(options_.out);
     a2c::save_checkpoint(*learner_, state_, (dir / "latest.pt").string());
     {  // the counters, readable without LibTorch (the orchestrator resumes its numbering)
@@ -305,7 +301,6 @@ class Agent {
   }
 
   Options options_;
-  std::mt19937_64 rng_;
   follow::dds::Waiter waiter_;
   std::vector<EnvSlot> envs_;
   a2c::A2CNet net_{nullptr};
@@ -325,150 +320,11 @@ class Agent {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  // LibTorch with glibc's defaults hands big tensors back to the OS and faults them in
-  // again on every use (3-8x slower updates): keep them.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  CLI::App app{"a2c_agent: the conv-LSTM actor-critic of the paper, trained by A2C over DDS"};
-  Options o;
-  std::string transport = "default";
-  std::vector<std::string> namespaces;
-  std::optional<int> domain;
-  int threads = 2;
-  app.add_option("--mode", o.mode, "train | eval")->capture_default_str()->check(CLI::IsMember({"train", "eval"}));
-  app.add_option("--namespace", namespaces, "ROS namespace of each environment served (default: /)")->delimiter(',');
-  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
-  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
-  app.add_option("--out", o.out, "train: folder for checkpoints, policy files and train_log.csv");
-  app.add_option("--policy", o.policy, "eval: the policy file to act with");
-  app.add_option("--resume", o.resume, "train: a checkpoint to go on from");
-  app.add_option("--episode-log", o.episode_log, "append each finished episode's record (hash, actions) here");
-  bool check = false;
-  app.add_flag("--check", check, "eval: load the policy file, say what it holds, and exit");
-  std::string export_half;
-  app.add_option("--export-half", export_half,
-                 "eval: write the --policy file again with 16-bit weights (half the size) here, and exit");
-  app.add_flag("--sample", o.sample, "eval: sample actions instead of taking the most likely");
-  app.add_option("--seed", o.seed, "initial weights and action sampling")->capture_default_str();
-  app.add_option("--checkpoint-every", o.checkpoint_every, "episodes between checkpoints")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--rollout", o.config.rollout, "steps per environment between updates")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 10000));
-  app.add_option("--lr", o.config.learning_rate, "Adam learning rate")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--gamma", o.config.gamma, "discount")->capture_default_str()->check(CLI::Range(0.0, 1.0));
-  app.add_option("--entropy", o.config.entropy_coef, "entropy bonus")->capture_default_str()->check(CLI::Range(0.0, 10.0));
-  app.add_option("--value-coef", o.config.value_coef, "value loss weight")->capture_default_str()->check(CLI::Range(0.0, 100.0));
-  app.add_option("--max-grad-norm", o.config.max_grad_norm, "gradient norm clip")->capture_default_str()->check(CLI::PositiveNumber);
-  app.add_option("--reward-scale", o.config.reward_scale, "rewards are multiplied by this for learning")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--reward-floor", o.config.reward_floor, "learning only: Eq. 1 rewards below this count as this (default: none)");
-  app.add_option("--collision-penalty", o.config.collision_penalty,
-                 "learning only: subtracted on the last step of an episode a collision ended")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1e6));
-  app.add_option("--critic-warmup", o.config.critic_warmup,
-                 "the first N updates train the critic head alone (for a fine-tune on a new task)")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 1000000));
-  app.add_option("--aux-coef", o.config.aux_coef,
-                 "learning only: weight of an auxiliary loss predicting the person's relative pose from "
-                 "the frames (0: none, the paper's)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
-  app.add_option("--teacher-coef", o.config.teacher_coef,
-                 "learning only: weight of a cross-entropy to the oracle follower's action on the ground truth, "
-                 "at the steps the agent visits (0: none, the paper's)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
-  std::vector<std::uint64_t> decay;
-  app.add_option("--teacher-decay", decay,
-                 "learning only: START END, environment steps over which the teacher's weight falls "
-                 "linearly to 0 (default: constant)")
-      ->expected(2)
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--pg-coef", o.config.pg_coef,
-                 "weight of the policy-gradient term (1: the paper's; 0 with a teacher: imitation alone)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 100.0));
-  std::vector<double> drive;
-  app.add_option("--teacher-drive", drive,
-                 "learning only: P END, the probability that the teacher's action is taken in place of the "
-                 "learner's, falling linearly from P to 0 at END environment steps (default: never)")
-      ->expected(2);
-  app.add_option("--teacher-world", o.teacher_worlds,
-                 "learning only: the world file of each environment (one for all, or one per namespace); the "
-                 "teacher then keeps clear of its walls and obstacles")
-      ->delimiter(',')
-      ->check(CLI::ExistingFile);
-  app.add_option("--teacher-clearance", o.safe_teacher.clearance,
-                 "m from the robot's centre the teacher keeps from walls and obstacles")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 5.0));
-  app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
-  CLI11_PARSE(app, argc, argv);
-  if (!decay.empty()) {
-    if (decay[1] <= decay[0]) {
-      std::fprintf(stderr, "a2c_agent: --teacher-decay %ju %ju: END must be past START\n",
-                   static_cast<std::uintmax_t>(decay[0]), static_cast<std::uintmax_t>(decay[1]));
-      return 2;
-    }
-    o.config.teacher_decay_start = decay[0];
-    o.config.teacher_decay_end = decay[1];
-  }
-  if (!drive.empty()) {
-    if (!(drive[0] >= 0.0 && drive[0] <= 1.0) || !(drive[1] >= 1.0 && drive[1] <= 1e12)) {
-      std::fprintf(stderr, "a2c_agent: --teacher-drive %g %g: P must be in [0, 1] and END at least 1 step\n", drive[0],
-                   drive[1]);
-      return 2;
-    }
-    o.config.teacher_drive = drive[0];
-    o.config.teacher_drive_end = static_cast<std::uint64_t>(drive[1]);
-  }
-  if ((o.config.teacher_drive > 0.0 || o.config.pg_coef == 0.0f) && o.config.teacher_coef <= 0.0f) {
-    std::fprintf(stderr, "a2c_agent: %s needs a teacher (--teacher-coef > 0)\n",
-                 o.config.teacher_drive > 0.0 ? "--teacher-drive" : "--pg-coef 0");
-    return 2;
-  }
-  if (namespaces.empty()) namespaces.push_back("/");
-  if (o.mode == "eval" && o.policy.empty()) {
-    std::fprintf(stderr, "a2c_agent: --mode eval needs --policy FILE\n");
-    return 2;
-  }
-  if (o.mode == "train" && o.out.empty()) {
-    std::fprintf(stderr, "a2c_agent: --mode train needs --out DIR\n");
-    return 2;
-  }
-  if (check || !export_half.empty()) {
-    try {
-      auto net = follow::a2c::load_policy(o.policy);
-      std::printf("%s: %s\n", o.policy.c_str(), net->describe().c_str());
-      if (!export_half.empty()) {
-        follow::a2c::save_policy(net, export_half, true);
-        std::printf("%s: %ju bytes, 16-bit weights\n", export_half.c_str(),
-                    static_cast<std::uintmax_t>(std::filesystem::file_size(export_half)));
-      }
-      return 0;
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "a2c_agent: %s\n", e.what());
-      return 1;
-    }
-  }
-  try {
-    torch::set_num_threads(threads);
-    follow::dds::ParticipantOptions participant;
-    participant.name = "a2c_agent";
-    participant.domain_id = domain;
-    participant.transport = follow::dds::parse_transport_profile(transport);
-    follow::node::install_shutdown_handlers();
-    follow::dds::Participant p(participant);
-    Agent agent(p, namespaces, o);
-    return agent.spin();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "a2c_agent: %s\n", e.what());
-    return 1;
-  }
+namespace follow::a2c {
+
+int run_agent(dds::Participant& participant, const std::vector<std::string>& namespaces, const Options& options) {
+  Agent agent(participant, namespaces, options);
+  return agent.spin();
 }
+
+}  // namespace follow::a2c

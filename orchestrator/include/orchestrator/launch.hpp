@@ -1,0 +1,71 @@
+#pragma once
+// What a run launches, before anything runs: the executables, the DDS domain, and the
+// plan of node processes (their names, logs and command lines) for a scenario or a mix.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "follow_scenario/scenario.hpp"
+
+namespace follow::orchestrator {
+
+/// A node executable: beside ours in colcon's isolated install, else on PATH. Throws
+/// naming it when neither has it.
+std::string find_executable(const std::string& package, const std::string& name);
+
+/// The policy `eval` runs when none is named: the one a2c_agent installs.
+std::string shipped_policy();
+inline constexpr const char* kShippedPolicyName = "follow_a2c.pt";
+
+/// A DDS domain of our own: ROS_DOMAIN_ID when the user set it, else the first id in
+/// 100..199 whose lock file no other run holds (held until this process exits).
+int claim_domain();
+
+/// `git rev-parse --short HEAD` of the source tree, "unknown" without git.
+std::string git_revision();
+
+/// The last non-empty line of a log file (what a node said as it died).
+std::string last_line(const std::string& path);
+
+/// `flag value` at the end of a command line, in place of any earlier value of `flag`.
+void set_option(std::vector<std::string>& argv, const std::string& flag, const std::string& value);
+
+/// Exits quietly with status 2 when a2c_agent cannot load `file` as a policy (it says
+/// why on stderr): a file that is not a policy fails before anything is spawned.
+void check_policy_file(const std::string& file);
+
+/// Environment k of a mix of scenarios runs the (k mod n)th.
+const scenario::Scenario* scenario_of_env(const std::vector<const scenario::Scenario*>& mix, int k);
+/// The world file of each of `envs` environments of a mix, comma-separated, in order.
+std::string world_files(const std::vector<const scenario::Scenario*>& mix, int envs);
+/// "a+b" for a mix, the scenario's own name alone.
+std::string mix_name(const std::vector<const scenario::Scenario*>& mix);
+/// Why scenario `b` cannot train in one mix with `a` ("" when it can): the environments
+/// of a run share one judge's settings, one learner's control period.
+std::string mix_mismatch(const scenario::Scenario& a, const scenario::Scenario& b);
+
+/// What drives the environments.
+struct PolicyPlan {
+  std::string kind;         ///< oracle | safe-oracle | vision | random (baseline_policy)
+  std::string policy_file;  ///< a learned policy (a2c_agent --mode eval)
+  bool sample = false;
+  std::string replay_actions;  ///< an episode log to play (baseline_policy --kind replay)
+  std::string agent_config;    ///< training: the options file (a2c_agent --mode train)
+};
+
+/// One node process of a run.
+struct NodeSpec {
+  std::string name;  ///< as it reports itself in NodeStatus
+  std::string log;   ///< its log file, in the run directory's logs/
+  std::vector<std::string> argv;
+};
+
+/// Every node of a run into `dir`: per environment k (namespace /envK) its sim_bridge,
+/// actor_driver and reward_monitor, in that order, then the one policy that serves them
+/// all. Environment k's nodes are 3k..3k+2; the policy is last.
+std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs,
+                                 const std::filesystem::path& dir, int domain, double realtime,
+                                 const PolicyPlan& policy);
+
+}  // namespace follow::orchestrator

@@ -1,0 +1,67 @@
+#pragma once
+// The run directory's files, one reader and one writer each (nlohmann-json): config.json
+// (what was run), throughput.json, run_log.jsonl (retries, restarts, episodes), and the
+// agent's counters beside its checkpoint. A file that is missing, not JSON, or lacks a
+// key fails with one line naming the file (and the line of a JSON-lines file).
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "follow_episode/params.hpp"
+
+namespace follow::orchestrator {
+
+/// config.json: what a run ran. A mix: `scenario` is its name ("a+b"), `scenario_file`
+/// and `world` the first scenario's (the clip's episode ran in it), `mix` every file in
+/// the order environments were dealt.
+struct RunConfig {
+  std::string scenario, scenario_file, world, policy;
+  int episodes = 0;
+  int envs = 1;
+  std::uint64_t seed = 0;
+  double control_period = 0.5;
+  double realtime = 0.0;
+  int domain = 0;
+  episode::RewardParams reward;
+  episode::TerminationParams termination;
+  std::vector<std::string> mix;
+  std::string agent_config;  ///< the training options file, for a training run
+  std::string git_revision = "unknown";
+  std::string version = "0.1.0";
+};
+
+void write_config(const std::filesystem::path& dir, const RunConfig& c);
+RunConfig read_config(const std::filesystem::path& dir);
+
+/// throughput.json: environment steps per second over the episodes of a run.
+void write_throughput(const std::filesystem::path& dir, int envs, std::size_t episodes, long steps, double seconds);
+double read_steps_per_second(const std::filesystem::path& dir);
+
+/// run_log.jsonl: one JSON object a line, flushed as it is written.
+class RunLog {
+ public:
+  explicit RunLog(const std::filesystem::path& file);
+  void retry(const std::string& env, std::uint32_t episode, std::uint32_t attempt, const std::string& node,
+             const std::string& reason);
+  void restart(const std::string& node, const std::string& reason);
+  void episode(const std::string& env, std::uint32_t episode, std::uint32_t attempt, std::uint32_t length, bool failed,
+               double accumulated_reward);
+
+ private:
+  void write(const std::string& line);
+  std::ofstream out_;
+};
+
+/// The episodes a run ran again: the retry events in its run_log.jsonl (0 without one).
+int count_retries(const std::string& run_log);
+
+/// The episodes a training checkpoint has seen, from the counters the agent writes beside
+/// it (CHECKPOINT with .json for .pt).
+std::uint32_t checkpoint_episodes(const std::string& checkpoint);
+
+/// The whole of a text file; throws naming it when it cannot be read.
+std::string read_text(const std::filesystem::path& file);
+
+}  // namespace follow::orchestrator

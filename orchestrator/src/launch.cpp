@@ -1,0 +1,181 @@
+#include "orchestrator/launch.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "follow_dds/domain.hpp"
+#include "follow_dds/process.hpp"
+#include "sim_bridge/robot_model.hpp"
+
+namespace follow::orchestrator {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::string find_executable(const std::string& package, const std::string& name) {
+  const fs::path sibling = fs::path(proc::executable_dir()) / ".." / ".." / package / "bin" / name;
+  if (access(sibling.c_str(), X_OK) == 0) return fs::weakly_canonical(sibling).string();
+  if (const char* path = std::getenv("PATH")) {
+    std::stringstream s(path);
+    std::string dir;
+    while (std::getline(s, dir, ':'))
+      if (access((fs::path(dir) / name).c_str(), X_OK) == 0) return (fs::path(dir) / name).string();
+  }
+  throw std::runtime_error("cannot find the node executable '" + name +
+                           "' (build the workspace and source install/setup.bash)");
+}
+
+std::string shipped_policy() {
+  const fs::path p = fs::path(proc::executable_dir()) / ".." / ".." / "a2c_agent" / "share" / "a2c_agent" / "policy" /
+                     kShippedPolicyName;
+  if (!fs::is_regular_file(p))
+    throw std::runtime_error("the shipped policy " + p.string() +
+                             " is not installed (build a2c_agent), or name one with --policy");
+  return fs::weakly_canonical(p).string();
+}
+
+int claim_domain() {
+  if (const char* env = std::getenv("ROS_DOMAIN_ID"); env != nullptr && *env != '\0')
+    return dds::parse_domain_id(env, "ROS_DOMAIN_ID");
+  for (int id = 100; id < 200; ++id) {
+    const std::string lock = "/tmp/follow_domain_" + std::to_string(id) + ".lock";
+    const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd >= 0 && ::flock(fd, LOCK_EX | LOCK_NB) == 0) return id;  // fd stays open: the lock is ours
+    if (fd >= 0) ::close(fd);
+  }
+  throw std::runtime_error("no free DDS domain in 100..199 (more than 100 runs at once?); set ROS_DOMAIN_ID");
+}
+
+std::string git_revision() {
+  proc::SpawnOptions o;
+  o.capture_stdout = true;
+  try {
+    proc::Child git({"git", "-C", FOLLOW_SOURCE_DIR, "rev-parse", "--short", "HEAD"}, o);
+    std::string out = git.read_output(5s);
+    git.wait_for(5s);
+    while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+    return out.empty() ? "unknown" : out;
+  } catch (const std::exception&) {
+    return "unknown";
+  }
+}
+
+std::string last_line(const std::string& path) {
+  std::ifstream in(path);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last.empty() ? "nothing in its log" : last;
+}
+
+void set_option(std::vector<std::string>& argv, const std::string& flag, const std::string& value) {
+  if (auto it = std::find(argv.begin(), argv.end(), flag); it != argv.end()) argv.erase(it, it + 2);
+  argv.insert(argv.end(), {flag, value});
+}
+
+void check_policy_file(const std::string& file) {
+  proc::SpawnOptions o;
+  o.capture_stdout = true;
+  proc::Child check({find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--check", "--policy", file}, o);
+  check.read_output(60s);
+  const auto st = check.wait_for(60s);
+  if (!st || !st->ok()) std::exit(2);  // a2c_agent said what is wrong on stderr
+}
+
+const scenario::Scenario* scenario_of_env(const std::vector<const scenario::Scenario*>& mix, int k) {
+  return mix[static_cast<std::size_t>(k) % mix.size()];
+}
+
+std::string world_files(const std::vector<const scenario::Scenario*>& mix, int envs) {
+  std::string worlds;
+  for (int k = 0; k < envs; ++k) worlds += (k ? "," : "") + scenario_of_env(mix, k)->world.file;
+  return worlds;
+}
+
+std::string mix_name(const std::vector<const scenario::Scenario*>& mix) {
+  std::string n;
+  for (const auto* s : mix) n += (n.empty() ? "" : "+") + s->name;
+  return n;
+}
+
+std::string mix_mismatch(const scenario::Scenario& a, const scenario::Scenario& b) {
+
+  if (a.control_period != b.control_period)
+    return b.name + "'s control period differs (" + std::to_string(b.control_period) + " s, not " +
+           std::to_string(a.control_period) + " s)";
+  if (!(a.reward == b.reward)) return b.name + "'s reward differs";
+  if (!same_rules(a.termination, b.termination)) return b.name + "'s termination differs";
+  return "";
+}
+
+namespace {
+
+std::string exact(double v) {  // std::to_string would print 1e-7 as 0.000000
+  char b[32];
+  std::snprintf(b, sizeof b, "%.17g", v);
+  return b;
+}
+
+}  // namespace
+
+std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs, const fs::path& dir,
+                                 int domain, double realtime, const PolicyPlan& policy) {
+  const scenario::Scenario& first = *mix.front();
+  // The field of view the URDF gives the camera, for the judge and the vision follower.
+  const std::string hfov_deg = exact(sim::load_robot_model(FOLLOW_DEFAULT_URDF).camera.horizontal_fov * 180.0 / M_PI);
+  const auto& r = first.reward;
+  const auto& t = first.termination;
+  std::vector<NodeSpec> nodes;
+  auto add = [&](const std::string& name, const std::string& log, std::vector<std::string> argv) {
+    argv.insert(argv.end(), {"--domain", std::to_string(domain)});
+    nodes.push_back({name, (dir / "logs" / (log + ".log")).string(), std::move(argv)});
+  };
+  std::string all_namespaces;
+  for (int k = 0; k < envs; ++k) {
+    const std::string ns = "/env" + std::to_string(k);
+    const std::string tag = envs == 1 ? "" : "_env" + std::to_string(k);
+    all_namespaces += (k ? "," : "") + ns;
+    const std::string& file = scenario_of_env(mix, k)->file;
+    std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
+    if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});
+    add("sim_bridge", "sim_bridge" + tag, sim);
+    add("actor_driver", "actor_driver" + tag, {find_executable("actor_driver", "actor_driver"), file, "--namespace", ns});
+    std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
+                                      "--namespace", ns,
+                                      "--csv", (dir / "episodes.csv").string(),
+                                      "--A", exact(r.A), "--B", exact(r.B), "--C", exact(r.C), "--d", exact(r.d),
+                                      "--alpha", episode::to_string(r.alpha),
+                                      "--lost-distance", exact(t.lost_distance),
+                                      "--lost-steps", std::to_string(t.lost_steps_limit),
+                                      "--max-steps", std::to_string(t.max_steps), "--hfov-deg", hfov_deg};
+    if (!t.fail_on_collision) judge.push_back("--no-collision-failure");
+    add("reward_monitor", "reward_monitor" + tag, judge);
+  }
+  std::vector<std::string> argv;
+  if (!policy.agent_config.empty()) {
+    argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "train", "--out", (dir / "agent").string(),
+            "--config", policy.agent_config};
+  } else if (!policy.replay_actions.empty()) {
+    argv = {find_executable("follow_policies", "baseline_policy"), "--kind", "replay", "--actions",
+            policy.replay_actions};
+  } else if (!policy.policy_file.empty()) {
+    argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "eval", "--policy", policy.policy_file};
+    if (policy.sample) argv.push_back("--sample");
+  } else {
+    argv = {find_executable("follow_policies", "baseline_policy"), "--kind", policy.kind, "--hfov-deg", hfov_deg};
+    if (policy.kind == "safe-oracle") argv.insert(argv.end(), {"--world", world_files(mix, envs)});
+  }
+  argv.insert(argv.end(), {"--episode-log", (dir / "actions.jsonl").string(), "--namespace", all_namespaces});
+  add("policy", "policy", argv);
+  return nodes;
+}
+
+}  // namespace follow::orchestrator

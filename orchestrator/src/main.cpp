@@ -1,0 +1,340 @@
+// orchestrator: the command users type, in place of roslaunch. It spawns the nodes of an
+// environment, gives the run its own DDS domain, sequences episodes (RESET, acknowledged,
+// START, wait for the episode's metrics), restarts a node that dies or stops answering and
+// runs the interrupted episode again, and leaves a run directory behind.
+//
+//   orchestrator scenarios
+//   orchestrator eval [SCENARIO...|paper|generalization] [--policy P] [--episodes N] [--envs N] [--seed S] [--out DIR]
+//   orchestrator train [SCENARIO...] [--steps S] [--envs N] [--resume CHECKPOINT] [training flags]
+//   orchestrator demo [SCENARIO] [--policy P] [--realtime 1]
+//   orchestrator replay RUN_DIR
+//   orchestrator bench [--episodes 8] [--envs 1,2,4]
+//   orchestrator report RUN_DIR [RUN_DIR...]
+// This file is the command line alone: launch.hpp plans the nodes, run.hpp runs them under
+// supervisor.hpp, summaries.hpp and run_dir.hpp write and read what a run leaves behind.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "a2c_agent/config.hpp"
+#include "follow_node/env_link.hpp"
+#include "follow_node/shutdown.hpp"
+#include "follow_scenario/scenario.hpp"
+#include "orchestrator/bench.hpp"
+#include "orchestrator/launch.hpp"
+#include "orchestrator/run.hpp"
+#include "orchestrator/run_dir.hpp"
+#include "orchestrator/summaries.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace o = follow::orchestrator;
+namespace sc = follow::scenario;
+
+// orchestrator report DIR...: a run directory, a suite's folder of them, or generalization
+// suites' folders (several side by side).
+int report_dirs_command(const std::vector<std::string>& dirs, const std::string& compare_out) {
+  const fs::path first(dirs.front());
+  if (dirs.size() > 1 || o::is_generalization_folder(first)) {
+    std::vector<std::vector<o::LabelledRun>> suites;
+    for (const auto& d : dirs) {
+      if (!o::is_generalization_folder(d))
+        throw std::runtime_error(d + ": not a generalization suite's folder (no worlds/ or variants/); only those "
+                                 "compare side by side");
+      suites.push_back(o::read_generalization(d));
+      if (suites.back().size() != suites.front().size())
+        throw std::runtime_error(d + ": holds " + std::to_string(suites.back().size()) + " runs, " + dirs.front() + " " +
+                                 std::to_string(suites.front().size()) + ": compare suites of the same episodes");
+    }
+    if (suites.size() == 1) {
+      o::write_generalization_report(first, suites.front());
+      return 0;
+    }
+    std::string names;
+    for (const auto& d : dirs) names += (names.empty() ? "" : ", ") + d;
+    const std::string md = o::generalization_markdown(suites, "Suites: " + names + ".");
+    if (compare_out.empty()) std::printf("%s", md.c_str());
+    else std::ofstream(compare_out) << md;
+    return 0;
+  }
+  if (!fs::exists(first / "config.json")) {  // a suite: one run directory a test
+    o::report_suite_folder(first);
+    return 0;
+  }
+  o::summarise_dir(first);
+  return 0;
+}
+
+// The scenarios of a training run as one mix: none from a test split, no look-alike
+// unless allowed, all with one reward, termination and control period.
+std::vector<const sc::Scenario*> training_mix(const std::vector<sc::Scenario>& suite, bool allow_lookalikes) {
+  std::vector<const sc::Scenario*> mix;
+  for (const auto& s : suite) {
+    if (s.tag("split") == "test")
+      throw std::runtime_error("train " + s.name + ": a scenario of the test split of family " + s.tag("family") +
+                               ", held out for the final evaluation; train on its train split (follow_scenarios "
+                               "generate " + s.tag("family") + " --split train ...)");
+    if (!s.derived_from.empty() && !allow_lookalikes)
+      throw std::runtime_error("train " + s.name + ": a look-alike of " + s.derived_from_text() + " (derived_from in " +
+                               s.file + "); pass --allow-lookalikes to train on it all the same");
+    if (const std::string why = o::mix_mismatch(suite.front(), s); !why.empty())
+      throw std::runtime_error("train " + suite.front().name + " " + s.name +
+                               ": a mix shares one reward, termination and control period, and " + why);
+    mix.push_back(&s);
+  }
+  return mix;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"orchestrator: runs the person-following graph per scenario and reports"};
+  app.require_subcommand(1);
+  auto* scenarios = app.add_subcommand("scenarios", "list the scenarios");
+  auto* eval = app.add_subcommand("eval", "evaluate a policy on a scenario");
+  auto* train = app.add_subcommand("train", "train the A2C agent on a scenario");
+  auto* demo = app.add_subcommand("demo", "one episode in real time, for watching with rviz2 and ros2 topic");
+  std::vector<std::string> scenario_names;
+  std::string policy, out;
+  bool sample = false;
+  int episodes = 0;
+  long steps = 0;
+  std::optional<std::uint64_t> seed;
+  double heartbeat_timeout = 10.0;
+  double stall_timeout = 60.0;
+  int envs = 0;
+  double realtime = 0.0;
+  for (CLI::App* sub : {eval, demo}) {
+    sub->add_option("--policy", policy,
+                    "oracle | safe-oracle | vision | random | a policy file written by train (default: the shipped policy, " +
+                        std::string(o::kShippedPolicyName) + ")");
+    sub->add_flag("--sample", sample, "a learned policy draws its actions from its distribution (default: greedy)");
+    sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
+        ->check(CLI::Range(0.0, 1000.0));
+  }
+  eval->add_option("scenarios", scenario_names,
+                   "scenario names or files, 'paper' for the paper's five tests (default), or 'generalization' for "
+                   "the held-out suite: procedural test worlds, then the five tests with fresh seeds, then with the "
+                   "robot's speed and the action duration varied");
+  int worlds = 50;
+  eval->add_option("--worlds", worlds, "generalization: held-out worlds of the family's test split")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  std::string family_name = "rooms-v1";
+  eval->add_option("--family", family_name, "generalization: the procedural family whose test split is held out")
+      ->capture_default_str();
+  train->add_option("scenarios", scenario_names,
+                    "scenario name or file (default: train_base_square); several train on a mix, environment k "
+                    "running the (k mod n)th, with the first one's reward and termination");
+  demo->add_option("scenario", scenario_names, "scenario name or file (default: test_base_square)")->expected(0, 1);
+  for (CLI::App* sub : {eval, train, demo}) {
+    sub->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
+    sub->add_option("--seed", seed, "run seed (default: the scenario's)");
+    sub->add_option("--out", out, "run directory (default: runs/SCENARIO-POLICY-seedS)");
+    sub->add_option("--envs", envs, "environment instances side by side, under /env0 ... /envN-1 (default: eval 1, train 8)")
+        ->check(CLI::Range(1, 64));
+    sub->add_option("--heartbeat-timeout", heartbeat_timeout, "s of silence before a node is restarted")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 3600.0));
+    sub->add_option("--stall-timeout", stall_timeout,
+                    "s a running episode may go without a step (its nodes alive) before it runs again")
+        ->capture_default_str()
+        ->check(CLI::Range(1.0, 3600.0));
+  }
+  train->add_option("--steps", steps, "stop after this many environment steps as well")->check(CLI::Range(1L, 1000000000L));
+  bool allow_lookalikes = false;
+  train->add_flag("--allow-lookalikes", allow_lookalikes,
+                  "train on scenarios shaped after the paper's tests (derived_from in their files); what such a "
+                  "policy scores on those tests says little about worlds it has not seen");
+  bool safe_teacher = false;
+  train->add_flag("--safe-teacher", safe_teacher,
+                  "learning only: the teacher keeps clear of the walls and obstacles of each environment's world "
+                  "(the plain oracle knows nothing of them)");
+  follow::a2c::TrainingOptions learner;
+  follow::a2c::add_training_flags(*train, learner);
+  auto* replay = app.add_subcommand("replay", "play a run's logged actions again and check its observation hashes");
+  std::string replay_dir;
+  replay->add_option("run_dir", replay_dir, "the run directory to replay")->required()->check(CLI::ExistingDirectory);
+  replay->add_option("--out", out, "run directory of the replay (default: RUN_DIR-replay)");
+  replay->add_option("--envs", envs, "environment instances side by side")->check(CLI::Range(1, 64));
+  auto* bench = app.add_subcommand("bench", "every performance figure of the workspace, as a table and JSON");
+  std::string bench_envs = "1,2,4";
+  bench->add_option("--episodes", episodes, "oracle episodes of test_base_square per environment count (default 8)")
+      ->check(CLI::Range(1, 100000));
+  bench->add_option("--envs", bench_envs, "environment counts to step through DDS")->capture_default_str();
+  bench->add_option("--out", out, "folder for the runs and bench.json (default: runs/bench)");
+  long bench_train_steps = 4000;
+  bench->add_option("--train-steps", bench_train_steps, "environment steps of the training it times")
+      ->capture_default_str()
+      ->check(CLI::Range(100L, 10000000L));
+  auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
+  std::vector<std::string> report_dirs;
+  report->add_option("run_dir", report_dirs,
+                     "run directory, a suite's folder of them, or several generalization suites' folders to compare "
+                     "side by side")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  std::string compare_out;
+  report->add_option("--out", compare_out, "with several generalization suites: the Markdown file to write (default: print)");
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*scenarios) {
+      for (const auto& dir : sc::scenario_search_path())
+        for (const auto& f : sc::list_scenario_files(dir)) {
+          const auto s = sc::load_scenario(f);
+          const std::string note = s.derived_from.empty() ? "" : "  LOOK-ALIKE of " + s.derived_from_text();
+          std::printf("%-24s %5d episodes  %s%s\n", s.name.c_str(), s.episodes, f.c_str(), note.c_str());
+        }
+      return 0;
+    }
+    if (*report) return report_dirs_command(report_dirs, compare_out);
+    if (*bench) return o::run_bench(episodes > 0 ? episodes : 8, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
+    if (*replay) {
+      const fs::path from(replay_dir);
+      const o::RunConfig config = o::read_config(from);
+      if (config.scenario.find('+') != std::string::npos)
+        throw std::runtime_error((from / "config.json").string() + ": a run of several scenarios; replay plays one scenario's runs only");
+      const auto logged = follow::node::read_episode_log((from / "actions.jsonl").string());
+      if (logged.empty()) throw std::runtime_error((from / "actions.jsonl").string() + ": no finished episode to replay");
+      scenario_names = {config.scenario_file};
+      seed = config.seed;
+      episodes = static_cast<int>(logged.rbegin()->first) + 1;
+      if (out.empty()) out = from.string() + "-replay";
+    }
+    // Everything is checked before anything is spawned.
+    const bool training = train->parsed();
+    if (demo->parsed()) {
+      if (realtime == 0.0) realtime = 1.0;
+      if (episodes == 0) episodes = 1;
+    }
+    if (scenario_names.empty()) scenario_names = {training ? "train_base_square" : eval->parsed() ? "paper" : "test_base_square"};
+    std::vector<std::string> names;
+    bool generalization = false;
+    for (const auto& n : scenario_names) {
+      if (n == "paper") {
+        names.insert(names.end(), std::begin(o::kPaperTests), std::end(o::kPaperTests));
+      } else if (n == "generalization" && eval->parsed()) {
+        generalization = true;  // its scenarios are written once the run directory is known
+      } else {
+        names.push_back(n);
+      }
+    }
+    if (generalization && !names.empty())
+      throw std::runtime_error("eval generalization is a suite of its own: name no other scenario with it");
+    std::vector<sc::Scenario> suite;
+    for (const auto& n : names) suite.push_back(sc::load_scenario(sc::resolve_scenario(n)));
+    // Training on several scenarios is one run of their mix; an evaluation of several, a suite.
+    std::vector<const sc::Scenario*> mix;
+    if (training) mix = training_mix(suite, allow_lookalikes);
+    o::RunSettings settings;
+    settings.train = training;
+    settings.step_budget = steps;
+    if (envs == 0) envs = training ? 8 : 1;
+    if (training) {
+      policy = "a2c";
+      if (mix.size() > static_cast<std::size_t>(envs))
+        throw std::runtime_error("train: " + std::to_string(mix.size()) +
+                                 " scenarios need at least as many environments (--envs " + std::to_string(envs) + ")");
+      if (safe_teacher) {
+        std::stringstream files(o::world_files(mix, envs));
+        for (std::string w; std::getline(files, w, ',');) learner.teacher_worlds.push_back(w);
+      }
+      if (safe_teacher && learner.a2c.teacher_coef <= 0.0f)
+        throw std::runtime_error("--safe-teacher needs a teacher (--teacher-coef > 0)");
+      if (const std::string why = follow::a2c::check_training_options(learner); !why.empty())
+        throw std::runtime_error(why);
+      if (!learner.resume.empty()) settings.first_episode = o::checkpoint_episodes(learner.resume);
+    } else if (*replay) {
+      policy = "replay";
+      settings.plan.replay_actions = fs::absolute(fs::path(replay_dir) / "actions.jsonl").string();
+    } else if (policy != "oracle" && policy != "safe-oracle" && policy != "vision" && policy != "random") {
+      if (policy.empty()) policy = o::shipped_policy();
+      if (!fs::is_regular_file(policy))
+        throw std::runtime_error("--policy " + policy +
+                                 ": no such policy file (oracle, safe-oracle, vision, random, or a file written by train)");
+      settings.plan.policy_file = fs::absolute(policy).string();
+      o::check_policy_file(settings.plan.policy_file);
+      settings.plan.sample = sample;
+      policy = "a2c:" + fs::path(policy).filename().string() + (sample ? " (sampled)" : "");
+    } else {
+      settings.plan.kind = policy;
+    }
+    const std::string label =
+        training ? "a2c-train" : (settings.plan.policy_file.empty() ? policy : sample ? "a2c-sampled" : "a2c");
+    // One run directory a scenario; a suite's runs lie in one folder with its own report.
+    const fs::path suite_dir =
+        out.empty() ? fs::path("runs") / ((generalization ? "generalization-" : "suite-") + label) : fs::path(out);
+    std::vector<o::LabelledRun> labels;  // the generalization suite's, a run each
+    if (generalization) {
+      if (fs::exists(suite_dir / "summary.json"))
+        throw std::runtime_error((suite_dir / "summary.json").string() + " exists: choose a new --out");
+      labels = o::generalization_scenarios(family_name, worlds, suite_dir, suite);
+    }
+    const bool several = !training && suite.size() > 1;
+    auto dir_of = [&](const std::string& name, std::uint64_t scenario_seed) {
+      if (several) return suite_dir / name;
+      return out.empty() ? fs::path("runs") / (name + "-" + label + "-seed" + std::to_string(seed.value_or(scenario_seed)))
+                         : fs::path(out);
+    };
+    // The runs to make: a scenario each, or a training run of them all.
+    std::vector<std::vector<const sc::Scenario*>> runs;
+    if (training) {
+      runs.push_back(mix);
+    } else {
+      for (const auto& s : suite) runs.push_back({&s});
+    }
+    for (const auto& r : runs)
+      if (const fs::path csv = dir_of(o::mix_name(r), r.front()->seed) / "episodes.csv"; fs::exists(csv))
+        throw std::runtime_error(csv.string() + " exists: choose a new --out (a run directory holds one run)");
+    const int domain = o::claim_domain();
+    follow::node::install_shutdown_handlers();
+    settings.policy = policy;
+    settings.realtime = realtime;
+    settings.envs = envs;
+    settings.domain = domain;
+    settings.heartbeat_timeout = heartbeat_timeout;
+    settings.stall_timeout = stall_timeout;
+    std::vector<o::RunSummary> done;
+    int rc = 0;
+    for (const auto& members : runs) {  // what differs between a suite's runs
+      const auto& scenario = *members.front();
+      const std::string name = o::mix_name(members);
+      o::RunSettings run_settings = settings;
+      run_settings.episodes = episodes > 0 ? episodes : scenario.episodes;
+      run_settings.seed = seed.value_or(scenario.seed);
+      run_settings.dir = dir_of(name, scenario.seed);
+      if (training) {  // the learner's options in one file of the run directory
+        fs::create_directories(run_settings.dir);
+        learner.seed = run_settings.seed;
+        run_settings.plan.agent_config = fs::absolute(run_settings.dir / "agent_config.json").string();
+        follow::a2c::write_training_options(run_settings.plan.agent_config, learner);
+      }
+      std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
+                   name.c_str(), policy.c_str(), run_settings.episodes, envs,
+                   static_cast<unsigned long long>(run_settings.seed), domain, run_settings.dir.c_str());
+      o::Run run(members, run_settings);
+      rc = run.execute();
+      done.push_back(run.summary());
+      if (rc != 0) break;
+    }
+    if (generalization) {
+      for (std::size_t i = 0; i < done.size(); ++i) labels[i].summary = done[i];
+      labels.resize(done.size());
+      o::write_generalization_report(suite_dir, labels);
+    } else if (several) {
+      o::write_suite_report(suite_dir, done);
+    }
+    if (rc != 0 || !*replay) return rc;
+    return o::compare_replay(fs::path(replay_dir) / "actions.jsonl",
+                             dir_of(suite.front().name, suite.front().seed) / "actions.jsonl");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orchestrator: %s\n", e.what());
+    return 2;
+  }
+}

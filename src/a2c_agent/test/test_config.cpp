@@ -1,0 +1,118 @@
+// The training options: one set of flags, one set of checks, one file.
+#include <gtest/gtest.h>
+
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "a2c_agent/config.hpp"
+
+namespace follow::a2c {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrainingOptions parse(std::vector<std::string> args) {
+  TrainingOptions o;
+  CLI::App app;
+  add_training_flags(app, o);
+  std::reverse(args.begin(), args.end());
+  app.parse(args);
+  return o;
+}
+
+std::string temp_file(const std::string& name) { return (fs::temp_directory_path() / name).string(); }
+
+TEST(TrainingOptions, TheDefaultsAreThePapersAndPassTheChecks) {
+  const TrainingOptions o;
+  EXPECT_DOUBLE_EQ(o.a2c.learning_rate, 1e-4);
+  EXPECT_FLOAT_EQ(o.a2c.gamma, 0.99f);
+  EXPECT_EQ(o.a2c.rollout, 20);
+  EXPECT_TRUE(std::isinf(o.a2c.reward_floor));
+  EXPECT_EQ(check_training_options(o), "");
+}
+
+TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
+  TrainingOptions o = parse({"--lr", "1e-07", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
+                             "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
+                             "20000", "--pg-coef", "0", "--checkpoint-every", "7"});
+  o.teacher_worlds = {"a.world", "b.world"};
+  o.seed = 42;
+  ASSERT_EQ(check_training_options(o), "");
+  const std::string file = temp_file("follow_training_options.json");
+  write_training_options(file, o);
+  const TrainingOptions r = read_training_options(file);
+  EXPECT_DOUBLE_EQ(r.a2c.learning_rate, 1e-7) << "written exactly, not to 6 decimals";
+  EXPECT_FLOAT_EQ(r.a2c.gamma, 0.95f);
+  EXPECT_EQ(r.a2c.rollout, 40);
+  EXPECT_DOUBLE_EQ(r.a2c.reward_floor, -3.5);
+  EXPECT_EQ(r.a2c.teacher_decay_start, 1000u);
+  EXPECT_EQ(r.a2c.teacher_decay_end, 5000u);
+  EXPECT_DOUBLE_EQ(r.a2c.teacher_drive, 0.5);
+  EXPECT_EQ(r.a2c.teacher_drive_end, 20000u);
+  EXPECT_FLOAT_EQ(r.a2c.pg_coef, 0.0f);
+  EXPECT_EQ(r.checkpoint_every, 7);
+  EXPECT_EQ(r.seed, 42u);
+  EXPECT_EQ(r.teacher_worlds, o.teacher_worlds);
+  // No floor stays no floor.
+  write_training_options(file, TrainingOptions{});
+  EXPECT_TRUE(std::isinf(read_training_options(file).a2c.reward_floor));
+  fs::remove(file);
+}
+
+TEST(TrainingOptions, EachRuleNamesItsFlag) {
+  auto why = [](std::vector<std::string> args) { return check_training_options(parse(std::move(args))); };
+  EXPECT_EQ(why({"--lr", "0"}).rfind("--lr 0: must be > 0", 0), 0u) << why({"--lr", "0"});
+  EXPECT_EQ(why({"--gamma", "1.5"}), "--gamma 1.5: must be in [0, 1]");
+  EXPECT_EQ(why({"--rollout", "0"}).rfind("--rollout 0:", 0), 0u);
+  EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-decay", "500", "100"}), "--teacher-decay 500 100: END must be past START");
+  EXPECT_EQ(why({"--teacher-decay", "100", "500"}), "--teacher-decay needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(why({"--pg-coef", "0"}), "--pg-coef 0 needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(why({"--teacher-drive", "0.5", "100"}), "--teacher-drive needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-drive", "1.5", "100"}), "--teacher-drive 1.5: must be in [0, 1]");
+  EXPECT_THROW(parse({"--teacher-drive", "0.5", "0"}), CLI::ValidationError);
+  TrainingOptions o;
+  o.teacher_worlds = {"w.world"};
+  EXPECT_EQ(check_training_options(o), "a teacher that keeps clear needs a teacher (--teacher-coef > 0)");
+}
+
+TEST(TrainingOptions, ABadFileFailsNamingItAndTheKey) {
+  const std::string file = temp_file("follow_training_options_bad.json");
+  auto error_of = [&](const std::string& text) {
+    std::ofstream(file) << text;
+    try {
+      read_training_options(file);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  write_training_options(file, TrainingOptions{});
+  std::stringstream text;
+  text << std::ifstream(file).rdbuf();
+  const std::string good = text.str();
+  EXPECT_NE(error_of("{").find(file + ": not JSON"), std::string::npos);
+  EXPECT_EQ(error_of("[1]"), file + ": not a JSON object of training options");
+  std::string unknown = good;
+  unknown.insert(unknown.find('{') + 1, "\"learning_rate\": 0.1,");
+  EXPECT_EQ(error_of(unknown), file + ": unknown option \"learning_rate\"");
+  std::string wrong = good;
+  wrong.replace(wrong.find("\"rollout\": 20"), 13, "\"rollout\": \"x\"");
+  EXPECT_EQ(error_of(wrong), file + ": \"rollout\" is string, not what the option takes");
+  std::string missing = good;
+  const auto at = missing.find("  \"gamma\"");
+  missing.erase(at, missing.find('\n', at) - at + 1);
+  EXPECT_EQ(error_of(missing), file + ": no \"gamma\"");
+  std::string out_of_range = good;
+  out_of_range.replace(out_of_range.find("\"rollout\": 20"), 13, "\"rollout\": 0");
+  EXPECT_EQ(error_of(out_of_range).rfind(file + ": --rollout 0:", 0), 0u);
+  fs::remove(file);
+}
+
+}  // namespace
+}  // namespace follow::a2c

@@ -1,0 +1,15 @@
+#include "follow_policies/oracle.hpp"
+
+#include <cmath>
+
+namespace follow::policies {
+
+int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, double distance, double turn_threshold) {
+  const double dx = person.x() - robot.x, dy = person.y() - robot.y;
+  const double bearing = std::remainder(std::atan2(dy, dx) - robot.yaw, 2 * M_PI);
+  if (std::abs(bearing) > turn_threshold) return bearing > 0 ? 1 : 2;
+  if (std::hypot(dx, dy) > distance) return 0;
+  return bearing > 0 ? 1 : 2;
+}
+
+}  // namespace follow::policies

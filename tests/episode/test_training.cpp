@@ -1,0 +1,154 @@
+// Training over DDS with the A2C agent as the policy process, end to end: checkpoints,
+// resumption, the teacher and auxiliary labels, mixes of scenarios, a killed learner.
+#include "orchestrator_fixture.hpp"
+
+#include "a2c_agent/config.hpp"
+#include "reward_monitor/episode_csv.hpp"
+
+namespace {
+
+using namespace follow::testing;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+// Training over DDS with the A2C agent as the policy process: short runs, counted in
+// episodes, that check the files and the supervision, not what is learnt.
+class Training : public Orchestrator {};
+
+TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
+  const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
+  auto t = start({"train", "--episodes", "12", "--envs", "2", "--rollout", "5", "--checkpoint-every", "4",
+                  "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  for (const char* f : {"latest.pt", "latest.json", "policy.pt", "train_log.csv"})
+    EXPECT_TRUE(fs::exists(run / "agent" / f)) << f;
+  EXPECT_TRUE(fs::exists(run / "plots" / "training.png"));
+  EXPECT_GE(counter(run / "agent" / "latest.json", "episodes"), 8u);
+  EXPECT_GE(counter(run / "agent" / "latest.json", "updates"), 1u);
+  const std::string log = slurp(run / "agent" / "train_log.csv");
+  EXPECT_EQ(log.rfind("update,env_steps,episodes,policy_loss", 0), 0u) << log;
+  EXPECT_EQ(log.find("nan"), std::string::npos) << log;
+  EXPECT_GE(follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes.size(), 12u);
+
+  // The policy file evaluates like any other policy.
+  auto e = start({"eval", "test_base_square", "--policy", (run / "agent" / "policy.pt").string(), "--episodes", "2",
+                  "--out", eval.string()});
+  const auto se = e.wait_for(120s);
+  ASSERT_TRUE(se && se->ok()) << (se ? se->describe() : "did not finish");
+  EXPECT_EQ(follow::reward::read_episode_csv((eval / "episodes.csv").string()).episodes.size(), 2u);
+
+  // Resuming goes on counting: episodes, steps and updates continue from the checkpoint.
+  const auto before = counter(run / "agent" / "latest.json", "env_steps");
+  auto r = start({"train", "--episodes", "4", "--envs", "2", "--rollout", "5", "--resume",
+                  (run / "agent" / "latest.pt").string(), "--out", again.string()});
+  const auto sr = r.wait_for(240s);
+  ASSERT_TRUE(sr && sr->ok()) << (sr ? sr->describe() : "did not finish");
+  EXPECT_NE(slurp(again / "logs" / "policy.log").find("a2c_agent: resumed"), std::string::npos);
+  EXPECT_GT(counter(again / "agent" / "latest.json", "env_steps"), before);
+  const auto resumed = follow::reward::read_episode_csv((again / "episodes.csv").string());
+  ASSERT_FALSE(resumed.episodes.empty());
+  for (const auto& ep : resumed.episodes)
+    EXPECT_GE(ep.id.episode, counter(run / "agent" / "latest.json", "episodes")) << "episode numbers start again";
+}
+
+// The auxiliary and teacher losses learn from the ground truth the learner reads beside
+// the frames: with no labels paired with the frames their losses would be 0.
+TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--episodes", "6", "--envs", "2", "--rollout", "5", "--teacher-coef", "1", "--aux-coef",
+                  "0.5", "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  std::istringstream log(slurp(run / "agent" / "train_log.csv"));
+  std::string line;
+  std::getline(log, line);
+  ASSERT_EQ(line.substr(line.rfind(",aux_loss")), ",aux_loss,teacher_loss,teacher_agreement");
+  int rows = 0;
+  while (std::getline(log, line)) {
+    std::vector<double> v;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
+    ASSERT_EQ(v.size(), 13u) << line;
+    EXPECT_GT(v[10], 0.0) << "aux_loss: " << line;
+    EXPECT_GT(v[11], 0.0) << "teacher_loss: " << line;
+    EXPECT_GE(v[12], 0.0) << line;
+    EXPECT_LE(v[12], 1.0) << line;
+    ++rows;
+  }
+  EXPECT_GE(rows, 2);
+}
+
+// --teacher-drive 1: the teacher takes every step of training, so the learner's episodes
+// are the oracle's, which follows the person to the end; an untrained learner's own draws
+// lose the person within some 20 steps.
+TEST_F(Training, TheTeacherCanDriveTheLearnersEpisodes) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--episodes", "2", "--envs", "2", "--rollout", "10", "--teacher-coef", "1", "--pg-coef",
+                  "0", "--teacher-drive", "1", "1000000", "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  const auto episodes = follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes;
+  ASSERT_GE(episodes.size(), 2u);
+  for (const auto& e : episodes) {
+    EXPECT_FALSE(e.failed) << "episode " << e.id.episode << " failed after " << e.length << " steps";
+    EXPECT_EQ(e.length, 150) << "episode " << e.id.episode;
+  }
+  // The learner's options went to it as one file of the run directory.
+  EXPECT_NE(slurp(run / "config.json").find("agent_config.json\""), std::string::npos);
+  const auto options = follow::a2c::read_training_options((run / "agent_config.json").string());
+  EXPECT_FLOAT_EQ(options.a2c.pg_coef, 0.0f);
+  EXPECT_DOUBLE_EQ(options.a2c.teacher_drive, 1.0);
+  EXPECT_EQ(options.a2c.teacher_drive_end, 1000000u);
+  EXPECT_EQ(options.a2c.rollout, 10);
+}
+
+// Several scenarios named together train one run on their mix: environment k runs the
+// (k mod n)th, each episode's CSV line names its own, and the run is named after them all.
+TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
+  const auto run = dir_ / "train";
+  // With the teacher that keeps clear: each environment's learner gets its own world. The
+  // teacher drives, so that every episode goes on about as long in either world and each
+  // environment finishes some (an untrained learner's own episodes end after 10 to 100
+  // steps, and the first 6 to end could all be one environment's).
+  auto t = start({"train", "train_base_square", "train_l_room_both_ways", "--allow-lookalikes", "--episodes", "6", "--envs", "2",
+                  "--rollout", "5", "--teacher-coef", "1", "--safe-teacher", "--pg-coef", "0", "--teacher-drive", "1",
+                  "1000000", "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  std::map<std::string, int> per_scenario;
+  for (const auto& e : follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes)
+    ++per_scenario[e.id.scenario];
+  EXPECT_GE(per_scenario["train_base_square"], 1) << "no episode of the first scenario";
+  EXPECT_GE(per_scenario["train_l_room_both_ways"], 1) << "no episode of the second scenario";
+  EXPECT_EQ(per_scenario.size(), 2u);
+  const std::string config = slurp(run / "config.json");
+  EXPECT_NE(config.find("\"scenario\":\"train_base_square+train_l_room_both_ways\""), std::string::npos) << config;
+  EXPECT_NE(config.find("train_l_room_both_ways.yaml\"]"), std::string::npos) << config;
+  const auto worlds = follow::a2c::read_training_options((run / "agent_config.json").string()).teacher_worlds;
+  ASSERT_EQ(worlds.size(), 2u);
+  EXPECT_NE(worlds[0].find("/training_room.world"), std::string::npos) << worlds[0];
+  EXPECT_NE(worlds[1].find("/training_l_room.world"), std::string::npos) << worlds[1];
+}
+
+TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--episodes", "30", "--envs", "2", "--rollout", "5", "--checkpoint-every", "3",
+                  "--stall-timeout", "15", "--out", run.string()});
+  const auto deadline = std::chrono::steady_clock::now() + 120s;
+  bool killed = false;
+  while (!killed && std::chrono::steady_clock::now() < deadline) {
+    if (counter(run / "agent" / "latest.json", "episodes") >= 6)
+      for (pid_t p : children_named(t.pid(), "a2c_agent")) killed = ::kill(p, SIGKILL) == 0;
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_TRUE(killed) << "no checkpoint with 6 episodes, or no learner to kill";
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
+  EXPECT_NE(slurp(run / "logs" / "policy.log").find("a2c_agent: resumed"), std::string::npos)
+      << slurp(run / "logs" / "policy.log");
+  EXPECT_NE(slurp(run / "run_log.jsonl").find("\"node\":\"policy\""), std::string::npos);
+  EXPECT_GE(counter(run / "agent" / "latest.json", "episodes"), 6u);
+}
+
+}  // namespace
