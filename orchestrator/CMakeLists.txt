@@ -2,6 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(orchestrator CXX)
 find_package(follow_cmake REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_node REQUIRED)
 find_package(follow_scenario REQUIRED)
 find_package(reward_monitor REQUIRED)
 find_package(sim_bridge REQUIRED)
@@ -42,7 +43,7 @@ follow_add_executable(follow_scenarios
 # and processes only), summaries and bench write what runs leave behind.
 follow_add_executable(orchestrator
   SOURCES src/main.cpp src/launch.cpp src/run.cpp src/summaries.cpp src/bench.cpp
-  DEPS orchestrator_core orchestrator_plots orchestrator_procedural follow_dds::follow_node sim_bridge::sim_bridge_core
+  DEPS orchestrator_core orchestrator_plots orchestrator_procedural follow_node::follow_node sim_bridge::sim_bridge_core
        a2c_agent::a2c_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

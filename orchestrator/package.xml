@@ -8,6 +8,7 @@
   <buildtool_depend>cmake</buildtool_depend>
   <build_depend>follow_cmake</build_depend>
   <depend>follow_dds</depend>
+  <depend>follow_node</depend>
   <depend>follow_scenario</depend>
   <depend>reward_monitor</depend>
   <depend>sim_bridge</depend>

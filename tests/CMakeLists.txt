@@ -3,6 +3,7 @@ project(follow_tests C CXX)
 find_package(follow_cmake REQUIRED)
 find_package(follow_interfaces REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_node REQUIRED)
 include(CTest)
 
 # follow_find_node(VAR package): the package, and in VAR its installed executable of the
@@ -38,14 +39,14 @@ if(BUILD_TESTING)
   follow_find_node(REWARD_MONITOR_EXE reward_monitor)
   follow_add_gtest(test_reward_monitor_node
     SOURCES episode/test_reward_monitor_node.cpp
-    DEPS follow_dds::follow_node orchestrator::orchestrator_core
+    DEPS follow_node::follow_node orchestrator::orchestrator_core
     DEFINITIONS REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 120)
 
   follow_find_node(ACTOR_DRIVER_EXE actor_driver)
   follow_add_gtest(test_actor_driver_node
     SOURCES episode/test_actor_driver_node.cpp
-    DEPS follow_dds::follow_node actor_driver::actor_driver_core orchestrator::orchestrator_core
+    DEPS follow_node::follow_node actor_driver::actor_driver_core orchestrator::orchestrator_core
     DEFINITIONS ACTOR_DRIVER="${ACTOR_DRIVER_EXE}"
     TIMEOUT 120)
 
@@ -53,7 +54,7 @@ if(BUILD_TESTING)
   find_package(follow_policies REQUIRED)
   follow_add_gtest(test_lockstep_graph
     SOURCES episode/test_lockstep_graph.cpp
-    DEPS follow_dds::follow_node sim_bridge::sim_bridge_episode follow_policies::follow_policies orchestrator::orchestrator_core
+    DEPS follow_node::follow_node sim_bridge::sim_bridge_episode follow_policies::follow_policies orchestrator::orchestrator_core
     DEFINITIONS SIM_BRIDGE="${SIM_BRIDGE_EXE}" ACTOR_DRIVER="${ACTOR_DRIVER_EXE}" REWARD_MONITOR="${REWARD_MONITOR_EXE}"
     TIMEOUT 180)
 
@@ -62,13 +63,13 @@ if(BUILD_TESTING)
   find_program(FOLLOW_SCENARIOS_EXE follow_scenarios HINTS "${orchestrator_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
   follow_add_gtest(test_orchestrator
     SOURCES episode/test_orchestrator.cpp
-    DEPS follow_dds::follow_dds follow_dds::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
+    DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
          orchestrator::orchestrator_core a2c_agent::a2c_config
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" FOLLOW_SCENARIOS="${FOLLOW_SCENARIOS_EXE}"
     TIMEOUT 300)
   follow_add_gtest(test_training
     SOURCES episode/test_training.cpp
-    DEPS follow_dds::follow_dds follow_dds::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
+    DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
          a2c_agent::a2c_config
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
     TIMEOUT 300)

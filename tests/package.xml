@@ -9,6 +9,7 @@
   <build_depend>follow_cmake</build_depend>
   <depend>follow_interfaces</depend>
   <depend>follow_dds</depend>
+  <depend>follow_node</depend>
   <test_depend>reward_monitor</test_depend>
   <test_depend>actor_driver</test_depend>
   <test_depend>sim_bridge</test_depend>

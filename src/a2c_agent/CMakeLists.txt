@@ -2,6 +2,7 @@ cmake_minimum_required(VERSION 3.22)
 project(a2c_agent CXX)
 find_package(follow_cmake REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_node REQUIRED)
 find_package(follow_episode REQUIRED)
 find_package(follow_policies REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -26,7 +27,7 @@ follow_add_library(a2c_core
 
 follow_add_executable(a2c_agent
   SOURCES src/main.cpp src/agent_node.cpp
-  DEPS a2c_core follow_dds::follow_node follow_policies::follow_policies CLI11::CLI11)
+  DEPS a2c_core follow_node::follow_node follow_policies::follow_policies CLI11::CLI11)
 
 follow_add_executable(a2c_bench
   SOURCES bench/a2c_bench.cpp

@@ -3,6 +3,7 @@ project(actor_driver CXX)
 find_package(follow_cmake REQUIRED)
 find_package(follow_scenario REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_node REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 include(CTest)
@@ -19,7 +20,7 @@ target_include_directories(actor_driver_map SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS}
 
 follow_add_executable(actor_driver
   SOURCES src/actor_driver_node.cpp
-  DEPS actor_driver_core follow_dds::follow_node CLI11::CLI11)
+  DEPS actor_driver_core follow_node::follow_node CLI11::CLI11)
 
 follow_add_gtest(test_script_player SOURCES test/test_script_player.cpp DEPS actor_driver_core
   DEFINITIONS GAZEBO_STYLE_WORLD="${CMAKE_CURRENT_SOURCE_DIR}/../follow_scenario/test/data/gazebo_style_actor.world")

@@ -9,6 +9,7 @@
   <build_depend>follow_cmake</build_depend>
   <depend>follow_scenario</depend>
   <depend>follow_dds</depend>
+  <depend>follow_node</depend>
   <depend>follow_interfaces</depend>
   <depend>cli11</depend>
   <depend>opencv</depend>

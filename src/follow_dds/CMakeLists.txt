@@ -3,16 +3,11 @@ project(follow_dds CXX)
 find_package(follow_cmake REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(follow_interfaces REQUIRED)
-find_package(follow_episode REQUIRED)
 include(CTest)
 
 follow_add_library(follow_dds
   SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp
   PUBLIC_DEPS fastrtps)
-# What every node shares on top of the transport: conversions, heartbeat, shutdown.
-follow_add_library(follow_node
-  SOURCES src/node/convert.cpp src/node/status.cpp src/node/shutdown.cpp src/node/env_link.cpp
-  PUBLIC_DEPS follow_dds follow_interfaces::follow_interfaces follow_episode::follow_episode)
 
 follow_generate_fastdds(TARGET follow_bench_types NO_EXPORT
   IDL_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/bench/idl"
@@ -26,6 +21,5 @@ follow_add_gtest(test_domain_qos SOURCES test/test_domain_qos.cpp DEPS follow_dd
 follow_add_gtest(test_pubsub SOURCES test/test_pubsub.cpp
   DEPS follow_dds follow_interfaces::follow_interfaces TIMEOUT 120)
 
-follow_add_gtest(test_convert SOURCES test/test_convert.cpp DEPS follow_node)
 
-follow_export_package(DEPENDENCIES fastrtps follow_interfaces follow_episode)
+follow_export_package(DEPENDENCIES fastrtps)

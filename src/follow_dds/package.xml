@@ -8,7 +8,6 @@
   <buildtool_depend>cmake</buildtool_depend>
   <build_depend>follow_cmake</build_depend>
   <depend>follow_interfaces</depend>
-  <depend>follow_episode</depend>
   <depend>fastrtps</depend>
   <test_depend>gtest</test_depend>
   <export>

@@ -4,6 +4,7 @@ find_package(follow_cmake REQUIRED)
 find_package(follow_episode REQUIRED)
 find_package(follow_scenario REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_node REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc objdetect)
 include(CTest)
@@ -23,7 +24,7 @@ target_include_directories(follow_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 
 follow_add_executable(baseline_policy
   SOURCES src/baseline_policy.cpp
-  DEPS follow_vision follow_dds::follow_node CLI11::CLI11)
+  DEPS follow_vision follow_node::follow_node CLI11::CLI11)
 
 find_package(follow_scenarios REQUIRED)
 follow_add_gtest(test_clearance SOURCES test/test_clearance.cpp DEPS follow_policies

@@ -10,6 +10,7 @@
   <depend>follow_episode</depend>
   <depend>follow_scenario</depend>
   <depend>follow_dds</depend>
+  <depend>follow_node</depend>
   <depend>cli11</depend>
   <depend>libopencv-dev</depend>
   <test_depend>follow_scenarios</test_depend>

@@ -3,6 +3,7 @@ project(reward_monitor CXX)
 find_package(follow_cmake REQUIRED)
 find_package(follow_episode REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_node REQUIRED)
 find_package(CLI11 REQUIRED)
 include(CTest)
 
@@ -14,7 +15,7 @@ follow_add_library(reward_monitor_core
 
 follow_add_executable(reward_monitor
   SOURCES src/main.cpp src/reward_monitor_node.cpp
-  DEPS reward_monitor_core follow_dds::follow_node CLI11::CLI11)
+  DEPS reward_monitor_core follow_node::follow_node CLI11::CLI11)
 
 foreach(t reward judge metrics episode_csv step_assembler episode_monitor)
   follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS reward_monitor_core)

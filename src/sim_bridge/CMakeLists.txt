@@ -5,6 +5,7 @@ find_package(follow_description REQUIRED)
 find_package(follow_scenario REQUIRED)
 find_package(actor_driver REQUIRED)
 find_package(follow_dds REQUIRED)
+find_package(follow_node REQUIRED)
 find_package(follow_policies REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Bullet REQUIRED)
@@ -33,15 +34,15 @@ follow_add_library(sim_bridge_episode
 
 follow_add_executable(sim_frames
   SOURCES src/sim_frames.cpp
-  DEPS sim_bridge_episode follow_policies::follow_policies actor_driver::actor_driver_map follow_dds::follow_node opencv_imgcodecs opencv_imgproc opencv_videoio CLI11::CLI11)
+  DEPS sim_bridge_episode follow_policies::follow_policies actor_driver::actor_driver_map follow_node::follow_node opencv_imgcodecs opencv_imgproc opencv_videoio CLI11::CLI11)
 
 follow_add_executable(sim_bridge
-  SOURCES src/sim_bridge_node.cpp
-  DEPS sim_bridge_episode follow_dds::follow_node CLI11::CLI11)
+  SOURCES src/main.cpp src/sim_bridge_node.cpp
+  DEPS sim_bridge_episode follow_node::follow_node CLI11::CLI11)
 
 follow_add_executable(sim_bench
   SOURCES bench/sim_bench.cpp
-  DEPS sim_bridge_episode follow_policies::follow_policies follow_dds::follow_node CLI11::CLI11)
+  DEPS sim_bridge_episode follow_policies::follow_policies follow_node::follow_node CLI11::CLI11)
 
 foreach(t robot_model physics renderer)
   follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS sim_bridge_core

@@ -11,6 +11,7 @@
   <depend>follow_scenario</depend>
   <depend>actor_driver</depend>
   <depend>follow_dds</depend>
+  <depend>follow_node</depend>
   <depend>follow_policies</depend>
   <depend>follow_interfaces</depend>
   <depend>bullet</depend>

@@ -8,7 +8,7 @@
 
 #include "a2c_agent/a2c.hpp"
 #include "agent_node.hpp"
-#include "follow_node/shutdown.hpp"
+#include "follow_node/node_main.hpp"
 
 int main(int argc, char** argv) {
   // LibTorch with glibc's defaults hands big tensors back to the OS and faults them in
@@ -17,14 +17,10 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"a2c_agent: the conv-LSTM actor-critic of the paper, trained by A2C over DDS"};
   follow::a2c::Options o;
-  std::string transport = "default";
-  std::vector<std::string> namespaces;
-  std::optional<int> domain;
+  follow::node::NodeFlags flags{"a2c_agent", {}, {}, "default"};
   int threads = 2;
   app.add_option("--mode", o.mode, "train | eval")->capture_default_str()->check(CLI::IsMember({"train", "eval"}));
-  app.add_option("--namespace", namespaces, "ROS namespace of each environment served (default: /)")->delimiter(',');
-  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
-  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
+  follow::node::add_node_flags(app, flags, true);
   app.add_option("--out", o.out, "train: folder for checkpoints, policy files and train_log.csv");
   app.add_option("--policy", o.policy, "eval: the policy file to act with");
   app.add_option("--episode-log", o.episode_log, "append each finished episode's record (hash, actions) here");
@@ -64,7 +60,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "a2c_agent: %s\n", why.c_str());
     return 2;
   }
-  if (namespaces.empty()) namespaces.push_back("/");
+  if (flags.namespaces.empty()) flags.namespaces.push_back("/");
   if (o.mode == "eval" && o.policy.empty()) {
     std::fprintf(stderr, "a2c_agent: --mode eval needs --policy FILE\n");
     return 2;
@@ -88,17 +84,8 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  try {
-    torch::set_num_threads(threads);
-    follow::dds::ParticipantOptions participant;
-    participant.name = "a2c_agent";
-    participant.domain_id = domain;
-    participant.transport = follow::dds::parse_transport_profile(transport);
-    follow::node::install_shutdown_handlers();
-    follow::dds::Participant p(participant);
-    return follow::a2c::run_agent(p, namespaces, o);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "a2c_agent: %s\n", e.what());
-    return 1;
-  }
+  torch::set_num_threads(threads);
+  return follow::node::run_node(flags, true, [&](follow::dds::Participant& p) {
+    return follow::a2c::run_agent(p, flags.namespaces, o);
+  });
 }

@@ -13,6 +13,7 @@
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
 #include "follow_msgs/msg/PersonGaitPubSubTypes.h"
 #include "follow_node/convert.hpp"
+#include "follow_node/node_main.hpp"
 #include "follow_node/shutdown.hpp"
 #include "follow_node/status.hpp"
 #include "follow_scenario/scenario.hpp"
@@ -148,26 +149,13 @@ int main(int argc, char** argv) {
   namespace dds = follow::dds;
   CLI::App app{"actor_driver: the walking person of a scenario, driven by the simulation clock"};
   std::string scenario_name;
-  dds::ParticipantOptions participant;
-  participant.name = "actor_driver";
-  std::optional<int> domain;
-  std::string transport = "default";
+  follow::node::NodeFlags flags{"actor_driver", {}, {}, "default"};
   app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
-  app.add_option("--namespace", participant.ros_namespace, "ROS namespace of the environment instance")
-      ->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
-  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
+  follow::node::add_node_flags(app, flags);
   CLI11_PARSE(app, argc, argv);
-  try {
+  return follow::node::run_node(flags, false, [&](dds::Participant& p) {
     const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
-    participant.domain_id = domain;
-    participant.transport = dds::parse_transport_profile(transport);
-    follow::node::install_shutdown_handlers();
-    dds::Participant p(participant);
     follow::actor::ActorDriverNode node(p, scenario);
     return node.spin();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "actor_driver: %s\n", e.what());
-    return 1;
-  }
+  });
 }

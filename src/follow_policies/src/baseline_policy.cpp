@@ -28,6 +28,7 @@
 #include "follow_dds/participant.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_node/env_link.hpp"
+#include "follow_node/node_main.hpp"
 #include "follow_node/shutdown.hpp"
 #include "follow_episode/actions.hpp"
 #include "follow_episode/random.hpp"
@@ -139,11 +140,8 @@ class BaselinePolicy {
 
 int main(int argc, char** argv) {
   CLI::App app{"baseline_policy: the oracle, vision and random followers over DDS"};
-  std::string kind = "oracle", transport = "default";
-  follow::dds::ParticipantOptions participant;
-  participant.name = "baseline_policy";
-  std::vector<std::string> namespaces;
-  std::optional<int> domain;
+  std::string kind = "oracle";
+  follow::node::NodeFlags flags{"baseline_policy", {}, {}, "default"};
   double hfov_deg = 58.0;
   std::string episode_log, actions;
   std::vector<std::string> worlds;
@@ -158,23 +156,13 @@ int main(int argc, char** argv) {
   app.add_option("--hfov-deg", hfov_deg, "vision: the camera's horizontal field of view")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 179.0));
-  app.add_option("--namespace", namespaces, "ROS namespace of each environment served (default: /)")
-      ->delimiter(',');
-  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
-  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
+  follow::node::add_node_flags(app, flags, true);
   CLI11_PARSE(app, argc, argv);
-  if (namespaces.empty()) namespaces.push_back("/");
-  try {
-    participant.domain_id = domain;
-    participant.transport = follow::dds::parse_transport_profile(transport);
-    follow::node::install_shutdown_handlers();
-    follow::dds::Participant p(participant);
+  if (flags.namespaces.empty()) flags.namespaces.push_back("/");
+  return follow::node::run_node(flags, true, [&](follow::dds::Participant& p) {
     if (kind == "replay" && actions.empty()) throw std::runtime_error("--kind replay needs --actions FILE");
     if (kind == "safe-oracle" && worlds.empty()) throw std::runtime_error("--kind safe-oracle needs --world FILE");
-    BaselinePolicy node(p, kind, namespaces, hfov_deg * M_PI / 180.0, episode_log, actions, worlds);
+    BaselinePolicy node(p, kind, flags.namespaces, hfov_deg * M_PI / 180.0, episode_log, actions, worlds);
     return node.spin();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "baseline_policy: %s\n", e.what());
-    return 1;
-  }
+  });
 }

@@ -6,7 +6,7 @@
 #include <cstdio>
 
 #include "follow_dds/participant.hpp"
-#include "follow_node/shutdown.hpp"
+#include "follow_node/node_main.hpp"
 #include "reward_monitor_node.hpp"
 
 int main(int argc, char** argv) {
@@ -14,18 +14,12 @@ int main(int argc, char** argv) {
   namespace reward = follow::reward;
   namespace node = follow::node;
   CLI::App app{"reward_monitor: Eq. 1 reward, episode termination and following metrics over DDS"};
-  dds::ParticipantOptions participant;
-  participant.name = "reward_monitor";
-  std::optional<int> domain;
-  std::string transport = "default";
+  node::NodeFlags flags{"reward_monitor", {}, {}, "default"};
   std::string csv;
   std::string alpha = "bearing";
   double hfov_deg = 58.0;
   reward::MonitorParams p;
-  app.add_option("--namespace", participant.ros_namespace, "ROS namespace of the environment instance")
-      ->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
-  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
+  node::add_node_flags(app, flags);
   app.add_option("--csv", csv, "append every finished episode to this CSV file");
   app.add_option("--A", p.reward.A, "Eq. 1: reward at the ideal distance straight ahead")->capture_default_str();
   app.add_option("--B", p.reward.B, "Eq. 1: weight of the squared distance error")->capture_default_str();
@@ -43,20 +37,13 @@ int main(int argc, char** argv) {
   app.add_flag("!--no-collision-failure", p.termination.fail_on_collision, "collisions do not end episodes");
   CLI11_PARSE(app, argc, argv);
 
-  try {
+  return node::run_node(flags, false, [&](dds::Participant& participant) {
     p.reward.alpha = reward::parse_alpha_mode(alpha);
     p.termination.camera_hfov = hfov_deg * M_PI / 180.0;
     reward::validate(p.termination);
     for (double v : {p.reward.A, p.reward.B, p.reward.C, p.reward.d})
       if (!std::isfinite(v)) throw std::invalid_argument("reward parameters must be finite numbers");
-    participant.domain_id = domain;
-    participant.transport = dds::parse_transport_profile(transport);
-    node::install_shutdown_handlers();
-    dds::Participant dds_participant(participant);
-    reward::RewardMonitorNode node(dds_participant, p, csv);
-    return node.spin();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "reward_monitor: %s\n", e.what());
-    return 1;
-  }
+    reward::RewardMonitorNode monitor(participant, p, csv);
+    return monitor.spin();
+  });
 }

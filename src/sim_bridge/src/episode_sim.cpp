@@ -9,8 +9,11 @@
 namespace follow::sim {
 
 EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, const RenderOptions& render)
+    : EpisodeSim(scenario, robot, make_osmesa_renderer(scenario.world, render)) {}
+
+EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, std::unique_ptr<Renderer> renderer)
     : EpisodeSim(scenario, robot) {
-  renderer_ = make_osmesa_renderer(scenario.world, render);
+  renderer_ = std::move(renderer);
 }
 
 EpisodeSim::EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot)

@@ -5,13 +5,13 @@
 // after it; then image, odometry, TF and contacts, all stamped t. In real time it steps
 // on its own at the control period divided by the real-time factor, holding the last
 // command.
-#include <CLI/CLI.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <optional>
 #include <thread>
+
+#include "sim_bridge_node.hpp"
 
 #include "follow_dds/participant.hpp"
 #include "follow_episode/reset_gate.hpp"
@@ -39,11 +39,6 @@ using dds::QosPreset;
 using namespace std::chrono_literals;
 namespace control = follow_msgs::msg::EpisodeControl_Constants;
 
-struct NodeOptions {
-  double realtime_factor = 0.0;  ///< 0: lockstep
-  double person_timeout = 10.0;  ///< s to wait for the person's pose of a step
-  std::int64_t clock_start_ns = 0;  ///< the clock of the first episode
-};
 
 class SimBridgeNode {
  public:
@@ -376,52 +371,11 @@ class SimBridgeNode {
 };
 
 }  // namespace
-}  // namespace follow::sim
 
-int main(int argc, char** argv) {
-  namespace dds = follow::dds;
-  namespace sim = follow::sim;
-  CLI::App app{"sim_bridge: the TIAGo base in Bullet and its head camera through OSMesa, over DDS"};
-  std::string scenario_name, urdf = FOLLOW_DEFAULT_URDF, transport = "default";
-  dds::ParticipantOptions participant;
-  participant.name = "sim_bridge";
-  std::optional<int> domain;
-  int width = 0, height = 0;
-  sim::NodeOptions options;
-  app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
-  app.add_option("--namespace", participant.ros_namespace, "ROS namespace of the environment instance")
-      ->capture_default_str();
-  app.add_option("--domain", domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
-  app.add_option("--transport", transport, "default | udp | xml")->capture_default_str();
-  app.add_option("--urdf", urdf, "robot description")->capture_default_str();
-  app.add_option("--width", width, "camera image width (default: the URDF's)")->check(CLI::Range(1, 640));
-  app.add_option("--height", height, "camera image height (default: the URDF's)")->check(CLI::Range(1, 480));
-  app.add_option("--realtime", options.realtime_factor, "step on a timer at this real-time factor (0: lockstep)")
-      ->capture_default_str()
-      ->check(CLI::Range(0.0, 1000.0));
-  app.add_option("--person-timeout", options.person_timeout, "s before reporting a missing person pose")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  std::int64_t clock_start = 0;
-  app.add_option("--clock-start", clock_start,
-                 "s on the clock of the first episode (a restarted sim_bridge starts past its predecessor's)")
-      ->capture_default_str()
-      ->check(CLI::Range(std::int64_t{0}, std::int64_t{2000000000}));
-  CLI11_PARSE(app, argc, argv);
-  options.clock_start_ns = clock_start * 1000000000LL;
-  try {
-    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
-    const auto robot = sim::load_robot_model(urdf);
-    const auto render = sim::render_options(robot.camera, width, height);
-    sim::EpisodeSim env(scenario, robot, render);
-    participant.domain_id = domain;
-    participant.transport = dds::parse_transport_profile(transport);
-    follow::node::install_shutdown_handlers();
-    dds::Participant p(participant);
-    sim::SimBridgeNode node(p, env, render, options);
-    return node.spin();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "sim_bridge: %s\n", e.what());
-    return 1;
-  }
+int run_sim_bridge(dds::Participant& participant, EpisodeSim& env, const RenderOptions& render,
+                   const NodeOptions& options) {
+  SimBridgeNode node(participant, env, render, options);
+  return node.spin();
 }
+
+}  // namespace follow::sim

@@ -25,7 +25,10 @@ struct SimStep {
 
 class EpisodeSim {
  public:
+  /// With the OSMesa camera the robot model describes, at `render`'s size.
   EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, const RenderOptions& render);
+  /// With a camera of the caller's making (another renderer, or one shared by tools).
+  EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot, std::unique_ptr<Renderer> renderer);
   /// The same without a camera (render() throws std::logic_error): for checks on ground truth.
   EpisodeSim(const scenario::Scenario& scenario, const RobotModel& robot);
   /// Resets to `episode` of a run seeded with `seed`: the person's variation, the robot's

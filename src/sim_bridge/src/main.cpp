@@ -1,0 +1,44 @@
+// sim_bridge: the command line of the simulator node (sim_bridge_node.hpp).
+#include <CLI/CLI.hpp>
+
+#include <cstdint>
+
+#include "follow_node/node_main.hpp"
+#include "follow_scenario/scenario.hpp"
+#include "sim_bridge/robot_model.hpp"
+#include "sim_bridge_node.hpp"
+
+int main(int argc, char** argv) {
+  namespace dds = follow::dds;
+  namespace sim = follow::sim;
+  CLI::App app{"sim_bridge: the TIAGo base in Bullet and its head camera through OSMesa, over DDS"};
+  std::string scenario_name, urdf = FOLLOW_DEFAULT_URDF;
+  follow::node::NodeFlags flags{"sim_bridge", {}, {}, "default"};
+  int width = 0, height = 0;
+  sim::NodeOptions options;
+  app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
+  follow::node::add_node_flags(app, flags);
+  app.add_option("--urdf", urdf, "robot description")->capture_default_str();
+  app.add_option("--width", width, "camera image width (default: the URDF's)")->check(CLI::Range(1, 640));
+  app.add_option("--height", height, "camera image height (default: the URDF's)")->check(CLI::Range(1, 480));
+  app.add_option("--realtime", options.realtime_factor, "step on a timer at this real-time factor (0: lockstep)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1000.0));
+  app.add_option("--person-timeout", options.person_timeout, "s before reporting a missing person pose")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  std::int64_t clock_start = 0;
+  app.add_option("--clock-start", clock_start,
+                 "s on the clock of the first episode (a restarted sim_bridge starts past its predecessor's)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::int64_t{0}, std::int64_t{2000000000}));
+  CLI11_PARSE(app, argc, argv);
+  options.clock_start_ns = clock_start * 1000000000LL;
+  return follow::node::run_node(flags, false, [&](dds::Participant& p) {
+    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
+    const auto robot = sim::load_robot_model(urdf);
+    const auto render = sim::render_options(robot.camera, width, height);
+    sim::EpisodeSim env(scenario, robot, render);
+    return sim::run_sim_bridge(p, env, render, options);
+  });
+}

@@ -1,0 +1,21 @@
+#pragma once
+// sim_bridge's node: one environment's simulator over DDS (sim_bridge_node.cpp); main.cpp
+// is its command line.
+#include <cstdint>
+
+#include "follow_dds/participant.hpp"
+#include "sim_bridge/episode_sim.hpp"
+
+namespace follow::sim {
+
+struct NodeOptions {
+  double realtime_factor = 0.0;  ///< 0: lockstep
+  double person_timeout = 10.0;  ///< s to wait for the person's pose of a step
+  std::int64_t clock_start_ns = 0;  ///< the clock of the first episode
+};
+
+/// Serves the environment until shutdown is requested; 0 when it stopped cleanly.
+int run_sim_bridge(dds::Participant& participant, EpisodeSim& env, const RenderOptions& render,
+                   const NodeOptions& options);
+
+}  // namespace follow::sim
