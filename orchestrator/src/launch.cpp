@@ -94,9 +94,9 @@ const scenario::Scenario* scenario_of_env(const std::vector<const scenario::Scen
   return mix[static_cast<std::size_t>(k) % mix.size()];
 }
 
-std::string world_files(const std::vector<const scenario::Scenario*>& mix, int envs) {
-  std::string worlds;
-  for (int k = 0; k < envs; ++k) worlds += (k ? "," : "") + scenario_of_env(mix, k)->world.file;
+std::vector<std::string> world_files(const std::vector<const scenario::Scenario*>& mix, int envs) {
+  std::vector<std::string> worlds;
+  for (int k = 0; k < envs; ++k) worlds.push_back(scenario_of_env(mix, k)->world.file);
   return worlds;
 }
 
@@ -171,7 +171,11 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     if (policy.sample) argv.push_back("--sample");
   } else {
     argv = {find_executable("follow_policies", "baseline_policy"), "--kind", policy.kind, "--hfov-deg", hfov_deg};
-    if (policy.kind == "safe-oracle") argv.insert(argv.end(), {"--world", world_files(mix, envs)});
+    if (policy.kind == "safe-oracle") {
+      std::string worlds;
+      for (const auto& w : world_files(mix, envs)) worlds += (worlds.empty() ? "" : ",") + w;
+      argv.insert(argv.end(), {"--world", worlds});
+    }
   }
   argv.insert(argv.end(), {"--episode-log", (dir / "actions.jsonl").string(), "--namespace", all_namespaces});
   add("policy", "policy", argv);

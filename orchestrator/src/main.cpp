@@ -17,7 +17,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "a2c_agent/config.hpp"
@@ -241,12 +240,7 @@ int main(int argc, char** argv) {
       if (mix.size() > static_cast<std::size_t>(envs))
         throw std::runtime_error("train: " + std::to_string(mix.size()) +
                                  " scenarios need at least as many environments (--envs " + std::to_string(envs) + ")");
-      if (safe_teacher) {
-        std::stringstream files(o::world_files(mix, envs));
-        for (std::string w; std::getline(files, w, ',');) learner.teacher_worlds.push_back(w);
-      }
-      if (safe_teacher && learner.a2c.teacher_coef <= 0.0f)
-        throw std::runtime_error("--safe-teacher needs a teacher (--teacher-coef > 0)");
+      if (safe_teacher) learner.teacher_worlds = o::world_files(mix, envs);
       if (const std::string why = follow::a2c::check_training_options(learner); !why.empty())
         throw std::runtime_error(why);
       if (!learner.resume.empty()) settings.first_episode = o::checkpoint_episodes(learner.resume);

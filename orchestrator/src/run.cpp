@@ -152,8 +152,7 @@ struct Run::Impl {
   // lease; until then the survivors would count them as matched and the graph would look
   // connected before it is), and the graph mended.
   void carry_out(const Decision& d) {
-    std::string names;
-    for (int n : d.restart) names += (names.empty() ? "" : " and ") + procs[static_cast<std::size_t>(n)].spec.name;
+    const std::string names = supervisor->names_of(d.restart);
     for (const auto& r : d.retries) {
       const std::string& ns = envs[static_cast<std::size_t>(r.env)].ns;
       if (r.node.empty())
@@ -355,9 +354,7 @@ int Run::execute() {
   Impl& r = *impl_;
   r.name = config.scenario;
   for (auto& p : r.procs) r.spawn(p);
-  r.supervisor->spawned({}, Clock::now());
   r.wait_for_nodes();
-  r.supervisor->mended(Clock::now());
 
   r.t0 = Clock::now();
   int next = 0;

@@ -39,6 +39,14 @@ std::vector<reward::EpisodeMetrics> latest_attempts(const std::vector<reward::Ep
 
 namespace {
 
+// A suite's summary.json: one run's summary a line, in an array.
+void write_summary_array(const fs::path& dir, const std::vector<RunSummary>& rows) {
+  std::ofstream js(dir / "summary.json");
+  js << "[";
+  for (std::size_t i = 0; i < rows.size(); ++i) js << (i ? ",\n" : "") << to_json(rows[i]);
+  js << "]\n";
+}
+
 void write_plots(const fs::path& dir, const std::string& scenario, const std::string& policy,
                         const std::vector<reward::EpisodeMetrics>& finished,
                         const std::vector<reward::EpisodeMetrics>& episodes) {
@@ -147,10 +155,7 @@ void write_suite_report(const fs::path& dir, const std::vector<RunSummary>& rows
   const std::string policy = rows.empty() ? std::string() : rows.front().policy;
   const std::string report = suite_markdown(rows, "Run directory: " + dir.string() + "; one folder a test.");
   std::ofstream(dir / "report.md") << report;
-  std::ofstream js(dir / "summary.json");
-  js << "[";
-  for (std::size_t i = 0; i < rows.size(); ++i) js << (i ? ",\n" : "") << to_json(rows[i]);
-  js << "]\n";
+  write_summary_array(dir, rows);
   std::printf("\n%s", report.c_str());
   try {
     std::vector<double> x, ours, paper;
@@ -261,10 +266,9 @@ void write_generalization_report(const fs::path& dir, const std::vector<Labelled
       {runs}, "Run directory: " + dir.string() + "; one folder a run, the held-out worlds in worlds/, the test "
               "variants in variants/. Compare policies with: orchestrator report DIR DIR ...");
   std::ofstream(dir / "report.md") << report;
-  std::ofstream js(dir / "summary.json");
-  js << "[";
-  for (std::size_t i = 0; i < runs.size(); ++i) js << (i ? ",\n" : "") << to_json(runs[i].summary);
-  js << "]\n";
+  std::vector<RunSummary> rows;
+  for (const auto& r : runs) rows.push_back(r.summary);
+  write_summary_array(dir, rows);
   std::printf("\n%s", report.c_str());
   try {
     write_worst_sheet(dir, runs);

@@ -37,8 +37,8 @@ void check_policy_file(const std::string& file);
 
 /// Environment k of a mix of scenarios runs the (k mod n)th.
 const scenario::Scenario* scenario_of_env(const std::vector<const scenario::Scenario*>& mix, int k);
-/// The world file of each of `envs` environments of a mix, comma-separated, in order.
-std::string world_files(const std::vector<const scenario::Scenario*>& mix, int envs);
+/// The world file of each of `envs` environments of a mix, in order.
+std::vector<std::string> world_files(const std::vector<const scenario::Scenario*>& mix, int envs);
 /// "a+b" for a mix, the scenario's own name alone.
 std::string mix_name(const std::vector<const scenario::Scenario*>& mix);
 /// Why scenario `b` cannot train in one mix with `a` ("" when it can): the environments

@@ -73,6 +73,8 @@ class Supervisor {
   const std::string& name(int node) const { return names_[static_cast<std::size_t>(node)]; }
   /// Every view heard (each node up, its readers connected).
   bool all_heard() const;
+  /// "sim_bridge and policy": the nodes' names, as decisions and the run log name them.
+  std::string names_of(const std::vector<int>& nodes) const;
 
  private:
   struct Env {
@@ -80,7 +82,6 @@ class Supervisor {
     std::vector<NodeView> views;
   };
   Decision restart(std::vector<int> nodes, bool kill, const std::string& why, Time now);
-  std::string names_of(const std::vector<int>& nodes) const;
 
   std::vector<std::string> names_;
   SupervisorOptions options_;

@@ -20,7 +20,6 @@
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <sstream>
 
 #include "agent_node.hpp"
 
@@ -44,7 +43,6 @@ namespace a2c = follow::a2c;
 using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 
-
 struct EnvSlot {
   std::unique_ptr<follow::node::EnvLink> link;
   std::optional<follow::node::PolicyStep> ready;  // a frame waiting for its action
@@ -67,6 +65,7 @@ class Agent {
  public:
   Agent(follow::dds::Participant& p, const std::vector<std::string>& namespaces, Options o)
       : options_(std::move(o)) {
+    safe_teacher_.clearance = options_.training.teacher_clearance;
     for (const auto& ns : namespaces) {
       EnvSlot e;
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", ground_truth()});
@@ -233,12 +232,6 @@ class Agent {
 
   // The auxiliary and teacher losses are learnt from the simulator's ground truth
   // (odometry and the person's pose); the policy itself sees frames only.
-  follow::policies::SafeTeacherOptions safe_teacher() const {
-    follow::policies::SafeTeacherOptions t;
-    t.clearance = options_.training.teacher_clearance;
-    return t;
-  }
-
   bool ground_truth() const {
     return options_.mode == "train" && (options_.training.a2c.aux_coef > 0.0f || options_.training.a2c.teacher_coef > 0.0f);
   }
@@ -252,7 +245,7 @@ class Agent {
     const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
     std::copy(t.begin(), t.end(), rollout_->aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
     const Eigen::Vector3d at(person->x, person->y, 0.0);
-    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] = map ? follow::policies::safe_oracle_action(*robot, at, *map, safe_teacher())
+    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] = map ? follow::policies::safe_oracle_action(*robot, at, *map, safe_teacher_)
                                                                 : follow::policies::oracle_action(*robot, at);
   }
 
@@ -301,6 +294,7 @@ class Agent {
   }
 
   Options options_;
+  follow::policies::SafeTeacherOptions safe_teacher_;  // the clearance of options_.training
   follow::dds::Waiter waiter_;
   std::vector<EnvSlot> envs_;
   a2c::A2CNet net_{nullptr};

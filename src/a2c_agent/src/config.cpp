@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 
 namespace follow::a2c {
@@ -111,7 +110,7 @@ std::string check_training_options(const TrainingOptions& o) {
   }
   if (c.teacher_drive > 0.0 && !teacher) return "--teacher-drive needs a teacher (--teacher-coef > 0)";
   if (c.pg_coef == 0.0f && !teacher) return "--pg-coef 0 needs a teacher (--teacher-coef > 0)";
-  if (!o.teacher_worlds.empty() && !teacher) return "a teacher that keeps clear needs a teacher (--teacher-coef > 0)";
+  if (!o.teacher_worlds.empty() && !teacher) return "--safe-teacher (a2c_agent --teacher-world) needs a teacher (--teacher-coef > 0)";
   return "";
 }
 

@@ -46,17 +46,18 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
-  try {
-    // A --resume on the command line wins over the file's: a restarted learner goes on
-    // from its last checkpoint.
-    const std::string resume = o.training.resume;
-    if (*config_flag) o.training = follow::a2c::read_training_options(config);
-    if (!resume.empty()) o.training.resume = resume;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "a2c_agent: --config %s\n", e.what());
-    return 2;
-  }
-  if (const std::string why = follow::a2c::check_training_options(o.training); !why.empty()) {
+  if (*config_flag) {  // the file's reader checks what it reads
+    try {
+      // A --resume on the command line wins over the file's: a restarted learner goes on
+      // from its last checkpoint.
+      const std::string resume = o.training.resume;
+      o.training = follow::a2c::read_training_options(config);
+      if (!resume.empty()) o.training.resume = resume;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "a2c_agent: --config %s\n", e.what());
+      return 2;
+    }
+  } else if (const std::string why = follow::a2c::check_training_options(o.training); !why.empty()) {
     std::fprintf(stderr, "a2c_agent: %s\n", why.c_str());
     return 2;
   }

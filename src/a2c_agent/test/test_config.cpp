@@ -78,7 +78,7 @@ TEST(TrainingOptions, EachRuleNamesItsFlag) {
   EXPECT_THROW(parse({"--teacher-drive", "0.5", "0"}), CLI::ValidationError);
   TrainingOptions o;
   o.teacher_worlds = {"w.world"};
-  EXPECT_EQ(check_training_options(o), "a teacher that keeps clear needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(check_training_options(o), "--safe-teacher (a2c_agent --teacher-world) needs a teacher (--teacher-coef > 0)");
 }
 
 TEST(TrainingOptions, ABadFileFailsNamingItAndTheKey) {

@@ -1,5 +1,4 @@
 #include "follow_episode/outcome.hpp"
-#include "follow_episode/params.hpp"
 
 #include <stdexcept>
 #include <string>
@@ -35,14 +34,6 @@ Cause parse_cause(std::string_view text) {
   }
   throw std::invalid_argument("'" + std::string(text) + "' is not a termination cause");
 }
-
-AlphaMode parse_alpha_mode(std::string_view text) {
-  if (text == "bearing") return AlphaMode::kBearing;
-  if (text == "heading" || text == "heading_difference") return AlphaMode::kHeadingDifference;
-  throw std::invalid_argument("alpha mode '" + std::string(text) + "' is not 'bearing' or 'heading'");
-}
-
-const char* to_string(AlphaMode mode) { return mode == AlphaMode::kBearing ? "bearing" : "heading"; }
 
 bool is_collision(Cause cause) {
   return cause == Cause::kCollisionWall || cause == Cause::kCollisionObstacle || cause == Cause::kCollisionPerson;

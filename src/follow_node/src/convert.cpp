@@ -19,6 +19,10 @@ double yaw_of(const geometry_msgs::msg::Quaternion& q) {
   return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()), 1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
 }
 
+episode::Pose2 pose2_of(const geometry_msgs::msg::Pose& pose) {
+  return {pose.position().x(), pose.position().y(), yaw_of(pose.orientation())};
+}
+
 geometry_msgs::msg::Quaternion from_yaw(double yaw) {
   geometry_msgs::msg::Quaternion q;
   q.x(0.0);

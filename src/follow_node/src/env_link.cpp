@@ -63,10 +63,9 @@ std::vector<PolicyStep> EnvLink::poll() {
   follow_msgs::msg::EpisodeControl c;
   while (control_.take(c)) {
     if (c.command() != control::RESET) continue;
-    const bool first = !gate_.current();
     if (!gate_.accept({c.episode(), c.attempt()})) continue;  // a repeat
     // The episode so far may not have ended here yet: its last step can still come.
-    if (!first && record_.steps > 0) ending_ = record_;
+    if (record_.steps > 0) ending_ = record_;
     record_ = EpisodeRecord{c.episode(), c.attempt(), c.seed(), 0, kFnvOffset, {}};
   }
   sensor_msgs::msg::Image img;
@@ -89,19 +88,16 @@ std::vector<PolicyStep> EnvLink::poll() {
   if (odom_) {
     nav_msgs::msg::Odometry o;
     while (odom_->take(o))
-      pending_.add<kRobot>(to_ns(o.header().stamp()),
-                           PlanarPose{o.pose().pose().position().x(), o.pose().pose().position().y(),
-                                      yaw_of(o.pose().pose().orientation())});
+      pending_.add<kRobot>(to_ns(o.header().stamp()), pose2_of(o.pose().pose()));
     geometry_msgs::msg::PoseStamped p;
     while (person_->take(p))
-      pending_.add<kPerson>(to_ns(p.header().stamp()),
-                            PlanarPose{p.pose().position().x(), p.pose().position().y(), yaw_of(p.pose().orientation())});
+      pending_.add<kPerson>(to_ns(p.header().stamp()), pose2_of(p.pose()));
   }
   std::vector<PolicyStep> out;
   while (auto complete = pending_.pop()) {  // older partial steps are stale: dropped
     auto& image = std::get<kImage>(complete->parts);
     const auto& reward = *std::get<kReward>(complete->parts);
-    const bool previous = !is_of(record_, reward.episode(), reward.attempt());
+    const bool previous = !gate_.is_current({reward.episode(), reward.attempt()});
     if (previous && !(ending_ && is_of(*ending_, reward.episode(), reward.attempt())))
       continue;  // an episode older than the one before: nobody waits for it
     EpisodeRecord& rec = previous ? *ending_ : record_;

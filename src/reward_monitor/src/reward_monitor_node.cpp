@@ -15,10 +15,6 @@ using follow_msgs::msg::EpisodeControl;
 namespace control = follow_msgs::msg::EpisodeControl_Constants;
 namespace contact = follow_msgs::msg::Contact_Constants;
 
-Pose2 to_pose2(const geometry_msgs::msg::Pose& p) {
-  return {p.position().x(), p.position().y(), node::yaw_of(p.orientation())};
-}
-
 }  // namespace
 
 RewardMonitorNode::RewardMonitorNode(dds::Participant& participant, const MonitorParams& params,
@@ -82,7 +78,7 @@ void RewardMonitorNode::drain() {
       reject("odometry with a non-finite pose or non-unit quaternion on " + odom_.topic());
       continue;
     }
-    monitor_.parts().add_robot(node::to_ns(odom.header().stamp()), to_pose2(odom.pose().pose()));
+    monitor_.parts().add_robot(node::to_ns(odom.header().stamp()), node::pose2_of(odom.pose().pose()));
   }
   geometry_msgs::msg::PoseStamped person;
   while (person_.take(person)) {
@@ -90,7 +86,7 @@ void RewardMonitorNode::drain() {
       reject("person pose with a non-finite pose or non-unit quaternion on " + person_.topic());
       continue;
     }
-    monitor_.parts().add_person(node::to_ns(person.header().stamp()), to_pose2(person.pose()));
+    monitor_.parts().add_person(node::to_ns(person.header().stamp()), node::pose2_of(person.pose()));
   }
   follow_msgs::msg::Contacts contacts;
   while (contacts_.take(contacts)) {

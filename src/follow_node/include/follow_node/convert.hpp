@@ -3,6 +3,7 @@
 #include <cstdint>
 
 #include "builtin_interfaces/msg/Time.h"
+#include "follow_episode/pose.hpp"
 #include "geometry_msgs/msg/Pose.h"
 #include "geometry_msgs/msg/Quaternion.h"
 
@@ -17,6 +18,9 @@ builtin_interfaces::msg::Time to_time(std::int64_t ns);
 double yaw_of(const geometry_msgs::msg::Quaternion& q);
 /// The quaternion of a pure rotation about +z by `yaw` rad.
 geometry_msgs::msg::Quaternion from_yaw(double yaw);
+
+/// The planar part of a pose: x, y and the yaw.
+episode::Pose2 pose2_of(const geometry_msgs::msg::Pose& pose);
 
 /// True when every number of the pose is finite and the quaternion has unit norm (1e-3).
 bool is_valid(const geometry_msgs::msg::Pose& pose);
