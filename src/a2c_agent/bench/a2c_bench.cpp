@@ -1,6 +1,8 @@
 // a2c_bench: what the learner costs on this machine, without simulation or DDS: batched
-// inference latency with LSTM state, and the A2C update of one T x N rollout. Prints a
-// table and, with --json, one JSON object.
+// inference latency with LSTM state, the A2C update of one T x N rollout, and the
+// machine's own peaks measured in the same run (a large single-precision GEMM and the
+// network's widest convolution), so that the update's FLOP rate reads as a share of what
+// the cores can do. Prints a table and, with --json, one JSON object.
 #include <CLI/CLI.hpp>
 #include <malloc.h>
 
@@ -56,36 +58,69 @@ int main(int argc, char** argv) {
   auto& net = learner.net();
   const auto n = static_cast<std::int64_t>(envs);
   auto infer = [&](std::int64_t batch) {
-    const auto obs = torch::rand({batch, 3, 128, 128});
+    // As a2c_agent acts: rgb8 frames made the network's input, under InferenceMode.
+    c10::InferenceMode g;
+    const auto frames = torch::randint(0, 256, {batch, 128, 128, 3}, torch::kInt64).to(torch::kUInt8);
     auto state = net->initial_state(batch);
-    return time_it(repeats, [&] {
-      torch::NoGradGuard g;
-      state = net->step(obs, state).state;
-    });
+    return time_it(repeats, [&] { state = net->step(follow::a2c::frames_to_input(frames), state).state; });
   };
   const Figure one = infer(1), many = infer(n);
+  // The machine's peaks: a 2048^3 GEMM, and the second convolution (32 -> 32 channels,
+  // 3x3/2, 64x64 in) over the rollout's T x N frames, forward only.
+  const Figure gemm = [&] {
+    const auto a = torch::rand({2048, 2048}), b = torch::rand({2048, 2048});
+    return time_it(std::max(3, repeats / 5), [&] { torch::mm(a, b); });
+  }();
+  const double gemm_gflops = 2.0 * 2048.0 * 2048.0 * 2048.0 / gemm.median_ms / 1e6;
+  const Figure conv = [&] {
+    torch::nn::Conv2d c(torch::nn::Conv2dOptions(32, 32, 3).stride(2).padding(1));
+    const auto x = torch::rand({rollout * n, 32, 64, 64}).contiguous(at::MemoryFormat::ChannelsLast);
+    return time_it(std::max(3, repeats / 5), [&] {
+      c10::InferenceMode g;
+      c->forward(x);
+    });
+  }();
+  const double conv_gflops = 2.0 * static_cast<double>(rollout * n) * 32 * 32 * 32 * 288 / conv.median_ms / 1e6;
   follow::a2c::Rollout r(rollout, n, 128, 128);
   r.frames = torch::randint(0, 256, r.frames.sizes(), torch::kInt64).to(torch::kUInt8);
   r.actions = torch::randint(0, 3, {rollout, n}, torch::kInt64);
   r.initial = net->initial_state(n);
-  const std::vector<float> bootstrap(static_cast<std::size_t>(n), 0.0f);
-  const Figure update = time_it(std::max(3, repeats / 5), [&] { learner.update(r, bootstrap); });
+  r.last_frames = torch::randint(0, 256, r.last_frames.sizes(), torch::kInt64).to(torch::kUInt8);
+  // As a2c_agent updates: the learner's critic bootstraps from the frames after the rollout.
+  const Figure update = time_it(std::max(3, repeats / 5), [&] { learner.update(r, {}); });
   const double samples = static_cast<double>(rollout * n);
+  // The update's arithmetic: forward and backward through every sample (a backward costs
+  // two forwards, less the first convolution's input gradient), and the critic's
+  // bootstrap forward of the N frames after the rollout.
+  const follow::a2c::NetConfig nc = net->config();
+  const double fwd = follow::a2c::forward_flops(nc);
+  const double update_flops = samples * (3.0 * fwd - follow::a2c::first_conv_flops(nc)) + static_cast<double>(n) * fwd;
+  const double update_gflops = update_flops / update.median_ms / 1e6;
+  const double inference_gflops = fwd * static_cast<double>(n) / many.median_ms / 1e6;
   // One environment step costs a batched forward share plus its share of the update.
   const double per_step_ms = many.median_ms / static_cast<double>(n) + update.median_ms / samples;
   if (json) {
-    std::printf("{\"malloc_thresholds_raised\":%s,\"threads\":%d,\"envs\":%d,\"rollout\":%d,\"inference_batch1_ms\":%.3f,\"inference_batch%d_ms\":%.3f,"
-                "\"update_ms\":%.2f,\"update_ms_per_sample\":%.3f,\"learner_steps_per_s\":%.0f}\n",
-                glibc_defaults ? "false" : "true", threads, envs, rollout, one.median_ms, envs, many.median_ms, update.median_ms,
-                update.median_ms / samples, 1000.0 / per_step_ms);
+    std::printf("{\"malloc_thresholds_raised\":%s,\"threads\":%d,\"envs\":%d,\"rollout\":%d,\"inference_batch1_ms\":%.3f,"
+                "\"inference_batch%d_ms\":%.3f,\"inference_batch_ms\":%.3f,\"inference_gflops\":%.2f,"
+                "\"update_ms\":%.2f,\"update_ms_per_sample\":%.3f,\"update_gflop\":%.3f,\"update_gflops\":%.2f,"
+                "\"gemm_gflops\":%.2f,\"conv_gflops\":%.2f,\"update_share_of_gemm_peak\":%.3f,"
+                "\"learner_steps_per_s\":%.0f}\n",
+                glibc_defaults ? "false" : "true", threads, envs, rollout, one.median_ms, envs, many.median_ms,
+                many.median_ms, inference_gflops, update.median_ms, update.median_ms / samples, update_flops / 1e9,
+                update_gflops, gemm_gflops, conv_gflops, update_gflops / gemm_gflops, 1000.0 / per_step_ms);
     return 0;
   }
   std::printf("paper network, %d LibTorch threads, malloc thresholds %s, median (p90) of %d\n", threads,
               glibc_defaults ? "glibc's defaults" : "raised", repeats);
   std::printf("  inference, batch 1, LSTM state:   %7.3f ms (%.3f)\n", one.median_ms, one.p90_ms);
-  std::printf("  inference, batch %-3d              %7.3f ms (%.3f)\n", envs, many.median_ms, many.p90_ms);
-  std::printf("  A2C update, T=%d x N=%d:          %7.1f ms (%.1f), %.3f ms a sample\n", rollout, envs,
-              update.median_ms, update.p90_ms, update.median_ms / samples);
+  std::printf("  inference, batch %-3d              %7.3f ms (%.3f), %.1f GFLOP/s\n", envs, many.median_ms,
+              many.p90_ms, inference_gflops);
+  std::printf("  A2C update, T=%d x N=%d:          %7.1f ms (%.1f), %.3f ms a sample, %.2f GFLOP, %.1f GFLOP/s\n",
+              rollout, envs, update.median_ms, update.p90_ms, update.median_ms / samples, update_flops / 1e9,
+              update_gflops);
+  std::printf("  GEMM 2048^3 peak:                  %7.1f GFLOP/s; the update reaches %.2f of it\n", gemm_gflops,
+              update_gflops / gemm_gflops);
+  std::printf("  convolution 32->32 3x3/2 on 64x64, batch %d: %.1f GFLOP/s\n", rollout * envs, conv_gflops);
   std::printf("  learner alone:                     %7.0f environment steps/s\n", 1000.0 / per_step_ms);
   return 0;
 }

@@ -129,7 +129,9 @@ Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, s
       aux_targets(torch::zeros({steps_, envs_, kAuxTargets}, torch::kFloat32)),
       aux_known(torch::zeros({steps_, envs_}, torch::kFloat32)),
       teacher_actions(torch::zeros({steps_, envs_}, torch::kInt64)),
-      own(torch::ones({steps_, envs_}, torch::kFloat32)) {}
+      own(torch::ones({steps_, envs_}, torch::kFloat32)),
+      last_frames(torch::zeros({envs_, height, width, 3}, torch::kUInt8)),
+      last_starts(torch::zeros({envs_}, torch::kBool)) {}
 
 Learner::Learner(A2CNet net, const A2CConfig& config)
     : net_(std::move(net)),
@@ -171,8 +173,15 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
     values.push_back(out.value);
     hidden.push_back(out.state.h);
   }
-  const std::vector<float> returns =
-      n_step_returns(r.rewards, r.dones, bootstrap, config_.gamma, static_cast<std::size_t>(T), static_cast<std::size_t>(N));
+  std::vector<float> own_bootstrap;
+  if (bootstrap.empty()) {
+    torch::NoGradGuard no_grad;
+    const LstmState after = mask_state({state.h.detach(), state.c.detach()}, r.last_starts);
+    const torch::Tensor v = net_->step(frames_to_input(r.last_frames), after).value.contiguous();
+    own_bootstrap.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+  }
+  const std::vector<float> returns = n_step_returns(r.rewards, r.dones, bootstrap.empty() ? own_bootstrap : bootstrap,
+                                                    config_.gamma, static_cast<std::size_t>(T), static_cast<std::size_t>(N));
   const torch::Tensor R = torch::from_blob(const_cast<float*>(returns.data()), {T * N}, torch::kFloat32).clone();
   const torch::Tensor all_logits = torch::stack(logits).reshape({T * N, -1});
   // Only a run where the teacher may drive masks the policy gradient (the paper's is a plain mean).

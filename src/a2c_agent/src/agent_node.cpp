@@ -1,19 +1,29 @@
 // a2c_agent: the learned policy over DDS, for one environment or several
 // (--namespace /env0,/env1,...).
-//   train: synchronous batched A2C. Each step waits for the next frame of every
-//          environment, runs one batched forward pass, samples the actions and publishes
-//          them; every T steps it updates from the rollout. Checkpoints (weights, optimizer,
-//          counters) go to --out atomically every K episodes and at exit,
-//          with the policy file beside them.
-//   eval:  loads a policy file and acts on each environment as its frame arrives, greedy
-//          unless --sample; no optimizer in memory.
+//   train: batched A2C. Each step waits for the next frame of every environment, runs one
+//          batched forward pass, samples the actions and publishes them; every T steps the
+//          rollout goes to the learner. By default the update runs on its own thread while
+//          the next rollout is collected with the weights before it (the acting policy
+//          lags the learner by one update); --synchronous makes the environments wait for
+//          each update, as the paper's A2C does. Checkpoints (weights, optimizer, counters)
+//          go to --out atomically every K episodes and at exit, with the policy file beside
+//          them.
+//   eval:  loads a policy file and acts greedily (unless --sample) in one forward pass for
+//          every environment of a group that is waiting, under InferenceMode: the groups
+//          take turns, one group's environments simulating while the other's are inferred.
 // The LSTM state of an environment is reset at the first step of each of its episodes.
 // Every draw (a sampled action, the teacher taking over) comes from a stream of that
 // episode's own, seeded from the RESET's seed and the episode's index: an episode draws
 // the same numbers whichever environment runs it and whatever runs beside it.
 #include <chrono>
+#include <condition_variable>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
 #include <cstdio>
 #include <cstring>
+#include <array>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -46,13 +56,92 @@ using Clock = std::chrono::steady_clock;
 struct EnvSlot {
   std::unique_ptr<follow::node::EnvLink> link;
   std::optional<follow::node::PolicyStep> ready;  // a frame waiting for its action
-  std::optional<std::size_t> transition;          // rollout index awaiting its reward
+  std::optional<std::size_t> transition;          // index in the collecting rollout awaiting its reward
   bool start = true;                              // the ready frame starts an episode
+  bool awaiting = false;                          // acted on; its next step has not come yet
+  std::size_t group = 0;                          // eval: the batch it is inferred in
+  Clock::time_point ready_at;                     // when its ready frame came
   double episode_return = 0.0;
   std::optional<follow::policies::ClearanceMap> map;  // its world, for a teacher that keeps clear
   std::mt19937_64 actions;  // the running episode's draws of sampled actions...
   std::mt19937_64 drive;    // ...and of the teacher taking over
 };
+
+// One thread that runs the learner's updates, one at a time, beside the thread that acts.
+class UpdateWorker {
+ public:
+  struct Result {
+    a2c::UpdateStats stats;
+    Clock::duration took{};
+  };
+  UpdateWorker() : thread_([this] { loop(); }) {}
+  ~UpdateWorker() {
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      quit_ = true;
+    }
+    wake_.notify_all();
+    thread_.join();
+  }
+  UpdateWorker(const UpdateWorker&) = delete;
+  UpdateWorker& operator=(const UpdateWorker&) = delete;
+
+  bool busy() {
+    std::lock_guard<std::mutex> l(mutex_);
+    return busy_;
+  }
+  void start(std::function<a2c::UpdateStats()> job) {
+    {
+      std::lock_guard<std::mutex> l(mutex_);
+      job_ = std::move(job);
+      busy_ = true;
+    }
+    wake_.notify_all();
+  }
+  /// Waits for the update started last; rethrows what it threw.
+  Result wait() {
+    std::unique_lock<std::mutex> l(mutex_);
+    done_.wait(l, [&] { return !busy_; });
+    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+    return result_;
+  }
+
+ private:
+  void loop() {
+    std::unique_lock<std::mutex> l(mutex_);
+    for (;;) {
+      wake_.wait(l, [&] { return quit_ || job_; });
+      if (!job_) return;
+      auto job = std::move(job_);
+      job_ = nullptr;
+      l.unlock();
+      Result r;
+      std::exception_ptr error;
+      const auto t0 = Clock::now();
+      try {
+        r.stats = job();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      r.took = Clock::now() - t0;
+      l.lock();
+      result_ = r;
+      error_ = error;
+      busy_ = false;
+      done_.notify_all();
+    }
+  }
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::function<a2c::UpdateStats()> job_;
+  Result result_;
+  std::exception_ptr error_;
+  bool busy_ = false, quit_ = false;
+  std::thread thread_;  // last: it starts once the rest is built
+};
+
+// An evaluating environment's group waits this long for a straggler before the others go on alone.
+constexpr auto kBatchWait = std::chrono::milliseconds(20);
 
 // The episode ended with this step, by the robot touching a wall, an obstacle or the person.
 bool collision_ended(const follow::node::PolicyStep& step) {
@@ -81,9 +170,14 @@ class Agent {
     torch::manual_seed(options_.training.seed);
     if (options_.mode == "eval") {
       net_ = a2c::load_policy(options_.policy);
+      const std::size_t groups = options_.act_groups > 0 ? static_cast<std::size_t>(options_.act_groups)
+                                                         : (envs_.size() >= 4 ? 2 : 1);
+      groups_ = std::min(groups, envs_.size());
+      for (std::size_t k = 0; k < envs_.size(); ++k) envs_[k].group = k % groups_;
+      c10::InferenceMode inference;  // the state is an inference tensor, used under the guard only
+      lstm_ = net_->initial_state(n);
     } else {
       learner_ = std::make_unique<a2c::Learner>(a2c::A2CNet(a2c::NetConfig{}), options_.training.a2c);
-      net_ = learner_->net();
       if (!options_.training.resume.empty()) {
         state_ = a2c::load_checkpoint(*learner_, options_.training.resume);
         std::fprintf(stderr, "a2c_agent: resumed %s: %llu episodes, %llu steps, %llu updates\n",
@@ -91,47 +185,71 @@ class Agent {
                      static_cast<unsigned long long>(state_.env_steps), static_cast<unsigned long long>(state_.updates));
         steps_at_start_ = state_.env_steps;  // steps/s counts this process's steps
       }
+      // Synchronous A2C acts with the learner's own network; otherwise with a copy that
+      // takes the learner's weights each time an update is done.
+      if (options_.training.synchronous) {
+        net_ = learner_->net();
+      } else {
+        net_ = a2c::A2CNet(learner_->net()->config());
+        take_learner_weights();
+      }
       const auto& c = net_->config();
-      rollout_ = std::make_unique<a2c::Rollout>(options_.training.a2c.rollout, n, c.height, c.width);
+      for (auto& r : rollouts_) r = std::make_unique<a2c::Rollout>(options_.training.a2c.rollout, n, c.height, c.width);
       fs::create_directories(options_.out);
       log_.open(fs::path(options_.out) / "train_log.csv", std::ios::app);
       if (log_.tellp() == 0)
         log_ << "update,env_steps,episodes,policy_loss,value_loss,entropy,mean_return,grad_norm,steps_per_s,"
                 "mean_episode_reward,aux_loss,teacher_loss,teacher_agreement\n";
+      lstm_ = net_->initial_state(n);
     }
-    std::fprintf(stderr, "a2c_agent: %s, %zu environment(s), %s\n", options_.mode.c_str(), envs_.size(),
-                 net_->describe().c_str());
-    lstm_ = net_->initial_state(n);
+    std::fprintf(stderr, "a2c_agent: %s, %zu environment(s), %s; %s\n", options_.mode.c_str(), envs_.size(),
+                 net_->describe().c_str(), describe_schedule().c_str());
     t0_ = Clock::now();
   }
 
   int spin() {
     while (!follow::node::shutdown_requested()) {
       const auto t0 = Clock::now();
-      waiter_.wait(100ms);
+      waiter_.wait(holding_ ? 1ms : 100ms);
       const auto t1 = Clock::now();
       for (std::size_t k = 0; k < envs_.size(); ++k) {
         for (auto& step : envs_[k].link->poll()) receive(k, std::move(step));
         envs_[k].link->report();
       }
       const auto t2 = Clock::now();
-      act();
+      if (learner_) {
+        act_training();
+      } else {
+        act_evaluating();
+      }
       waiting_ += t1 - t0;
       receiving_ += t2 - t1;
       acting_ += Clock::now() - t2;
     }
+    if (learner_ && worker_.busy()) finish_update(worker_.wait());
     std::fprintf(stderr, "a2c_agent: %llu steps; %.1f s waiting for the environments, %.1f s taking their messages, "
-                 "%.1f s acting, of which %.1f s updating\n",
+                 "%.1f s acting (%llu forward passes), %.1f s of updates%s\n",
                  static_cast<unsigned long long>(state_.env_steps), seconds(waiting_), seconds(receiving_),
-                 seconds(acting_), seconds(updating_));
+                 seconds(acting_), static_cast<unsigned long long>(forward_passes_), seconds(updating_),
+                 learner_ && !options_.training.synchronous ? " (beside the acting)" : "");
     if (learner_) checkpoint();
     for (auto& e : envs_) e.link->report_stopping();
     return 0;
   }
 
  private:
+  std::string describe_schedule() const {
+    if (!learner_)
+      return "one forward pass per group of waiting environments, " + std::to_string(groups_) + " group(s)";
+    return options_.training.synchronous ? "synchronous A2C (the environments wait for each update)"
+                                         : "updates beside the acting (the acting policy lags the learner by one update)";
+  }
+
+  a2c::Rollout& rollout() { return *rollouts_[collecting_]; }
+
   void receive(std::size_t k, follow::node::PolicyStep step) {
     EnvSlot& e = envs_[k];
+    e.awaiting = false;
     const auto& c = net_->config();
     if (step.image.height != static_cast<std::uint32_t>(c.height) ||
         step.image.width != static_cast<std::uint32_t>(c.width))
@@ -141,15 +259,16 @@ class Agent {
     const bool first = step.step == 0;
     if (e.transition) {
       // The reward of the last action; a first step means that episode was abandoned
-      // (a node failed): it ends there with no reward.
+      // (a node failed): it ends there with no reward. Training acts only once every
+      // environment's step is in, so the action is always in the collecting rollout.
       const std::size_t i = *e.transition;
       if (learner_) {
         const auto& cfg = options_.training.a2c;
-        rollout_->rewards[i] =
+        rollout().rewards[i] =
             first ? 0.0f
                   : follow::a2c::learning_reward(step.reward, collision_ended(step), cfg.reward_floor,
                                                  cfg.collision_penalty, cfg.reward_scale);
-        rollout_->dones[i] = (first || !step.running) ? 1.0f : 0.0f;
+        rollout().dones[i] = (first || !step.running) ? 1.0f : 0.0f;
       }
       e.transition.reset();
     }
@@ -166,20 +285,17 @@ class Agent {
       ++state_.episodes;
       recent_.push_back(e.episode_return);
       if (recent_.size() > 20) recent_.pop_front();
-      if (learner_ && options_.training.checkpoint_every > 0 && state_.episodes % options_.training.checkpoint_every == 0) checkpoint();
+      if (learner_ && options_.training.checkpoint_every > 0 && state_.episodes % options_.training.checkpoint_every == 0)
+        checkpoint_due_ = true;  // written when the learner is next idle
       e.ready.reset();
       return;
     }
     e.ready = std::move(step);
+    e.ready_at = Clock::now();
   }
 
-  // Training waits for every environment (one batched step of all); evaluation acts on
-  // whichever are ready.
-  void act() {
-    std::vector<std::int64_t> idx;
-    for (std::size_t k = 0; k < envs_.size(); ++k)
-      if (envs_[k].ready) idx.push_back(static_cast<std::int64_t>(k));
-    if (idx.empty() || (learner_ && idx.size() != envs_.size())) return;
+  // The frames of environments `idx` and whether each starts an episode.
+  std::pair<torch::Tensor, torch::Tensor> gather(const std::vector<std::int64_t>& idx) {
     const auto& c = net_->config();
     const auto n = static_cast<std::int64_t>(idx.size());
     const std::size_t frame_bytes = static_cast<std::size_t>(c.height * c.width * 3);
@@ -189,45 +305,101 @@ class Agent {
       EnvSlot& e = envs_[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
       std::memcpy(frames.data_ptr<std::uint8_t>() + static_cast<std::size_t>(j) * frame_bytes,
                   e.ready->image.rgb.data(), frame_bytes);
-      starts[j] = e.start;
+      starts.data_ptr<bool>()[j] = e.start;
     }
+    return {frames, starts};
+  }
+
+  // One forward pass for environments `idx` from their state `s`; their state moves on.
+  a2c::StepOutput forward(const std::vector<std::int64_t>& idx, const torch::Tensor& obs, const a2c::LstmState& s) {
+    a2c::StepOutput out = net_->step(obs, s);
     const torch::Tensor index = torch::tensor(idx, torch::kInt64);
-    a2c::LstmState s{lstm_.h.index_select(0, index), lstm_.c.index_select(0, index)};
-    s = a2c::mask_state(s, starts);
-    const torch::Tensor obs = a2c::frames_to_input(frames);
-    if (learner_ && row_ == rollout_->steps) update(obs, s);
-    if (learner_ && row_ == 0) rollout_->initial = {s.h.detach().clone(), s.c.detach().clone()};
+    lstm_.h.index_copy_(0, index, out.state.h);
+    lstm_.c.index_copy_(0, index, out.state.c);
+    ++forward_passes_;
+    return out;
+  }
+
+  a2c::LstmState state_of(const std::vector<std::int64_t>& idx, const torch::Tensor& starts) {
+    const torch::Tensor index = torch::tensor(idx, torch::kInt64);
+    return a2c::mask_state({lstm_.h.index_select(0, index), lstm_.c.index_select(0, index)}, starts);
+  }
+
+  void send(EnvSlot& e, int a) {
+    e.start = false;
+    e.ready.reset();
+    e.awaiting = true;
+    e.link->act(follow::episode::kPaperActions[a].linear, follow::episode::kPaperActions[a].angular, a);
+    ++state_.env_steps;
+  }
+
+  // Evaluation: a group acts once every environment of it that is in an episode has its
+  // frame (or a straggler has kept the others waiting kBatchWait).
+  void act_evaluating() {
+    holding_ = false;
+    const auto now = Clock::now();
+    for (std::size_t g = 0; g < groups_; ++g) {
+      std::vector<std::int64_t> idx;
+      bool straggler = false;
+      Clock::time_point oldest = now;
+      for (std::size_t k = 0; k < envs_.size(); ++k) {
+        if (envs_[k].group != g) continue;
+        if (envs_[k].ready) {
+          idx.push_back(static_cast<std::int64_t>(k));
+          oldest = std::min(oldest, envs_[k].ready_at);
+        }
+        straggler = straggler || envs_[k].awaiting;
+      }
+      if (idx.empty()) continue;
+      if (straggler && now - oldest < kBatchWait) {
+        holding_ = true;
+        continue;
+      }
+      c10::InferenceMode inference;
+      auto [frames, starts] = gather(idx);
+      const a2c::StepOutput out = forward(idx, a2c::frames_to_input(frames), state_of(idx, starts));
+      for (std::size_t j = 0; j < idx.size(); ++j) {
+        EnvSlot& e = envs_[static_cast<std::size_t>(idx[j])];
+        send(e, a2c::choose_action(out.logits[static_cast<std::int64_t>(j)], !options_.sample, e.actions));
+      }
+    }
+  }
+
+  // Training waits for every environment: one batched step of all.
+  void act_training() {
+    for (const auto& e : envs_)
+      if (!e.ready) return;
+    std::vector<std::int64_t> idx(envs_.size());
+    std::iota(idx.begin(), idx.end(), 0);
+    auto [frames, starts] = gather(idx);
+    const a2c::LstmState s = state_of(idx, starts);
+    if (row_ == rollout().steps) end_rollout(frames, starts);
+    if (row_ == 0) rollout().initial = {s.h.detach().clone(), s.c.detach().clone()};
     a2c::StepOutput out;
     {
       torch::NoGradGuard no_grad;
-      out = net_->step(obs, s);
+      out = forward(idx, a2c::frames_to_input(frames), s);
     }
-    lstm_.h.index_copy_(0, index, out.state.h);
-    lstm_.c.index_copy_(0, index, out.state.c);
-    const bool greedy = !learner_ && !options_.sample;
-    const double drive = learner_ ? a2c::teacher_drive_probability(options_.training.a2c, state_.env_steps) : 0.0;
+    const auto n = static_cast<std::int64_t>(envs_.size());
+    const double drive = a2c::teacher_drive_probability(options_.training.a2c, state_.env_steps);
+    a2c::Rollout& r = rollout();
     for (std::int64_t j = 0; j < n; ++j) {
-      EnvSlot& e = envs_[static_cast<std::size_t>(idx[static_cast<std::size_t>(j)])];
-      int a = a2c::choose_action(out.logits[j], greedy, e.actions);
-      if (learner_) {
-        const std::int64_t i = row_ * n + j;
-        rollout_->frames[row_][j].copy_(frames[j]);
-        rollout_->starts[row_][j] = e.start;
-        if (ground_truth()) label(i, *e.ready, e.map ? &*e.map : nullptr);
-        // DAgger's mixture: the teacher's action in place of the learner's draw, where it has one.
-        const bool driven = drive > 0.0 && rollout_->aux_known.data_ptr<float>()[i] > 0.0f &&
-                            follow::episode::uniform(e.drive, 0.0, 1.0) < drive;
-        if (driven) a = static_cast<int>(rollout_->teacher_actions.data_ptr<std::int64_t>()[i]);
-        rollout_->own.data_ptr<float>()[i] = driven ? 0.0f : 1.0f;
-        rollout_->actions[row_][j] = a;
-        e.transition = static_cast<std::size_t>(i);
-      }
-      e.start = false;
-      e.ready.reset();
-      e.link->act(follow::episode::kPaperActions[a].linear, follow::episode::kPaperActions[a].angular, a);
-      ++state_.env_steps;
+      EnvSlot& e = envs_[static_cast<std::size_t>(j)];
+      int a = a2c::choose_action(out.logits[j], false, e.actions);
+      const std::int64_t i = row_ * n + j;
+      r.frames[row_][j].copy_(frames[j]);
+      r.starts[row_][j] = e.start;
+      if (ground_truth()) label(r, i, *e.ready, e.map ? &*e.map : nullptr);
+      // DAgger's mixture: the teacher's action in place of the learner's draw, where it has one.
+      const bool driven = drive > 0.0 && r.aux_known.data_ptr<float>()[i] > 0.0f &&
+                          follow::episode::uniform(e.drive, 0.0, 1.0) < drive;
+      if (driven) a = static_cast<int>(r.teacher_actions.data_ptr<std::int64_t>()[i]);
+      r.own.data_ptr<float>()[i] = driven ? 0.0f : 1.0f;
+      r.actions[row_][j] = a;
+      e.transition = static_cast<std::size_t>(i);
+      send(e, a);
     }
-    if (learner_) ++row_;
+    ++row_;
   }
 
   // The auxiliary and teacher losses are learnt from the simulator's ground truth
@@ -237,30 +409,52 @@ class Agent {
   }
 
   // The labels of rollout entry i (time-major), where the step came with the ground truth.
-  void label(std::int64_t i, const follow::node::PolicyStep& step, const follow::policies::ClearanceMap* map) {
+  void label(a2c::Rollout& r, std::int64_t i, const follow::node::PolicyStep& step,
+             const follow::policies::ClearanceMap* map) {
     const auto& robot = step.robot;
     const auto& person = step.person;
-    rollout_->aux_known.data_ptr<float>()[i] = robot && person ? 1.0f : 0.0f;
+    r.aux_known.data_ptr<float>()[i] = robot && person ? 1.0f : 0.0f;
     if (!robot || !person) return;
     const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
-    std::copy(t.begin(), t.end(), rollout_->aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
+    std::copy(t.begin(), t.end(), r.aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
     const Eigen::Vector3d at(person->x, person->y, 0.0);
-    rollout_->teacher_actions.data_ptr<std::int64_t>()[i] = map ? follow::policies::safe_oracle_action(*robot, at, *map, safe_teacher_)
-                                                                : follow::policies::oracle_action(*robot, at);
+    r.teacher_actions.data_ptr<std::int64_t>()[i] = map ? follow::policies::safe_oracle_action(*robot, at, *map, safe_teacher_)
+                                                        : follow::policies::oracle_action(*robot, at);
   }
 
-  void update(const torch::Tensor& obs, const a2c::LstmState& s) {
-    std::vector<float> bootstrap;
-    {
-      torch::NoGradGuard no_grad;
-      const torch::Tensor v = net_->step(obs, s).value.contiguous();
-      bootstrap.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+  // The collecting rollout is full: `frames` (whose starts are `starts`) follow its last
+  // step. It goes to the learner, and the next rollout is collected in the other buffer.
+  void end_rollout(const torch::Tensor& frames, const torch::Tensor& starts) {
+    a2c::Rollout& r = rollout();
+    r.last_frames.copy_(frames);
+    r.last_starts.copy_(starts);
+    if (worker_.busy()) {  // the update before: its weights act on the next rollout
+      finish_update(worker_.wait());
+      take_learner_weights();
     }
-    const auto t0 = Clock::now();
-    const a2c::UpdateStats st = learner_->update(*rollout_, bootstrap, state_.env_steps);
-    updating_ += Clock::now() - t0;
-    ++state_.updates;
+    if (checkpoint_due_) checkpoint();  // the learner is idle here
+    const std::uint64_t env_steps = state_.env_steps;
+    worker_.start([this, &r, env_steps] { return learner_->update(r, {}, env_steps); });
+    if (options_.training.synchronous) {
+      finish_update(worker_.wait());
+      if (checkpoint_due_) checkpoint();
+    }
+    collecting_ ^= 1;
     row_ = 0;
+  }
+
+  void take_learner_weights() {
+    if (options_.training.synchronous) return;  // one network
+    torch::NoGradGuard no_grad;
+    const auto from = learner_->net()->parameters();
+    auto to = net_->parameters();
+    for (std::size_t i = 0; i < to.size(); ++i) to[i].copy_(from[i]);
+  }
+
+  void finish_update(const UpdateWorker::Result& result) {
+    const a2c::UpdateStats& st = result.stats;
+    updating_ += result.took;
+    ++state_.updates;
     const double secs = std::chrono::duration<double>(Clock::now() - t0_).count();
     log_ << state_.updates << "," << state_.env_steps << "," << state_.episodes << "," << st.policy_loss << ","
          << st.value_loss << "," << st.entropy << "," << st.mean_return << "," << st.grad_norm << ","
@@ -276,7 +470,9 @@ class Agent {
     return std::accumulate(recent_.begin(), recent_.end(), 0.0) / static_cast<double>(recent_.size());
   }
 
+  // Only while no update runs.
   void checkpoint() {
+    checkpoint_due_ = false;
     const fs::path dir(options_.out);
     a2c::save_checkpoint(*learner_, state_, (dir / "latest.pt").string());
     {  // the counters, readable without LibTorch (the orchestrator resumes its numbering)
@@ -297,18 +493,24 @@ class Agent {
   follow::policies::SafeTeacherOptions safe_teacher_;  // the clearance of options_.training
   follow::dds::Waiter waiter_;
   std::vector<EnvSlot> envs_;
-  a2c::A2CNet net_{nullptr};
+  a2c::A2CNet net_{nullptr};  // the network that acts
   std::unique_ptr<a2c::Learner> learner_;
   std::unique_ptr<follow::node::EpisodeLog> episode_log_;
-  std::unique_ptr<a2c::Rollout> rollout_;
+  std::array<std::unique_ptr<a2c::Rollout>, 2> rollouts_;  // one collecting, one the learner may be reading
+  std::size_t collecting_ = 0;
   a2c::LstmState lstm_;
   a2c::TrainingState state_;
   std::deque<double> recent_;
   std::int64_t row_ = 0;
   std::uint64_t steps_at_start_ = 0;
+  std::size_t groups_ = 1;
+  bool holding_ = false;  // an evaluating group waits for a straggler
+  bool checkpoint_due_ = false;
+  std::uint64_t forward_passes_ = 0;
   std::ofstream log_;
   Clock::time_point t0_;
   Clock::duration waiting_{}, receiving_{}, acting_{}, updating_{};
+  UpdateWorker worker_;  // last: joined before the rest goes
   static double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 };
 

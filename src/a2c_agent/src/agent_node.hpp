@@ -17,6 +17,7 @@ struct Options {
   std::string resume;    // train: a checkpoint to go on from
   std::string episode_log;  // append each finished episode's record here
   bool sample = false;   // eval: sample instead of greedy
+  int act_groups = 0;    // eval: groups of environments inferred in turn (0: 2 from 4 environments, else 1)
   TrainingOptions training;
 };
 

@@ -81,6 +81,9 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
   app.add_option("--teacher-clearance", o.teacher_clearance,
                  "m from the robot's centre a teacher that keeps clear keeps from walls and obstacles")
       ->capture_default_str();
+  app.add_flag("--synchronous", o.synchronous,
+               "the paper's strictly synchronous A2C: the environments wait while the learner updates (default: "
+               "the update runs beside the next rollout, which acts with the weights one update old)");
   app.add_option("--checkpoint-every", o.checkpoint_every, "episodes between checkpoints")->capture_default_str();
   app.add_option("--resume", o.resume, "a checkpoint (RUN/agent/latest.pt) to go on from")->check(CLI::ExistingFile);
 }
@@ -136,6 +139,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["teacher_worlds"] = o.teacher_worlds;
   j["seed"] = o.seed;
   j["checkpoint_every"] = o.checkpoint_every;
+  j["synchronous"] = o.synchronous;
   j["resume"] = o.resume;
   std::ofstream out(file + ".tmp");
   out << j.dump(2) << "\n";
@@ -194,6 +198,9 @@ TrainingOptions read_training_options(const std::string& file) {
   take("teacher_worlds", o.teacher_worlds);
   take("seed", o.seed);
   take("checkpoint_every", o.checkpoint_every);
+  seen.insert("synchronous");  // absent in the files of runs before it existed: synchronous
+  o.synchronous = true;
+  if (j.contains("synchronous")) take("synchronous", o.synchronous);
   take("resume", o.resume);
   for (const auto& [key, value] : j.items())
     if (!seen.count(key)) throw std::runtime_error(file + ": unknown option \"" + key + "\"");

@@ -44,6 +44,10 @@ int main(int argc, char** argv) {
                  "teacher then keeps clear of its walls and obstacles")
       ->delimiter(',')
       ->check(CLI::ExistingFile);
+  app.add_option("--act-groups", o.act_groups,
+                 "eval: groups of environments that take turns, one simulating while another is inferred in one "
+                 "forward pass (default: 2 from 4 environments, else 1)")
+      ->check(CLI::Range(0, 64));
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
   if (*config_flag) {  // the file's reader checks what it reads

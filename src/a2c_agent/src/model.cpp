@@ -52,6 +52,26 @@ std::string A2CNetImpl::describe() {
   return s.str();
 }
 
+double first_conv_flops(const NetConfig& c) {
+  const double h = static_cast<double>((c.height - 1) / 2 + 1), w = static_cast<double>((c.width - 1) / 2 + 1);
+  return 2.0 * h * w * static_cast<double>(c.conv_channels) * 3.0 * 9.0;
+}
+
+double forward_flops(const NetConfig& c) {
+  double flops = 0.0;
+  std::int64_t in = 3, h = c.height, w = c.width;
+  for (std::int64_t i = 0; i < c.conv_layers; ++i) {
+    h = (h - 1) / 2 + 1;
+    w = (w - 1) / 2 + 1;
+    flops += 2.0 * static_cast<double>(h * w * c.conv_channels * in * 9);
+    in = c.conv_channels;
+  }
+  const double features = static_cast<double>(in * h * w), gates = 4.0 * static_cast<double>(c.hidden);
+  flops += 2.0 * (features + static_cast<double>(c.hidden)) * gates;             // the LSTM's input and hidden products
+  flops += 2.0 * static_cast<double>(c.hidden) * static_cast<double>(c.actions + 1);  // the two heads
+  return flops;
+}
+
 torch::Tensor frames_to_input(const torch::Tensor& frames) {
   return frames.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
 }

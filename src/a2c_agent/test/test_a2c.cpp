@@ -54,6 +54,46 @@ TEST_F(A2C, ThePapersNetworkHasTable2sShapes) {
   EXPECT_EQ(params, 896 + 3 * 9248 + 4 * 256 * (2048 + 256 + 2) + 771 + 257);
 }
 
+TEST_F(A2C, TheForwardPassCostsTheMultiplyAddsOfTable2) {
+  // Outputs 64x64, 32x32, 16x16, 8x8 of 32 channels from 3x3 kernels over 3, then 32
+  // channels; the LSTM's four gates over the 2048 features and 256 hidden; 3 + 1 heads.
+  const double macs = 64 * 64 * 32 * 27.0 + (32 * 32 + 16 * 16 + 8 * 8) * 32 * 288.0 + 1024.0 * (2048 + 256) +
+                      256.0 * 4;
+  EXPECT_DOUBLE_EQ(forward_flops(NetConfig{}), 2 * macs);
+  EXPECT_NEAR(forward_flops(NetConfig{}) / 1e6, 36.6, 0.05);  // paper.md: 18.3 M multiply-adds
+  EXPECT_DOUBLE_EQ(first_conv_flops(NetConfig{}), 2 * 64 * 64 * 32 * 27.0);
+}
+
+TEST_F(A2C, WithoutABootstrapTheLearnersCriticGivesItFromTheLastFrames) {
+  // The critic's value of the frames after the rollout, on the LSTM state its own pass
+  // through the rollout reached (reset where an episode starts at them), is what an
+  // update without a bootstrap uses: the same weights as with those values handed in.
+  const NetConfig c = tiny();
+  Rollout r = fixed_rollout(c, 5, 3);
+  r.dones[static_cast<std::size_t>(5 * 3 - 1)] = 0.0f;  // the last step bootstraps
+  r.last_frames = torch::randint(0, 256, {3, c.height, c.width, 3}, torch::kInt64).to(torch::kUInt8);
+  r.last_starts = torch::tensor({false, true, false});
+  auto learner_from = [&](std::uint64_t seed) {
+    torch::manual_seed(seed);
+    return Learner(A2CNet(c), A2CConfig{});
+  };
+  Learner explicit_one = learner_from(7), own = learner_from(7);
+  std::vector<float> values;
+  {
+    torch::NoGradGuard no_grad;
+    auto& net = explicit_one.net();
+    LstmState s = r.initial;
+    for (std::int64_t t = 0; t < r.steps; ++t)
+      s = net->step(frames_to_input(r.frames[t]), mask_state(s, r.starts[t])).state;
+    const torch::Tensor v = net->step(frames_to_input(r.last_frames), mask_state(s, r.last_starts)).value;
+    values.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+  }
+  const UpdateStats a = explicit_one.update(r, values), b = own.update(r, {});
+  EXPECT_NEAR(a.mean_return, b.mean_return, 1e-6);
+  const auto pa = explicit_one.net()->parameters(), pb = own.net()->parameters();
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::allclose(pa[i], pb[i], 1e-5, 1e-6)) << i;
+}
+
 TEST_F(A2C, LossTermsHaveTheirHandComputedValues) {
   // Uniform policy over 3 actions: log pi = -ln 3 everywhere, entropy ln 3.
   const auto logits = torch::zeros({2, 3});

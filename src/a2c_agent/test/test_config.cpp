@@ -40,7 +40,7 @@ TEST(TrainingOptions, TheDefaultsAreThePapersAndPassTheChecks) {
 TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   TrainingOptions o = parse({"--lr", "1e-07", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
-                             "20000", "--pg-coef", "0", "--checkpoint-every", "7"});
+                             "20000", "--pg-coef", "0", "--checkpoint-every", "7", "--synchronous"});
   o.teacher_worlds = {"a.world", "b.world"};
   o.seed = 42;
   ASSERT_EQ(check_training_options(o), "");
@@ -57,11 +57,22 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_EQ(r.a2c.teacher_drive_end, 20000u);
   EXPECT_FLOAT_EQ(r.a2c.pg_coef, 0.0f);
   EXPECT_EQ(r.checkpoint_every, 7);
+  EXPECT_TRUE(r.synchronous);
   EXPECT_EQ(r.seed, 42u);
   EXPECT_EQ(r.teacher_worlds, o.teacher_worlds);
-  // No floor stays no floor.
+  // No floor stays no floor; the update beside the acting is the default.
   write_training_options(file, TrainingOptions{});
   EXPECT_TRUE(std::isinf(read_training_options(file).a2c.reward_floor));
+  EXPECT_FALSE(read_training_options(file).synchronous);
+  // A run's file from before the option existed was synchronous A2C.
+  std::stringstream text;
+  text << std::ifstream(file).rdbuf();
+  std::string old = text.str();
+  const auto at = old.find("  \"synchronous\"");
+  ASSERT_NE(at, std::string::npos);
+  old.erase(at, old.find('\n', at) - at + 1);
+  std::ofstream(file) << old;
+  EXPECT_TRUE(read_training_options(file).synchronous);
   fs::remove(file);
 }
 

@@ -61,6 +61,8 @@ struct Rollout {
   torch::Tensor aux_known;     ///< [T, N] float: 1 where the ground truth is known (the labels below hold)
   torch::Tensor teacher_actions;  ///< [T, N] int64: the teacher's action at each frame
   torch::Tensor own;              ///< [T, N] float: 1 where the learner drew the action, 0 where the teacher drove
+  torch::Tensor last_frames;      ///< [N, H, W, 3] uint8: the frames after the last step (what the critic bootstraps from)
+  torch::Tensor last_starts;      ///< [N] bool: an episode starts at those frames
 };
 
 struct UpdateStats {
@@ -81,6 +83,8 @@ class Learner {
   Learner(A2CNet net, const A2CConfig& config);
   /// One A2C update from `rollout` and the critic's values of the states after its last
   /// step (`bootstrap`, [N]), `env_steps` into the training (for the teacher's schedule).
+  /// With `bootstrap` empty, the learner's own critic gives them, from the rollout's
+  /// last_frames on the LSTM state its forward pass through the rollout reached.
   UpdateStats update(const Rollout& rollout, const std::vector<float>& bootstrap, std::uint64_t env_steps = 0);
   A2CNet& net() { return net_; }
   torch::optim::Adam& optimizer() { return optimizer_; }

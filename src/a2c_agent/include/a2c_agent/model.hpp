@@ -55,6 +55,13 @@ class A2CNetImpl : public torch::nn::Module {
 };
 TORCH_MODULE(A2CNet);
 
+/// Floating-point operations (a multiply-add counts two) of one sample's forward pass:
+/// the convolutions and the LSTM's two matrix products, the element-wise work left out.
+/// `first_conv` gives the first convolution's alone (its input needs no gradient, so a
+/// backward pass costs two forwards less that one).
+double forward_flops(const NetConfig& config);
+double first_conv_flops(const NetConfig& config);
+
 /// rgb8 frames as received, [N, H, W, 3] uint8, into the network's input: [N, 3, H, W]
 /// floats in [0, 1].
 torch::Tensor frames_to_input(const torch::Tensor& frames);
