@@ -4,11 +4,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 #include "follow_dds/process.hpp"
@@ -62,6 +65,39 @@ double run_steps_per_second(const fs::path& dir, std::vector<std::string> args) 
   return read_steps_per_second(dir);
 }
 
+// One run through the graph: its rate and where its CPU time went.
+struct GraphRun {
+  double steps_per_s = 0.0;
+  std::map<std::string, double> cpu_ms;  // a step, by node kind, and "all"
+  double cpu(const std::string& node) const {
+    const auto it = cpu_ms.find(node);
+    return it == cpu_ms.end() ? 0.0 : it->second;
+  }
+  // The environments' share: everything but the policy.
+  double environment_cpu() const { return cpu("all") - cpu("policy"); }
+};
+
+GraphRun graph_run(const fs::path& dir, const std::vector<std::string>& args) {
+  GraphRun g;
+  g.steps_per_s = run_steps_per_second(dir, args);
+  g.cpu_ms = read_cpu_ms_per_step(dir);
+  return g;
+}
+
+std::string cpu_row(const GraphRun& g) {
+  char b[256];
+  std::snprintf(b, sizeof b, "%.2f ms: sim_bridge %.2f, actor_driver %.2f, reward_monitor %.2f, policy %.2f, orchestrator %.2f",
+                g.cpu("all"), g.cpu("sim_bridge"), g.cpu("actor_driver"), g.cpu("reward_monitor"), g.cpu("policy"),
+                g.cpu("orchestrator"));
+  return b;
+}
+
+Json cpu_json(const GraphRun& g) {
+  Json j = Json::object();
+  for (const auto& [k, v] : g.cpu_ms) j[k] = v;
+  return j;
+}
+
 }  // namespace
 
 int run_bench(int episodes, const std::string& env_list, long train_steps, const fs::path& out) {
@@ -76,6 +112,8 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     }
     if (counts.back() < 1 || counts.back() > 64) throw std::runtime_error("--envs " + env_list + ": counts go from 1 to 64");
   }
+  if (std::find(counts.begin(), counts.end(), 4) == counts.end()) counts.push_back(4);  // the evaluation's comparison
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
   try {
     std::fprintf(stderr, "bench: DDS transport...\n");
     const Json dds = json_of(run_tool({find_executable("follow_dds", "follow_dds_bench"), "--messages", "2000"}, 300s),
@@ -83,31 +121,65 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     std::fprintf(stderr, "bench: simulator...\n");
     const Json sim = json_of(run_tool({find_executable("sim_bridge", "sim_bench"), "--frames", "500", "--steps", "200"}, 300s),
                              "sim_bench");
-    std::fprintf(stderr, "bench: learner...\n");
+    std::fprintf(stderr, "bench: learner and the machine's GEMM peak...\n");
     const Json learner =
-        json_of(run_tool({find_executable("a2c_agent", "a2c_bench"), "--envs", "8", "--json"}, 300s), "a2c_bench");
-    std::vector<std::pair<int, double>> graph;
+        json_of(run_tool({find_executable("a2c_agent", "a2c_bench"), "--envs", "8", "--json"}, 600s), "a2c_bench");
+    std::map<int, GraphRun> graph;
     for (int n : counts) {
       std::fprintf(stderr, "bench: %d environment(s) through DDS, oracle, %d episodes...\n", n, episodes);
-      graph.emplace_back(n, run_steps_per_second(out / ("envs" + std::to_string(n)),
-                                                 {"eval", "test_base_square", "--policy", "oracle", "--episodes",
-                                                  std::to_string(episodes), "--envs", std::to_string(n)}));
+      graph[n] = graph_run(out / ("envs" + std::to_string(n)), {"eval", "test_base_square", "--policy", "oracle",
+                                                                "--episodes", std::to_string(episodes), "--envs",
+                                                                std::to_string(n)});
     }
     // The learned policy through the graph, and training: the learner and 8 environments
-    // sharing the machine's cores.
+    // sharing the machine's cores, with the update beside the acting and synchronous.
     std::fprintf(stderr, "bench: the shipped policy through DDS, 4 env(s), %d episodes...\n", episodes);
-    const double policy_rate = run_steps_per_second(
-        out / "policy",
-        {"eval", "test_base_square", "--policy", shipped_policy(), "--episodes", std::to_string(episodes), "--envs", "4"});
+    const GraphRun policy = graph_run(out / "policy", {"eval", "test_base_square", "--policy", shipped_policy(),
+                                                       "--episodes", std::to_string(episodes), "--envs", "4"});
     std::fprintf(stderr, "bench: training through DDS, 8 env(s), %ld steps...\n", train_steps);
-    const double train_rate = run_steps_per_second(
-        out / "train", {"train", "--steps", std::to_string(train_steps), "--episodes", "1000000", "--envs", "8"});
+    const GraphRun train = graph_run(out / "train", {"train", "--steps", std::to_string(train_steps), "--episodes",
+                                                     "1000000", "--envs", "8"});
+    std::fprintf(stderr, "bench: synchronous training through DDS, 8 env(s), %ld steps...\n", train_steps);
+    const GraphRun train_sync = graph_run(out / "train-synchronous", {"train", "--synchronous", "--steps",
+                                                                      std::to_string(train_steps), "--episodes",
+                                                                      "1000000", "--envs", "8"});
     struct rusage children {};
     getrusage(RUSAGE_CHILDREN, &children);
     const double in_process = 1000.0 / sim.at("env_step_ms").at("median").get<double>();
     const Json& image = dds_result(dds, "sensor_msgs", 0);
     const Json& small = dds_result(dds, "", 16);
-    std::printf("| figure | value |\n|---|---|\n");
+    const double learner_rate = learner.at("learner_steps_per_s").get<double>();
+    const double oracle4 = graph.at(4).steps_per_s;
+    const double peak_rss = children.ru_maxrss / 1024.0;
+    // What the ratios could reach with every core busy, from each stage's measured CPU time
+    // a step: the learner alone keeps `cores` busy for 1/learner_rate s a step.
+    const double train_ceiling =
+        1000.0 / (1000.0 / learner_rate + train.environment_cpu() / cores) / learner_rate;
+    const double eval_ceiling =
+        1000.0 * cores / (graph.at(4).environment_cpu() + policy.cpu("policy")) / oracle4;
+    struct Ratio {
+      const char* what;
+      double value, target, ceiling;
+      bool at_most;
+    };
+    const std::vector<Ratio> ratios = {
+        {"training through DDS, A2C, 8 envs, over the learner alone", train.steps_per_s / learner_rate, 0.85,
+         train_ceiling, false},
+        {"evaluation through DDS, the shipped policy, over the oracle graph, 4 envs", policy.steps_per_s / oracle4, 0.80,
+         eval_ceiling, false},
+        {"the A2C update's FLOP rate over the machine's GEMM peak", learner.at("update_share_of_gemm_peak").get<double>(),
+         0.70, 1.0, false},
+        {"peak RSS of the largest process, GiB", peak_rss / 1024.0, 1.0, 0.0, true},
+    };
+    std::printf("| ratio, measured in this run | value | target | with every core busy |\n|---|---|---|---|\n");
+    for (const auto& r : ratios) {
+      const bool met = r.at_most ? r.value <= r.target : r.value >= r.target;
+      char ceiling[16] = "-";
+      if (r.ceiling > 0) std::snprintf(ceiling, sizeof ceiling, "%.2f", r.ceiling);
+      std::printf("| %s | %.2f | %s %.2f (%s) | %s |\n", r.what, r.value, r.at_most ? "<=" : ">=", r.target,
+                  met ? "met" : "not met", ceiling);
+    }
+    std::printf("\n| figure | value |\n|---|---|\n");
     std::printf("| render 128x128 rgb8 (OSMesa, one thread), median | %.3f ms |\n",
                 sim.at("render_ms").at("median").get<double>());
     std::printf("| physics, one 0.5 s control step, median | %.3f ms |\n",
@@ -117,30 +189,49 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     std::printf("| DDS one-way latency, 16-byte message, median / p99 | %.0f / %.0f us |\n",
                 small.at("one_way_median_us").get<double>(), small.at("one_way_p99_us").get<double>());
     std::printf("| environment steps/s in one process, no DDS (physics + render) | %.0f |\n", in_process);
-    for (const auto& [n, rate] : graph)
+    for (const auto& [n, g] : graph)
       std::printf("| environment steps/s through the DDS graph, oracle, %d env(s) | %.0f (%.1fx below one process, %.0fx the paper's 4.6) |\n",
-                  n, rate, in_process / rate, rate / 4.6);
-    std::printf("| environment steps/s through the DDS graph, the shipped policy, 4 env(s) | %.0f |\n", policy_rate);
-    std::printf("| training steps/s through the DDS graph, A2C, 8 env(s) | %.0f (%.0f min for the shipped policy's 250k steps) |\n",
-                train_rate, 250000.0 / train_rate / 60.0);
-    std::printf("| policy inference, batch 1 / batch 8, with LSTM state | %.2f / %.2f ms |\n",
-                learner.at("inference_batch1_ms").get<double>(), learner.at("inference_batch8_ms").get<double>());
-    std::printf("| A2C update, T=20 x N=8 | %.0f ms (%.2f ms a sample) |\n", learner.at("update_ms").get<double>(),
-                learner.at("update_ms_per_sample").get<double>());
-    std::printf("| learner alone (inference + update) | %.0f environment steps/s |\n",
-                learner.at("learner_steps_per_s").get<double>());
-    std::printf("| peak RSS of the largest process | %.0f MiB |\n", children.ru_maxrss / 1024.0);
+                  n, g.steps_per_s, in_process / g.steps_per_s, g.steps_per_s / 4.6);
+    std::printf("| environment steps/s through the DDS graph, the shipped policy, 4 env(s) | %.0f |\n", policy.steps_per_s);
+    std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), update beside the acting | %.0f (%.0f min for 250k steps) |\n",
+                train.steps_per_s, 250000.0 / train.steps_per_s / 60.0);
+    std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), synchronous (the paper's) | %.0f |\n",
+                train_sync.steps_per_s);
+    std::printf("| CPU a step, oracle, 4 env(s) | %s |\n", cpu_row(graph.at(4)).c_str());
+    std::printf("| CPU a step, the shipped policy, 4 env(s) | %s |\n", cpu_row(policy).c_str());
+    std::printf("| CPU a step, training, 8 env(s) | %s |\n", cpu_row(train).c_str());
+    std::printf("| policy inference, batch 1 / batch 8, with LSTM state | %.2f / %.2f ms (%.1f GFLOP/s at batch 8) |\n",
+                learner.at("inference_batch1_ms").get<double>(), learner.at("inference_batch8_ms").get<double>(),
+                learner.at("inference_gflops").get<double>());
+    std::printf("| A2C update, T=20 x N=8 | %.0f ms (%.2f ms a sample), %.1f GFLOP at %.1f GFLOP/s |\n",
+                learner.at("update_ms").get<double>(), learner.at("update_ms_per_sample").get<double>(),
+                learner.at("update_gflop").get<double>(), learner.at("update_gflops").get<double>());
+    std::printf("| machine peaks: GEMM 2048^3 / convolution 32->32 3x3/2, %d threads | %.1f / %.1f GFLOP/s |\n",
+                learner.at("threads").get<int>(), learner.at("gemm_gflops").get<double>(),
+                learner.at("conv_gflops").get<double>());
+    std::printf("| learner alone (inference + update) | %.0f environment steps/s |\n", learner_rate);
+    std::printf("| peak RSS of the largest process | %.0f MiB |\n", peak_rss);
     Json js;
     js["sim"] = sim;
     js["dds"] = dds;
     js["learner"] = learner;
+    js["cores"] = cores;
     js["in_process_steps_per_s"] = in_process;
     js["graph"] = Json::array();
-    for (const auto& [n, rate] : graph) js["graph"].push_back({{"envs", n}, {"steps_per_s", rate}});
-    js["policy_graph_steps_per_s"] = policy_rate;
-    js["training_steps_per_s"] = train_rate;
+    for (const auto& [n, g] : graph)
+      js["graph"].push_back({{"envs", n}, {"steps_per_s", g.steps_per_s}, {"cpu_ms_per_step", cpu_json(g)}});
+    js["policy_graph_steps_per_s"] = policy.steps_per_s;
+    js["policy_graph_cpu_ms_per_step"] = cpu_json(policy);
+    js["training_steps_per_s"] = train.steps_per_s;
+    js["training_cpu_ms_per_step"] = cpu_json(train);
+    js["synchronous_training_steps_per_s"] = train_sync.steps_per_s;
     js["paper_steps_per_s"] = 4.6;
-    js["peak_rss_mib"] = children.ru_maxrss / 1024.0;
+    js["peak_rss_mib"] = peak_rss;
+    js["ratios"] = {{"training_over_learner", train.steps_per_s / learner_rate},
+                    {"evaluation_over_oracle", policy.steps_per_s / oracle4},
+                    {"update_over_gemm_peak", learner.at("update_share_of_gemm_peak").get<double>()},
+                    {"training_ceiling", train_ceiling},
+                    {"evaluation_ceiling", eval_ceiling}};
     std::ofstream(out / "bench.json") << js.dump() << "\n";
     std::printf("\n%s\n", js.dump().c_str());
   } catch (const Json::exception& e) {

@@ -8,7 +8,7 @@
 //   orchestrator train [SCENARIO...] [--steps S] [--envs N] [--resume CHECKPOINT] [training flags]
 //   orchestrator demo [SCENARIO] [--policy P] [--realtime 1]
 //   orchestrator replay RUN_DIR
-//   orchestrator bench [--episodes 8] [--envs 1,2,4]
+//   orchestrator bench [--episodes 16] [--envs 1,2,4]
 //   orchestrator report RUN_DIR [RUN_DIR...]
 // This file is the command line alone: launch.hpp plans the nodes, run.hpp runs them under
 // supervisor.hpp, summaries.hpp and run_dir.hpp write and read what a run leaves behind.
@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
   replay->add_option("--envs", envs, "environment instances side by side")->check(CLI::Range(1, 64));
   auto* bench = app.add_subcommand("bench", "every performance figure of the workspace, as a table and JSON");
   std::string bench_envs = "1,2,4";
-  bench->add_option("--episodes", episodes, "oracle episodes of test_base_square per environment count (default 8)")
+  bench->add_option("--episodes", episodes, "episodes of test_base_square per environment count, oracle and the shipped policy (default 16)")
       ->check(CLI::Range(1, 100000));
   bench->add_option("--envs", bench_envs, "environment counts to step through DDS")->capture_default_str();
   bench->add_option("--out", out, "folder for the runs and bench.json (default: runs/bench)");
@@ -193,7 +193,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*report) return report_dirs_command(report_dirs, compare_out);
-    if (*bench) return o::run_bench(episodes > 0 ? episodes : 8, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
+    if (*bench) return o::run_bench(episodes > 0 ? episodes : 16, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
     if (*replay) {
       const fs::path from(replay_dir);
       const o::RunConfig config = o::read_config(from);

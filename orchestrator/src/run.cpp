@@ -7,8 +7,11 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <optional>
+#include <sstream>
+#include <thread>
 
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
@@ -28,6 +31,35 @@ namespace follow::orchestrator {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 namespace C = follow_msgs::msg::EpisodeControl_Constants;
+
+namespace {
+
+// CPU seconds (user and system) process `pid` has used so far; nothing when it has gone.
+std::optional<double> cpu_seconds_of(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat;
+  if (!std::getline(in, stat)) return std::nullopt;
+  const auto name_end = stat.rfind(')');  // the command name may hold spaces
+  if (name_end == std::string::npos) return std::nullopt;
+  std::istringstream fields(stat.substr(name_end + 2));
+  std::string field;
+  double utime = 0, stime = 0;
+  for (int i = 3; i <= 15 && fields >> field; ++i) {  // utime and stime are fields 14 and 15
+    if (i == 14) utime = std::stod(field);
+    if (i == 15) stime = std::stod(field);
+  }
+  if (!fields) return std::nullopt;
+  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+double own_cpu_seconds() {
+  struct rusage u {};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
+}
+
+}  // namespace
 
 struct Run::Impl {
   struct Proc {
@@ -107,6 +139,29 @@ struct Run::Impl {
   }
   void drain_all() {
     for (std::size_t k = 0; k < envs.size(); ++k) drain_status(envs[k], static_cast<int>(k));
+  }
+
+  // CPU seconds each running node process has used so far, by pid.
+  std::map<pid_t, double> cpu_by_pid() const {
+    std::map<pid_t, double> m;
+    for (const auto& p : procs)
+      if (p.child)
+        if (auto s = cpu_seconds_of(p.child->pid())) m[p.child->pid()] = *s;
+    return m;
+  }
+  // What each kind of node used since `before` was taken (a process started since then
+  // counts whole), with the orchestrator's own.
+  std::map<std::string, double> cpu_since(const std::map<pid_t, double>& before, double own_before) const {
+    std::map<std::string, double> by_node;
+    for (const auto& p : procs) {
+      if (!p.child) continue;
+      const auto now = cpu_seconds_of(p.child->pid());
+      if (!now) continue;
+      const auto it = before.find(p.child->pid());
+      by_node[p.spec.name] += *now - (it == before.end() ? 0.0 : it->second);
+    }
+    by_node["orchestrator"] = own_cpu_seconds() - own_before;
+    return by_node;
   }
 
   std::vector<NodeEndpoints> graph() const {
@@ -357,6 +412,8 @@ int Run::execute() {
   r.wait_for_nodes();
 
   r.t0 = Clock::now();
+  const auto cpu_before = r.cpu_by_pid();
+  const double own_cpu_before = own_cpu_seconds();
   int next = 0;
   // Evaluation runs exactly its episodes. Training keeps every environment busy (the
   // learner steps all of them together) until the budget is spent; the episodes then in
@@ -386,7 +443,14 @@ int Run::execute() {
   }
   std::fprintf(stderr, "\n");
   const double seconds = std::chrono::duration<double>(Clock::now() - r.t0).count();
-  write_throughput(settings_.dir, settings_.envs, r.done.size(), r.steps, seconds);
+  Throughput t;
+  t.envs = settings_.envs;
+  t.episodes = r.done.size();
+  t.steps = r.steps;
+  t.seconds = seconds;
+  t.cpu_seconds = r.cpu_since(cpu_before, own_cpu_before);
+  t.cores = static_cast<int>(std::thread::hardware_concurrency());
+  write_throughput(settings_.dir, t);
   r.stop_all();
   const bool interrupted = node::shutdown_requested();
   summary_ = summarise_run(settings_.dir, config.scenario, settings_.policy, r.retried);

@@ -94,19 +94,39 @@ RunConfig read_config(const fs::path& dir) {
   return c;
 }
 
-void write_throughput(const fs::path& dir, int envs, std::size_t episodes, long steps, double seconds) {
+void write_throughput(const fs::path& dir, const Throughput& t) {
   Json j;
-  j["envs"] = envs;
-  j["episodes"] = episodes;
-  j["steps"] = steps;
-  j["seconds"] = seconds;
-  j["steps_per_second"] = seconds > 0 ? static_cast<double>(steps) / seconds : 0.0;
+  j["envs"] = t.envs;
+  j["episodes"] = t.episodes;
+  j["steps"] = t.steps;
+  j["seconds"] = t.seconds;
+  j["steps_per_second"] = t.seconds > 0 ? static_cast<double>(t.steps) / t.seconds : 0.0;
+  if (t.steps > 0 && !t.cpu_seconds.empty()) {
+    Json cpu = Json::object();
+    double all = 0.0;
+    for (const auto& [node, s] : t.cpu_seconds) {
+      cpu[node] = 1000.0 * s / static_cast<double>(t.steps);
+      all += s;
+    }
+    cpu["all"] = 1000.0 * all / static_cast<double>(t.steps);
+    j["cpu_ms_per_step"] = cpu;
+    j["cores"] = t.cores;
+    // The share of the machine's cores the run kept busy over its stepping.
+    if (t.seconds > 0 && t.cores > 0) j["cpu_busy"] = all / (t.seconds * t.cores);
+  }
   write_atomically(dir / "throughput.json", j.dump());
 }
 
 double read_steps_per_second(const fs::path& dir) {
   const fs::path file = dir / "throughput.json";
   return get<double>(parse_file(file), "steps_per_second", file);
+}
+
+std::map<std::string, double> read_cpu_ms_per_step(const fs::path& dir) {
+  const fs::path file = dir / "throughput.json";
+  const Json j = parse_file(file);
+  if (!j.contains("cpu_ms_per_step")) return {};
+  return get<std::map<std::string, double>>(j, "cpu_ms_per_step", file);
 }
 
 RunLog::RunLog(const fs::path& file) : out_(file, std::ios::app) {

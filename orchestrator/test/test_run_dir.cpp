@@ -93,8 +93,20 @@ TEST_F(RunDir, RetriesAreCountedFromTheRunLogAndACutLastLineIsForgiven) {
 }
 
 TEST_F(RunDir, ThroughputAndCheckpointCounters) {
-  write_throughput(dir_, 2, 10, 1200, 4.0);
+  Throughput t;
+  t.envs = 2;
+  t.episodes = 10;
+  t.steps = 1200;
+  t.seconds = 4.0;
+  EXPECT_TRUE((write_throughput(dir_, t), read_cpu_ms_per_step(dir_).empty())) << "no CPU times, none read";
+  t.cpu_seconds = {{"sim_bridge", 1.2}, {"policy", 2.4}};
+  t.cores = 2;
+  write_throughput(dir_, t);
   EXPECT_DOUBLE_EQ(read_steps_per_second(dir_), 300.0);
+  const auto cpu = read_cpu_ms_per_step(dir_);
+  EXPECT_DOUBLE_EQ(cpu.at("sim_bridge"), 1.0);
+  EXPECT_DOUBLE_EQ(cpu.at("policy"), 2.0);
+  EXPECT_DOUBLE_EQ(cpu.at("all"), 3.0);
   std::ofstream(dir_ / "latest.json") << "{\"episodes\":57,\"env_steps\":9000,\"updates\":56}\n";
   EXPECT_EQ(checkpoint_episodes((dir_ / "latest.pt").string()), 57u);
   std::ofstream(dir_ / "latest.json") << "{\"env_steps\":9000}\n";

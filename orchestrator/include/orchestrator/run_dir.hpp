@@ -5,6 +5,7 @@
 // key fails with one line naming the file (and the line of a JSON-lines file).
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -35,9 +36,21 @@ struct RunConfig {
 void write_config(const std::filesystem::path& dir, const RunConfig& c);
 RunConfig read_config(const std::filesystem::path& dir);
 
-/// throughput.json: environment steps per second over the episodes of a run.
-void write_throughput(const std::filesystem::path& dir, int envs, std::size_t episodes, long steps, double seconds);
+/// throughput.json: environment steps per second over the episodes of a run, and the CPU
+/// time each kind of node (sim_bridge, actor_driver, reward_monitor, policy, and the
+/// orchestrator itself) spent over them, summed over environments, in ms a step.
+struct Throughput {
+  int envs = 0;
+  std::size_t episodes = 0;
+  long steps = 0;
+  double seconds = 0.0;
+  std::map<std::string, double> cpu_seconds;  ///< by node name, over the stepping only
+  int cores = 0;                               ///< of the machine, to read the CPU time against
+};
+void write_throughput(const std::filesystem::path& dir, const Throughput& t);
 double read_steps_per_second(const std::filesystem::path& dir);
+/// The CPU ms a step of each node kind, and "all"; empty for a run from before they were kept.
+std::map<std::string, double> read_cpu_ms_per_step(const std::filesystem::path& dir);
 
 /// run_log.jsonl: one JSON object a line, flushed as it is written.
 class RunLog {
