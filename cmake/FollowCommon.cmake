@@ -77,8 +77,11 @@ function(follow_add_gtest name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${ARG_DEFINITIONS})
   follow_target_warnings(${name})
+  # Listing a test binary loads its libraries (LibTorch's take seconds on a loaded
+  # machine): give the listing the time a test gets, not CMake's 5 s.
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
+    DISCOVERY_TIMEOUT ${ARG_TIMEOUT}
     PROPERTIES TIMEOUT ${ARG_TIMEOUT} ENVIRONMENT "ROS_LOCALHOST_ONLY=1")
 endfunction()
 

@@ -3,17 +3,20 @@
 # settings for a budget counted in environment steps, then evaluate the learnt policy and
 # the random one on the base test, and print both tables. Run from the repository root
 # after `colcon build && . install/setup.bash`:
-#   scripts/learning_check.sh [STEPS=250000] [SEED=1] [ENVS=8]
+#   scripts/learning_check.sh [STEPS=250000] [SEED=1] [ENVS=8] [TRAIN FLAGS...]
+# (e.g. --synchronous for the paper's strictly synchronous A2C)
 # Leaves runs/learning-check-seedS/{train,eval,random}; the curve is
 # runs/learning-check-seedS/train/plots/training.png.
 set -euo pipefail
 steps=${1:-250000}
 seed=${2:-1}
 envs=${3:-8}
+shift $(( $# < 3 ? $# : 3 ))
 out=runs/learning-check-seed$seed
 rm -rf "$out"
+mkdir -p runs
 start=$(date +%s)
-orchestrator train train_base_square --steps "$steps" --episodes 1000000 --envs "$envs" --seed "$seed" \
+orchestrator train train_base_square --steps "$steps" --episodes 1000000 --envs "$envs" --seed "$seed" "$@" \
   --out "$out/train" > "$out.train.txt" 2>&1 || { tail -5 "$out.train.txt"; exit 1; }
 took=$(( $(date +%s) - start ))
 policy=$out/train/agent/policy.pt

@@ -6,6 +6,8 @@
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
 # plots/ and episodes.csv. Wall times are printed per run and kept in PART.times.
+# Every run here was made with the synchronous A2C of the time (before the update moved
+# to a thread of its own): each passes --synchronous to train as it was then.
 set -euo pipefail
 part=${1:-all}
 seeds=${2:-1 2 3}
@@ -37,7 +39,7 @@ paper() {
     for episodes in 1000 2000; do
       local run="paper-e$episodes-s$seed"
       [ -e "$out/$run/agent/policy.pt" ] ||
-        timed "$run" orchestrator train --allow-lookalikes train_base_square --episodes "$episodes" --seed "$seed" --out "$out/$run"
+        timed "$run" orchestrator train --synchronous --allow-lookalikes train_base_square --episodes "$episodes" --seed "$seed" --out "$out/$run"
       suite "$run-eval" "$out/$run/agent/policy.pt"
     done
   done
@@ -48,7 +50,7 @@ paper() {
 paper250k() {
   local run=paper-250k-s1
   [ -e "$out/$run/agent/policy.pt" ] ||
-    timed "$run" orchestrator train --allow-lookalikes train_base_square --steps 250000 --episodes 1000000 --seed 1 --out "$out/$run"
+    timed "$run" orchestrator train --synchronous --allow-lookalikes train_base_square --steps 250000 --episodes 1000000 --seed 1 --out "$out/$run"
   a2c_agent --mode eval --policy "$out/$run/agent/policy.pt" --export-half "$out/paper-250k-s1.pt"
   suite paper250k "$out/paper-250k-s1.pt"
   suite paper250k-sampled "$out/paper-250k-s1.pt" --sample
@@ -59,7 +61,7 @@ paper250k() {
 curriculum() {
   [ -e "$out/paper-250k-s1/agent/latest.pt" ] || paper250k
   [ -e "$out/curriculum-e/agent/policy.pt" ] ||
-    timed curriculum-e orchestrator train --allow-lookalikes train_curriculum --resume "$out/paper-250k-s1/agent/latest.pt" \
+    timed curriculum-e orchestrator train --synchronous --allow-lookalikes train_curriculum --resume "$out/paper-250k-s1/agent/latest.pt" \
       --steps 80000 --episodes 1000000 --seed 1 --reward-floor -5 --collision-penalty 100 --out "$out/curriculum-e"
   suite curriculum-e-eval "$out/curriculum-e/agent/policy.pt"
 }
@@ -69,10 +71,10 @@ curriculum() {
 randomized() {
   [ -e "$out/paper-250k-s1/agent/latest.pt" ] || paper250k
   [ -e "$out/randomized-a/agent/latest.pt" ] ||
-    timed randomized-a orchestrator train --allow-lookalikes train_randomized --steps 100000 --episodes 1000000 --seed 1 \
+    timed randomized-a orchestrator train --synchronous --allow-lookalikes train_randomized --steps 100000 --episodes 1000000 --seed 1 \
       --resume "$out/paper-250k-s1/agent/latest.pt" --out "$out/randomized-a"
   [ -e "$out/randomized-b/agent/policy.pt" ] ||
-    timed randomized-b orchestrator train --allow-lookalikes train_randomized --steps 120000 --episodes 1000000 --seed 1 \
+    timed randomized-b orchestrator train --synchronous --allow-lookalikes train_randomized --steps 120000 --episodes 1000000 --seed 1 \
       --resume "$out/randomized-a/agent/latest.pt" --out "$out/randomized-b"
   suite randomized-eval "$out/randomized-b/agent/policy.pt"
 }
@@ -84,23 +86,23 @@ randomized() {
 shipped() {
   [ -e "$out/randomized-b/agent/latest.pt" ] || randomized
   [ -e "$out/clipped-l/agent/latest.pt" ] ||
-    timed clipped-l orchestrator train --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 1 --max-grad-norm 5 \
+    timed clipped-l orchestrator train --synchronous --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 1 --max-grad-norm 5 \
       --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l"
   suite clipped-l-eval "$out/clipped-l/agent/policy.pt"
   [ -e "$out/clipped-l-b/agent/policy.pt" ] ||
-    timed clipped-l-b orchestrator train --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 1 --max-grad-norm 5 \
+    timed clipped-l-b orchestrator train --synchronous --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 1 --max-grad-norm 5 \
       --resume "$out/clipped-l/agent/latest.pt" --out "$out/clipped-l-b"
   suite clipped-l-b-eval "$out/clipped-l-b/agent/policy.pt"
   [ -e "$out/clipped-l-s2/agent/policy.pt" ] ||
-    timed clipped-l-s2 orchestrator train --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 2 --max-grad-norm 5 \
+    timed clipped-l-s2 orchestrator train --synchronous --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 2 --max-grad-norm 5 \
       --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l-s2"
   suite clipped-l-s2-eval "$out/clipped-l-s2/agent/policy.pt"
   [ -e "$out/clipped-l-s3/agent/policy.pt" ] ||
-    timed clipped-l-s3 orchestrator train --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 3 --max-grad-norm 5 \
+    timed clipped-l-s3 orchestrator train --synchronous --allow-lookalikes train_randomized --steps 150000 --episodes 1000000 --seed 3 --max-grad-norm 5 \
       --resume "$out/randomized-b/agent/latest.pt" --out "$out/clipped-l-s3"
   suite clipped-l-s3-eval "$out/clipped-l-s3/agent/policy.pt"
   [ -e "$out/turns-m/agent/policy.pt" ] ||  # run M, again: L on the acute turns
-    timed turns-m orchestrator train --allow-lookalikes scenarios/train_randomized_turns.yaml --steps 150000 --episodes 1000000 --seed 1 \
+    timed turns-m orchestrator train --synchronous --allow-lookalikes scenarios/train_randomized_turns.yaml --steps 150000 --episodes 1000000 --seed 1 \
       --max-grad-norm 5 --critic-warmup 50 --resume "$out/clipped-l/agent/latest.pt" --out "$out/turns-m"
   suite turns-m-eval "$out/turns-m/agent/policy.pt"
   a2c_agent --mode eval --policy "$out/clipped-l/agent/policy.pt" --export-half "$out/follow_a2c_l.pt"
@@ -115,16 +117,16 @@ shipped() {
 # 150,000 steps each. Its 16-bit file is follow_a2c_nc.pt.
 third() {
   [ -e "$out/aux-p/agent/policy.pt" ] ||
-    timed aux-p orchestrator train --allow-lookalikes train_randomized --steps 350000 --episodes 1000000 --seed 1 --aux-coef 1 \
+    timed aux-p orchestrator train --synchronous --allow-lookalikes train_randomized --steps 350000 --episodes 1000000 --seed 1 --aux-coef 1 \
       --out "$out/aux-p"
   suite aux-p-eval "$out/aux-p/agent/policy.pt"
   [ -e "$out/clipped-l/agent/latest.pt" ] || shipped
   [ -e "$out/obstacles-n/agent/latest.pt" ] ||
-    timed obstacles-n orchestrator train --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+    timed obstacles-n orchestrator train --synchronous --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
       --aux-coef 0.5 --max-grad-norm 5 --resume "$out/clipped-l/agent/latest.pt" --out "$out/obstacles-n"
   suite obstacles-n-eval "$out/obstacles-n/agent/policy.pt"
   [ -e "$out/obstacles-n-b/agent/policy.pt" ] ||
-    timed obstacles-n-b orchestrator train --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+    timed obstacles-n-b orchestrator train --synchronous --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
       --aux-coef 0.5 --max-grad-norm 5 --resume "$out/obstacles-n/agent/latest.pt" --out "$out/obstacles-n-b"
   suite obstacles-n-b-eval "$out/obstacles-n-b/agent/policy.pt"
   local from=obstacles-n-b run aux
@@ -132,7 +134,7 @@ third() {
     aux=0.5
     [ "$run" = obstacles-n-e ] && aux=1
     [ -e "$out/$run/agent/latest.pt" ] ||
-      timed "$run" orchestrator train --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+      timed "$run" orchestrator train --synchronous --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
         --aux-coef "$aux" --max-grad-norm 5 --collision-penalty 100 --resume "$out/$from/agent/latest.pt" \
         --out "$out/$run"
     suite "$run-eval" "$out/$run/agent/policy.pt"
@@ -151,24 +153,24 @@ third() {
 fourth() {
   local teach="--aux-coef 0.5 --teacher-coef 1 --max-grad-norm 5"
   [ -e "$out/teacher-t/agent/latest.pt" ] ||
-    timed teacher-t orchestrator train --allow-lookalikes train_randomized_obstacles --steps 300000 --episodes 1000000 --seed 1 \
+    timed teacher-t orchestrator train --synchronous --allow-lookalikes train_randomized_obstacles --steps 300000 --episodes 1000000 --seed 1 \
       $teach --lr 3e-4 --out "$out/teacher-t"
   suite teacher-t-eval "$out/teacher-t/agent/policy.pt"
   [ -e "$out/teacher-t-s2/agent/latest.pt" ] ||
-    timed teacher-t-s2 orchestrator train --allow-lookalikes train_randomized_obstacles --steps 300000 --episodes 1000000 --seed 2 \
+    timed teacher-t-s2 orchestrator train --synchronous --allow-lookalikes train_randomized_obstacles --steps 300000 --episodes 1000000 --seed 2 \
       $teach --lr 3e-4 --out "$out/teacher-t-s2"
   suite teacher-t-s2-eval "$out/teacher-t-s2/agent/policy.pt"
   [ -e "$out/teacher-t-c/agent/latest.pt" ] ||
-    timed teacher-t-c orchestrator train --allow-lookalikes train_obstacles_both_ways --steps 150000 --episodes 1000000 --seed 1 \
+    timed teacher-t-c orchestrator train --synchronous --allow-lookalikes train_obstacles_both_ways --steps 150000 --episodes 1000000 --seed 1 \
       $teach --lr 3e-4 --collision-penalty 100 --resume "$out/teacher-t/agent/latest.pt" --out "$out/teacher-t-c"
   suite teacher-t-c-eval "$out/teacher-t-c/agent/policy.pt"
   [ -e "$out/teacher-t-d/agent/latest.pt" ] ||
-    timed teacher-t-d orchestrator train --allow-lookalikes train_obstacles_both_ways --steps 150000 --episodes 1000000 --seed 1 \
+    timed teacher-t-d orchestrator train --synchronous --allow-lookalikes train_obstacles_both_ways --steps 150000 --episodes 1000000 --seed 1 \
       $teach --lr 3e-4 --collision-penalty 100 --resume "$out/teacher-t-c/agent/latest.pt" --out "$out/teacher-t-d"
   suite teacher-t-d-eval "$out/teacher-t-d/agent/policy.pt"
   [ -e "$out/obstacles-n-c/agent/latest.pt" ] || third
   [ -e "$out/teacher-n-c-t/agent/latest.pt" ] ||
-    timed teacher-n-c-t orchestrator train --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
+    timed teacher-n-c-t orchestrator train --synchronous --allow-lookalikes train_randomized_obstacles --steps 150000 --episodes 1000000 --seed 1 \
       $teach --collision-penalty 100 --resume "$out/obstacles-n-c/agent/latest.pt" --out "$out/teacher-n-c-t"
   suite teacher-n-c-t-eval "$out/teacher-n-c-t/agent/policy.pt"
 }
@@ -181,19 +183,19 @@ fifth() {
   local teach="--aux-coef 0.5 --teacher-coef 1 --max-grad-norm 5 --lr 3e-4"
   local a=train_randomized_obstacles
   [ -e "$out/teacher-mix/agent/latest.pt" ] ||
-    timed teacher-mix orchestrator train --allow-lookalikes $a $a $a train_l_room_both_ways --steps 300000 --episodes 1000000 --seed 1 \
+    timed teacher-mix orchestrator train --synchronous --allow-lookalikes $a $a $a train_l_room_both_ways --steps 300000 --episodes 1000000 --seed 1 \
       $teach --out "$out/teacher-mix"
   suite teacher-mix-eval "$out/teacher-mix/agent/policy.pt"
   [ -e "$out/teacher-mix-b/agent/latest.pt" ] ||
-    timed teacher-mix-b orchestrator train --allow-lookalikes $a $a $a train_l_room_both_ways --steps 150000 --episodes 1000000 --seed 1 \
+    timed teacher-mix-b orchestrator train --synchronous --allow-lookalikes $a $a $a train_l_room_both_ways --steps 150000 --episodes 1000000 --seed 1 \
       $teach --resume "$out/teacher-mix/agent/latest.pt" --out "$out/teacher-mix-b"
   suite teacher-mix-b-eval "$out/teacher-mix-b/agent/policy.pt"
   [ -e "$out/teacher-colours/agent/latest.pt" ] ||
-    timed teacher-colours orchestrator train --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+    timed teacher-colours orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
       $teach --out "$out/teacher-colours"
   suite teacher-colours-eval "$out/teacher-colours/agent/policy.pt"
   [ -e "$out/teacher-colours-s2/agent/latest.pt" ] ||
-    timed teacher-colours-s2 orchestrator train --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 2 \
+    timed teacher-colours-s2 orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 2 \
       $teach --out "$out/teacher-colours-s2"
   suite teacher-colours-s2-eval "$out/teacher-colours-s2/agent/policy.pt"
 }
@@ -209,25 +211,25 @@ sixth() {
   local learn="--aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --collision-penalty 100"
   [ -e "$out/teacher-colours/agent/latest.pt" ] || fifth
   [ -e "$out/teacher-colours-rl/agent/latest.pt" ] ||
-    timed teacher-colours-rl orchestrator train --allow-lookalikes train_obstacle_colours --steps 60000 --episodes 1000000 --seed 1 \
+    timed teacher-colours-rl orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 60000 --episodes 1000000 --seed 1 \
       $learn --resume "$out/teacher-colours/agent/latest.pt" --out "$out/teacher-colours-rl"
   [ -e "$out/teacher-colours-rl-irregular/report.md" ] ||
     timed teacher-colours-rl-irregular orchestrator eval test_irregular_room \
       --policy "$out/teacher-colours-rl/agent/policy.pt" --envs 2 --out "$out/teacher-colours-rl-irregular"
   [ -e "$out/teacher-colours-s2-rl/agent/latest.pt" ] ||
-    timed teacher-colours-s2-rl orchestrator train --allow-lookalikes train_obstacle_colours --steps 60000 --episodes 1000000 --seed 2 \
+    timed teacher-colours-s2-rl orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 60000 --episodes 1000000 --seed 2 \
       $learn --resume "$out/teacher-colours-s2/agent/latest.pt" --out "$out/teacher-colours-s2-rl"
   suite teacher-colours-s2-rl-eval "$out/teacher-colours-s2-rl/agent/policy.pt"
   [ -e "$out/kickstart/agent/latest.pt" ] ||
-    timed kickstart orchestrator train --allow-lookalikes train_obstacle_colours --steps 350000 --episodes 1000000 --seed 1 \
+    timed kickstart orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 350000 --episodes 1000000 --seed 1 \
       $learn --teacher-coef 1 --teacher-decay 150000 350000 --out "$out/kickstart"
   suite kickstart-eval "$out/kickstart/agent/policy.pt"
   [ -e "$out/safe-teacher/agent/latest.pt" ] ||
-    timed safe-teacher orchestrator train --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+    timed safe-teacher orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
       --aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --teacher-coef 1 --safe-teacher --out "$out/safe-teacher"
   suite safe-teacher-eval "$out/safe-teacher/agent/policy.pt"
   [ -e "$out/safe-teacher-penalty/agent/latest.pt" ] ||
-    timed safe-teacher-penalty orchestrator train --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+    timed safe-teacher-penalty orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
       $learn --teacher-coef 1 --safe-teacher --out "$out/safe-teacher-penalty"
   suite safe-teacher-penalty-eval "$out/safe-teacher-penalty/agent/policy.pt"
 }
@@ -242,19 +244,19 @@ seventh() {
   local imitate="--aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --teacher-coef 1 --safe-teacher --pg-coef 0"
   local three="train_obstacle_colours train_randomized_turns train_l_room_both_ways"
   [ -e "$out/dagger/agent/latest.pt" ] ||
-    timed dagger orchestrator train --allow-lookalikes train_obstacle_colours --steps 155000 --episodes 1000000 --seed 1 \
+    timed dagger orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 155000 --episodes 1000000 --seed 1 \
       $imitate --teacher-drive 0.5 150000 --out "$out/dagger"
   [ -e "$out/imitation/agent/latest.pt" ] ||
-    timed imitation orchestrator train --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
+    timed imitation orchestrator train --synchronous --allow-lookalikes train_obstacle_colours --steps 300000 --episodes 1000000 --seed 1 \
       $imitate --value-coef 0 --out "$out/imitation"
   suite imitation-eval "$out/imitation/agent/policy.pt"
   [ -e "$out/imitation-mix/agent/latest.pt" ] ||
-    timed imitation-mix orchestrator train --allow-lookalikes train_obstacle_colours train_randomized_turns --steps 300000 \
+    timed imitation-mix orchestrator train --synchronous --allow-lookalikes train_obstacle_colours train_randomized_turns --steps 300000 \
       --episodes 1000000 --seed 1 $imitate --value-coef 0 --out "$out/imitation-mix"
   suite imitation-mix-eval "$out/imitation-mix/agent/policy.pt"
   for seed in $seeds; do
     [ -e "$out/imitation-mix3-s$seed/agent/latest.pt" ] ||
-      timed "imitation-mix3-s$seed" orchestrator train --allow-lookalikes $three --steps 300000 --episodes 1000000 --seed "$seed" \
+      timed "imitation-mix3-s$seed" orchestrator train --synchronous --allow-lookalikes $three --steps 300000 --episodes 1000000 --seed "$seed" \
         $imitate --value-coef 0 --out "$out/imitation-mix3-s$seed"
     suite "imitation-mix3-s$seed-eval" "$out/imitation-mix3-s$seed/agent/policy.pt"
   done

@@ -278,14 +278,13 @@ class SimBridgeNode {
   void publish_observation(std::int64_t t) {
     const SimStep& s = env_.state();
     const auto stamp = node::to_time(t);
-    env_.render(rgb_);
+    env_.render(image_msg_.data());  // straight into the message: the writer's serialisation is the one copy
     const auto& cam = env_.robot().camera;
     const RenderOptions& ro = render_options_;  // the size the renderer was made with
     image_msg_.header().stamp(stamp);
     image_msg_.height(static_cast<std::uint32_t>(ro.height));
     image_msg_.width(static_cast<std::uint32_t>(ro.width));
     image_msg_.step(static_cast<std::uint32_t>(ro.width * 3));
-    image_msg_.data(rgb_);
     image_.write(image_msg_);
 
     nav_msgs::msg::Odometry o;
@@ -357,7 +356,6 @@ class SimBridgeNode {
   episode::StampPairer<actor::PersonState, follow_msgs::msg::PersonGait> person_parts_;
   std::vector<follow_msgs::msg::EpisodeControl> deferred_;  // said while a step waited for the person
   sensor_msgs::msg::Image image_msg_;
-  std::vector<std::uint8_t> rgb_;
   std::int64_t now_ns_ = 0;
   std::uint32_t episode_ = 0;
   std::uint32_t steps_ = 0;
