@@ -15,6 +15,26 @@ using namespace std::chrono_literals;
 // episodes, that check the files and the supervision, not what is learnt.
 class Training : public Orchestrator {};
 
+// With --overlap-update the update runs beside the next rollout: the run trains, updates,
+// checkpoints (only while the learner is idle) and keeps the choice in its options file.
+TEST_F(Training, TheUpdateBesideTheActingTrainsAndCheckpoints) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--overlap-update", "--episodes", "10", "--envs", "2", "--rollout", "5",
+                  "--checkpoint-every", "4", "--out", run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  EXPECT_NE(slurp(run / "logs" / "policy.log").find("updates beside the acting"), std::string::npos);
+  EXPECT_FALSE(follow::a2c::read_training_options((run / "agent_config.json").string()).synchronous);
+  for (const char* f : {"latest.pt", "latest.json", "policy.pt", "train_log.csv"})
+    EXPECT_TRUE(fs::exists(run / "agent" / f)) << f;
+  EXPECT_GE(counter(run / "agent" / "latest.json", "updates"), 2u);
+  const std::string log = slurp(run / "agent" / "train_log.csv");
+  EXPECT_EQ(log.find("nan"), std::string::npos) << log;
+  EXPECT_GE(follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes.size(), 10u);
+  // The default is the paper's synchronous A2C.
+  EXPECT_TRUE(follow::a2c::TrainingOptions{}.synchronous);
+}
+
 TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
   auto t = start({"train", "--episodes", "12", "--envs", "2", "--rollout", "5", "--checkpoint-every", "4",

@@ -2,12 +2,12 @@
 // (--namespace /env0,/env1,...).
 //   train: batched A2C. Each step waits for the next frame of every environment, runs one
 //          batched forward pass, samples the actions and publishes them; every T steps the
-//          rollout goes to the learner. By default the update runs on its own thread while
-//          the next rollout is collected with the weights before it (the acting policy
-//          lags the learner by one update); --synchronous makes the environments wait for
-//          each update, as the paper's A2C does. Checkpoints (weights, optimizer, counters)
-//          go to --out atomically every K episodes and at exit, with the policy file beside
-//          them.
+//          rollout goes to the learner. By default the environments wait for each update,
+//          as the paper's A2C does; with --overlap-update the update runs on its own thread
+//          while the next rollout is collected with the weights before it (the acting
+//          policy lags the learner by one update). Checkpoints (weights, optimizer,
+//          counters) go to --out atomically every K episodes and at exit, with the policy
+//          file beside them.
 //   eval:  loads a policy file and acts greedily (unless --sample) in one forward pass for
 //          every environment of a group that is waiting, under InferenceMode: the groups
 //          take turns, one group's environments simulating while the other's are inferred.
@@ -98,10 +98,17 @@ class UpdateWorker {
     }
     wake_.notify_all();
   }
-  /// Waits for the update started last; rethrows what it threw.
-  Result wait() {
+  /// Waits for the update started last, calling `meanwhile` every `period` (the
+  /// heartbeat: an update may take longer than the supervisor's patience); rethrows what
+  /// it threw.
+  Result wait(const std::function<void()>& meanwhile = {}, std::chrono::milliseconds period = std::chrono::milliseconds(200)) {
     std::unique_lock<std::mutex> l(mutex_);
-    done_.wait(l, [&] { return !busy_; });
+    while (!done_.wait_for(l, period, [&] { return !busy_; }))
+      if (meanwhile) {
+        l.unlock();
+        meanwhile();
+        l.lock();
+      }
     if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
     return result_;
   }
@@ -226,7 +233,7 @@ class Agent {
       receiving_ += t2 - t1;
       acting_ += Clock::now() - t2;
     }
-    if (learner_ && worker_.busy()) finish_update(worker_.wait());
+    if (learner_ && worker_.busy()) finish_update(wait_for_update());
     std::fprintf(stderr, "a2c_agent: %llu steps; %.1f s waiting for the environments, %.1f s taking their messages, "
                  "%.1f s acting (%llu forward passes), %.1f s of updates%s\n",
                  static_cast<unsigned long long>(state_.env_steps), seconds(waiting_), seconds(receiving_),
@@ -429,18 +436,25 @@ class Agent {
     r.last_frames.copy_(frames);
     r.last_starts.copy_(starts);
     if (worker_.busy()) {  // the update before: its weights act on the next rollout
-      finish_update(worker_.wait());
+      finish_update(wait_for_update());
       take_learner_weights();
     }
     if (checkpoint_due_) checkpoint();  // the learner is idle here
     const std::uint64_t env_steps = state_.env_steps;
     worker_.start([this, &r, env_steps] { return learner_->update(r, {}, env_steps); });
     if (options_.training.synchronous) {
-      finish_update(worker_.wait());
+      finish_update(wait_for_update());
       if (checkpoint_due_) checkpoint();
     }
     collecting_ ^= 1;
     row_ = 0;
+  }
+
+  // The update's end, with every environment's heartbeat going on meanwhile.
+  UpdateWorker::Result wait_for_update() {
+    return worker_.wait([this] {
+      for (auto& e : envs_) e.link->report();
+    });
   }
 
   void take_learner_weights() {

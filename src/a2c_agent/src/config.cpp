@@ -81,9 +81,10 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
   app.add_option("--teacher-clearance", o.teacher_clearance,
                  "m from the robot's centre a teacher that keeps clear keeps from walls and obstacles")
       ->capture_default_str();
-  app.add_flag("--synchronous", o.synchronous,
-               "the paper's strictly synchronous A2C: the environments wait while the learner updates (default: "
-               "the update runs beside the next rollout, which acts with the weights one update old)");
+  app.add_flag("--synchronous,!--overlap-update", o.synchronous,
+               "--synchronous: the paper's strictly synchronous A2C, the environments waiting while the learner "
+               "updates (the default); --overlap-update: the update runs on its own thread beside the next rollout, "
+               "which acts with the weights one update old (faster; not yet shown to learn as well)");
   app.add_option("--checkpoint-every", o.checkpoint_every, "episodes between checkpoints")->capture_default_str();
   app.add_option("--resume", o.resume, "a checkpoint (RUN/agent/latest.pt) to go on from")->check(CLI::ExistingFile);
 }

@@ -40,7 +40,7 @@ TEST(TrainingOptions, TheDefaultsAreThePapersAndPassTheChecks) {
 TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   TrainingOptions o = parse({"--lr", "1e-07", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
-                             "20000", "--pg-coef", "0", "--checkpoint-every", "7", "--synchronous"});
+                             "20000", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update"});
   o.teacher_worlds = {"a.world", "b.world"};
   o.seed = 42;
   ASSERT_EQ(check_training_options(o), "");
@@ -57,14 +57,18 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_EQ(r.a2c.teacher_drive_end, 20000u);
   EXPECT_FLOAT_EQ(r.a2c.pg_coef, 0.0f);
   EXPECT_EQ(r.checkpoint_every, 7);
-  EXPECT_TRUE(r.synchronous);
+  EXPECT_FALSE(r.synchronous);
   EXPECT_EQ(r.seed, 42u);
   EXPECT_EQ(r.teacher_worlds, o.teacher_worlds);
-  // No floor stays no floor; the update beside the acting is the default.
+  // No floor stays no floor; the paper's synchronous A2C is the default.
   write_training_options(file, TrainingOptions{});
   EXPECT_TRUE(std::isinf(read_training_options(file).a2c.reward_floor));
-  EXPECT_FALSE(read_training_options(file).synchronous);
+  EXPECT_TRUE(read_training_options(file).synchronous);
+  EXPECT_TRUE(parse({"--synchronous"}).synchronous);
   // A run's file from before the option existed was synchronous A2C.
+  TrainingOptions overlapped;
+  overlapped.synchronous = false;
+  write_training_options(file, overlapped);
   std::stringstream text;
   text << std::ifstream(file).rdbuf();
   std::string old = text.str();

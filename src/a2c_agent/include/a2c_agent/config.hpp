@@ -74,11 +74,12 @@ struct TrainingOptions {
   /// the teacher keeps clear of their walls and obstacles.
   std::vector<std::string> teacher_worlds;
   double teacher_clearance = 0.42;  ///< m from the robot's centre
-  /// The paper's strictly synchronous A2C: the environments wait while the learner
-  /// updates, and every rollout is collected with the weights of the update just made.
-  /// Otherwise (the default) the update runs on its own thread while the next rollout is
-  /// collected with the weights before it: the acting policy lags the learner by one update.
-  bool synchronous = false;
+  /// The paper's strictly synchronous A2C (the default): the environments wait while the
+  /// learner updates, and every rollout is collected with the weights of the update just
+  /// made. Otherwise (--overlap-update) the update runs on its own thread while the next
+  /// rollout is collected with the weights before it: the acting policy lags the learner by
+  /// one update. Faster, but not yet shown to learn as well (docs/benchmarks.md).
+  bool synchronous = true;
 };
 
 /// Binds every training flag (--lr ... --teacher-clearance, --checkpoint-every, --resume)
