@@ -4,7 +4,7 @@
 # the random one on the base test, and print both tables. Run from the repository root
 # after `colcon build && . install/setup.bash`:
 #   scripts/learning_check.sh [STEPS=250000] [SEED=1] [ENVS=8] [TRAIN FLAGS...]
-# (e.g. --synchronous for the paper's strictly synchronous A2C)
+# (e.g. --overlap-update for the update on its own thread beside the acting)
 # Leaves runs/learning-check-seedS/{train,eval,random}; the curve is
 # runs/learning-check-seedS/train/plots/training.png.
 set -euo pipefail

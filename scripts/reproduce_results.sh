@@ -6,8 +6,8 @@
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
 # plots/ and episodes.csv. Wall times are printed per run and kept in PART.times.
-# Every run here was made with the synchronous A2C of the time (before the update moved
-# to a thread of its own): each passes --synchronous to train as it was then.
+# Every run here was made with the synchronous A2C (train's default); each says
+# --synchronous, so that it stays so whatever the default becomes.
 set -euo pipefail
 part=${1:-all}
 seeds=${2:-1 2 3}

@@ -136,13 +136,13 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     std::fprintf(stderr, "bench: the shipped policy through DDS, 4 env(s), %d episodes...\n", episodes);
     const GraphRun policy = graph_run(out / "policy", {"eval", "test_base_square", "--policy", shipped_policy(),
                                                        "--episodes", std::to_string(episodes), "--envs", "4"});
-    std::fprintf(stderr, "bench: training through DDS, 8 env(s), %ld steps...\n", train_steps);
-    const GraphRun train = graph_run(out / "train", {"train", "--steps", std::to_string(train_steps), "--episodes",
-                                                     "1000000", "--envs", "8"});
-    std::fprintf(stderr, "bench: synchronous training through DDS, 8 env(s), %ld steps...\n", train_steps);
-    const GraphRun train_sync = graph_run(out / "train-synchronous", {"train", "--synchronous", "--steps",
-                                                                      std::to_string(train_steps), "--episodes",
-                                                                      "1000000", "--envs", "8"});
+    std::fprintf(stderr, "bench: training through DDS, 8 env(s), the update beside the acting, %ld steps...\n",
+                 train_steps);
+    const GraphRun train = graph_run(out / "train", {"train", "--overlap-update", "--steps",
+                                                     std::to_string(train_steps), "--episodes", "1000000", "--envs", "8"});
+    std::fprintf(stderr, "bench: synchronous training (the default) through DDS, 8 env(s), %ld steps...\n", train_steps);
+    const GraphRun train_sync = graph_run(out / "train-synchronous", {"train", "--steps", std::to_string(train_steps),
+                                                                      "--episodes", "1000000", "--envs", "8"});
     struct rusage children {};
     getrusage(RUSAGE_CHILDREN, &children);
     const double in_process = 1000.0 / sim.at("env_step_ms").at("median").get<double>();
@@ -163,8 +163,9 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
       bool at_most;
     };
     const std::vector<Ratio> ratios = {
-        {"training through DDS, A2C, 8 envs, over the learner alone", train.steps_per_s / learner_rate, 0.85,
-         train_ceiling, false},
+        {"training through DDS, A2C, 8 envs, the update beside the acting, over the learner alone",
+         train.steps_per_s / learner_rate, 0.85, train_ceiling, false},
+        {"the same, synchronous A2C (the default)", train_sync.steps_per_s / learner_rate, 0.85, train_ceiling, false},
         {"evaluation through DDS, the shipped policy, over the oracle graph, 4 envs", policy.steps_per_s / oracle4, 0.80,
          eval_ceiling, false},
         {"the A2C update's FLOP rate over the machine's GEMM peak", learner.at("update_share_of_gemm_peak").get<double>(),
@@ -193,9 +194,9 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
       std::printf("| environment steps/s through the DDS graph, oracle, %d env(s) | %.0f (%.1fx below one process, %.0fx the paper's 4.6) |\n",
                   n, g.steps_per_s, in_process / g.steps_per_s, g.steps_per_s / 4.6);
     std::printf("| environment steps/s through the DDS graph, the shipped policy, 4 env(s) | %.0f |\n", policy.steps_per_s);
-    std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), update beside the acting | %.0f (%.0f min for 250k steps) |\n",
+    std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), update beside the acting (--overlap-update) | %.0f (%.0f min for 250k steps) |\n",
                 train.steps_per_s, 250000.0 / train.steps_per_s / 60.0);
-    std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), synchronous (the paper's) | %.0f |\n",
+    std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), synchronous (the paper's, the default) | %.0f |\n",
                 train_sync.steps_per_s);
     std::printf("| CPU a step, oracle, 4 env(s) | %s |\n", cpu_row(graph.at(4)).c_str());
     std::printf("| CPU a step, the shipped policy, 4 env(s) | %s |\n", cpu_row(policy).c_str());
@@ -225,9 +226,11 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     js["training_steps_per_s"] = train.steps_per_s;
     js["training_cpu_ms_per_step"] = cpu_json(train);
     js["synchronous_training_steps_per_s"] = train_sync.steps_per_s;
+    js["synchronous_training_cpu_ms_per_step"] = cpu_json(train_sync);
     js["paper_steps_per_s"] = 4.6;
     js["peak_rss_mib"] = peak_rss;
     js["ratios"] = {{"training_over_learner", train.steps_per_s / learner_rate},
+                    {"synchronous_training_over_learner", train_sync.steps_per_s / learner_rate},
                     {"evaluation_over_oracle", policy.steps_per_s / oracle4},
                     {"update_over_gemm_peak", learner.at("update_share_of_gemm_peak").get<double>()},
                     {"training_ceiling", train_ceiling},
