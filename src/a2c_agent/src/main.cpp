@@ -17,7 +17,7 @@ int main(int argc, char** argv) {
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"a2c_agent: the conv-LSTM actor-critic of the paper, trained by A2C over DDS"};
   follow::a2c::Options o;
-  follow::node::NodeFlags flags{"a2c_agent", {}, {}, "default"};
+  follow::node::NodeFlags flags{"a2c_agent", {}, {}, "default", {}};
   int threads = 2;
   app.add_option("--mode", o.mode, "train | eval")->capture_default_str()->check(CLI::IsMember({"train", "eval"}));
   follow::node::add_node_flags(app, flags, true);

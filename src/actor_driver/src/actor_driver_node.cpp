@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   namespace dds = follow::dds;
   CLI::App app{"actor_driver: the walking person of a scenario, driven by the simulation clock"};
   std::string scenario_name;
-  follow::node::NodeFlags flags{"actor_driver", {}, {}, "default"};
+  follow::node::NodeFlags flags{"actor_driver", {}, {}, "default", {}};
   app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
   follow::node::add_node_flags(app, flags);
   CLI11_PARSE(app, argc, argv);

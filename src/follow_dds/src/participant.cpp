@@ -89,10 +89,21 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
 
 }  // namespace
 
+std::pair<std::string, std::string> parse_remap(std::string_view text, std::string_view ns) {
+  const auto sep = text.find(":=");
+  if (sep == std::string_view::npos || sep == 0 || sep + 2 == text.size())
+    throw ConfigError("remapping '" + std::string(text) + "' is not FROM:=TO");
+  return {qualify_ros_name(ns, text.substr(0, sep)), qualify_ros_name(ns, text.substr(sep + 2))};
+}
+
 Participant::Participant(const ParticipantOptions& options)
-    : domain_id_(resolve_domain_id(options.domain_id)), namespace_(options.ros_namespace) {
+    : domain_id_(resolve_domain_id(options.domain_id)), namespace_(options.ros_namespace), remaps_(options.remaps) {
   validate_ros_name(namespace_, "namespace");
   if (namespace_.front() != '/') namespace_.insert(namespace_.begin(), '/');
+  for (const auto& [from, to] : remaps_) {
+    validate_ros_name(from, "remapped topic");
+    validate_ros_name(to, "remapping target");
+  }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   participant_ = factory->create_participant(domain_id_, participant_qos(options, domain_id_));
   if (participant_ == nullptr)
@@ -114,7 +125,9 @@ Participant::~Participant() {
 }
 
 fdds::Topic* Participant::topic_for(std::string_view ros_name, fdds::TypeSupport type) {
-  const std::string dds_name = ros_to_dds_topic(namespace_, ros_name);
+  std::string qualified = qualify_ros_name(namespace_, ros_name);
+  if (auto it = remaps_.find(qualified); it != remaps_.end()) qualified = it->second;
+  const std::string dds_name = ros_to_dds_topic("/", qualified);
   // Match by type name alone, as ROS 2 does: no type object, no type information.
   type->auto_fill_type_object(false);
   type->auto_fill_type_information(false);

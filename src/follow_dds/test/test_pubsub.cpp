@@ -45,6 +45,39 @@ TEST(PubSub, TwistCrossesBetweenParticipantsUnderANamespace) {
   EXPECT_FALSE(reader.take(got));
 }
 
+TEST(PubSub, ARemappedTopicGoesUnderItsNewNameAsRos2sDashR) {
+  ParticipantOptions o = options("remapped", "/env0");
+  o.remaps.insert(parse_remap("camera/image_raw:=/head_front_camera/rgb/image_raw", o.ros_namespace));
+  o.remaps.insert(parse_remap("/env0/cmd_vel:=/mobile_base_controller/cmd_vel_unstamped", o.ros_namespace));
+  Participant a(o);
+  Participant b(options("plain"));
+  auto writer = a.make_writer<geometry_msgs::msg::TwistPubSubType>("cmd_vel", QosPreset::kDefault);
+  auto image = a.make_writer<sensor_msgs::msg::ImagePubSubType>("camera/image_raw", QosPreset::kDefault);
+  auto other = a.make_writer<geometry_msgs::msg::TwistPubSubType>("other", QosPreset::kDefault);
+  EXPECT_EQ(writer.topic(), "rt/mobile_base_controller/cmd_vel_unstamped");
+  EXPECT_EQ(image.topic(), "rt/head_front_camera/rgb/image_raw");
+  EXPECT_EQ(other.topic(), "rt/env0/other");  // not remapped: under the namespace
+  auto reader = b.make_reader<geometry_msgs::msg::TwistPubSubType>("/mobile_base_controller/cmd_vel_unstamped",
+                                                                    QosPreset::kDefault);
+  writer.wait_for_matched(1, 10s);
+  geometry_msgs::msg::Twist sent;
+  sent.linear().x(0.3);
+  ASSERT_TRUE(writer.write(sent));
+  ASSERT_TRUE(reader.wait_for_data(5s));
+  geometry_msgs::msg::Twist got;
+  ASSERT_TRUE(reader.take(got));
+  EXPECT_DOUBLE_EQ(got.linear().x(), 0.3);
+}
+
+TEST(PubSub, ABadRemappingIsNamed) {
+  EXPECT_THROW(parse_remap("cmd_vel", "/"), ConfigError);
+  EXPECT_THROW(parse_remap(":=/x", "/"), ConfigError);
+  EXPECT_THROW(parse_remap("cmd_vel:=", "/"), ConfigError);
+  EXPECT_THROW(parse_remap("cmd_vel:=/9bad", "/"), InvalidName);
+  EXPECT_EQ(parse_remap("a:=b", "/ns").first, "/ns/a");
+  EXPECT_EQ(parse_remap("a:=/b", "/ns").second, "/b");
+}
+
 TEST(PubSub, CameraSizedImageArrivesWhole) {
   Participant a(options("cam_pub"));
   Participant b(options("cam_sub"));

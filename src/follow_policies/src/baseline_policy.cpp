@@ -141,7 +141,7 @@ class BaselinePolicy {
 int main(int argc, char** argv) {
   CLI::App app{"baseline_policy: the oracle, vision and random followers over DDS"};
   std::string kind = "oracle";
-  follow::node::NodeFlags flags{"baseline_policy", {}, {}, "default"};
+  follow::node::NodeFlags flags{"baseline_policy", {}, {}, "default", {}};
   double hfov_deg = 58.0;
   std::string episode_log, actions;
   std::vector<std::string> worlds;

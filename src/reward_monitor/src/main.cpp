@@ -14,7 +14,7 @@ int main(int argc, char** argv) {
   namespace reward = follow::reward;
   namespace node = follow::node;
   CLI::App app{"reward_monitor: Eq. 1 reward, episode termination and following metrics over DDS"};
-  node::NodeFlags flags{"reward_monitor", {}, {}, "default"};
+  node::NodeFlags flags{"reward_monitor", {}, {}, "default", {}};
   std::string csv;
   std::string alpha = "bearing";
   double hfov_deg = 58.0;

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -55,7 +56,14 @@ struct ParticipantOptions {
   /// Discovery lease: peers forget this participant this long after it died; it announces
   /// itself five times a lease.
   double lease_seconds = 5.0;
+  /// Topic remappings, as ROS 2's `-r FROM:=TO`: a topic whose fully qualified name is a
+  /// key goes to its value instead (both fully qualified; see parse_remap).
+  std::map<std::string, std::string> remaps;
 };
+
+/// "FROM:=TO" into a remapping of fully qualified names, relative names resolved under
+/// `ns`; throws ConfigError (no ":=") or InvalidName naming the text.
+std::pair<std::string, std::string> parse_remap(std::string_view text, std::string_view ns);
 
 /// The transport profile named `text` ("default", "udp", "xml"); throws ConfigError.
 TransportProfile parse_transport_profile(std::string_view text);
@@ -244,6 +252,7 @@ class Participant {
 
   int domain_id_ = 0;
   std::string namespace_;
+  std::map<std::string, std::string> remaps_;
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;

@@ -1,5 +1,6 @@
 #pragma once
-// What every node's main() shares: the common flags (--namespace, --domain, --transport),
+// What every node's main() shares: the common flags (--namespace, --domain, --transport,
+// --remap),
 // the participant, the shutdown handlers, and one catch that prints one line naming the
 // node. A node's main adds its own flags and hands run_node() what it does.
 #include <CLI/CLI.hpp>
@@ -21,6 +22,7 @@ struct NodeFlags {
   std::vector<std::string> namespaces;  ///< the environment(s) it serves
   std::optional<int> domain;
   std::string transport = "default";
+  std::vector<std::string> remaps;      ///< "FROM:=TO", as ROS 2's --ros-args -r
 };
 
 /// --namespace (one; with `several`, a comma-separated list: a policy serving several
@@ -33,6 +35,11 @@ inline void add_node_flags(CLI::App& app, NodeFlags& flags, bool several = false
     app.add_option("--namespace", flags.namespaces, "ROS namespace of the environment instance")->expected(1);
   app.add_option("--domain", flags.domain, "DDS domain id (default: ROS_DOMAIN_ID or 0)");
   app.add_option("--transport", flags.transport, "default | udp | xml")->capture_default_str();
+  app.add_option("--remap,-r", flags.remaps,
+                 "FROM:=TO: a topic of this node under another name, as ROS 2's -r (repeat it)")
+      ->expected(1)
+      ->allow_extra_args(false)
+      ->take_all();
 }
 
 /// Installs the shutdown handlers, makes the participant (in the one namespace, unless
@@ -45,6 +52,7 @@ inline int run_node(NodeFlags flags, bool several, const std::function<int(dds::
     o.domain_id = flags.domain;
     o.transport = dds::parse_transport_profile(flags.transport);
     if (!several && !flags.namespaces.empty()) o.ros_namespace = flags.namespaces.front();
+    for (const auto& r : flags.remaps) o.remaps.insert(dds::parse_remap(r, o.ros_namespace));
     install_shutdown_handlers();
     dds::Participant participant(o);
     return body(participant);
