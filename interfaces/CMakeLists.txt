@@ -6,6 +6,8 @@ find_package(follow_cmake REQUIRED)
 set(FOLLOW_IDL_FILES
   builtin_interfaces/msg/Time.idl
   std_msgs/msg/Header.idl
+  std_msgs/msg/Bool.idl
+  std_msgs/msg/Empty.idl
   sensor_msgs/msg/Image.idl
   geometry_msgs/msg/Vector3.idl
   geometry_msgs/msg/Point.idl
@@ -13,6 +15,7 @@ set(FOLLOW_IDL_FILES
   geometry_msgs/msg/Pose.idl
   geometry_msgs/msg/PoseStamped.idl
   geometry_msgs/msg/Twist.idl
+  geometry_msgs/msg/TwistStamped.idl
   geometry_msgs/msg/PoseWithCovariance.idl
   geometry_msgs/msg/TwistWithCovariance.idl
   geometry_msgs/msg/Transform.idl
@@ -28,6 +31,7 @@ set(FOLLOW_IDL_FILES
   follow_msgs/msg/Contact.idl
   follow_msgs/msg/Contacts.idl
   follow_msgs/msg/PersonGait.idl
+  follow_msgs/msg/DeployStatus.idl
 )
 
 follow_generate_fastdds(TARGET follow_interfaces

@@ -17,6 +17,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/Contact.idl"
   "msg/Contacts.idl"
   "msg/PersonGait.idl"
+  "msg/DeployStatus.idl"
   DEPENDENCIES builtin_interfaces std_msgs geometry_msgs)
 ament_export_dependencies(rosidl_default_runtime)
 ament_package()
