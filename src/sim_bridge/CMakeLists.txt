@@ -16,14 +16,21 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc)
 include(CTest)
 
-# The pure core: robot model, physics, renderer; no DDS.
-follow_add_library(sim_bridge_core
-  SOURCES src/robot_model.cpp src/physics.cpp src/renderer.cpp src/osmesa_renderer.cpp
+# What the robot's URDF says (footprint, drive limits, camera): urdfdom alone, so a node
+# that drives a real robot (follow_deploy) reads the same file without the simulator.
+follow_add_library(sim_robot_model
+  SOURCES src/robot_model.cpp
   PUBLIC_DEPS follow_scenario::follow_scenario
-  PRIVATE_DEPS BulletCollision LinearMath urdfdom::urdfdom_model tinyxml2::tinyxml2 PkgConfig::OSMESA)
-target_include_directories(sim_bridge_core SYSTEM PRIVATE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
-target_compile_definitions(sim_bridge_core PUBLIC
+  PRIVATE_DEPS urdfdom::urdfdom_model tinyxml2::tinyxml2)
+target_compile_definitions(sim_robot_model PUBLIC
   FOLLOW_DEFAULT_URDF="${FOLLOW_DESCRIPTION_DIR}/urdf/tiago_base.urdf")
+
+# The pure core: physics and renderer on the robot model; no DDS.
+follow_add_library(sim_bridge_core
+  SOURCES src/physics.cpp src/renderer.cpp src/osmesa_renderer.cpp
+  PUBLIC_DEPS sim_robot_model
+  PRIVATE_DEPS BulletCollision LinearMath PkgConfig::OSMESA)
+target_include_directories(sim_bridge_core SYSTEM PRIVATE "${BULLET_ROOT_DIR}/${BULLET_INCLUDE_DIR}")
 find_package(follow_scenarios REQUIRED)
 add_compile_definitions(FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
 

@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   namespace sim = follow::sim;
   CLI::App app{"sim_bridge: the TIAGo base in Bullet and its head camera through OSMesa, over DDS"};
   std::string scenario_name, urdf = FOLLOW_DEFAULT_URDF;
-  follow::node::NodeFlags flags{"sim_bridge", {}, {}, "default"};
+  follow::node::NodeFlags flags{"sim_bridge", {}, {}, "default", {}};
   int width = 0, height = 0;
   sim::NodeOptions options;
   app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
@@ -27,6 +27,9 @@ int main(int argc, char** argv) {
   app.add_option("--person-timeout", options.person_timeout, "s before reporting a missing person pose")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  std::string encoding = "rgb8";
+  app.add_option("--encoding", encoding, "camera image encoding")->capture_default_str()->check(
+      CLI::IsMember({"rgb8", "bgr8"}));
   std::int64_t clock_start = 0;
   app.add_option("--clock-start", clock_start,
                  "s on the clock of the first episode (a restarted sim_bridge starts past its predecessor's)")
@@ -34,6 +37,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{2000000000}));
   CLI11_PARSE(app, argc, argv);
   options.clock_start_ns = clock_start * 1000000000LL;
+  options.bgr = encoding == "bgr8";
   return follow::node::run_node(flags, false, [&](dds::Participant& p) {
     const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
     const auto robot = sim::load_robot_model(urdf);

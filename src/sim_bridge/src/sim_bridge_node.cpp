@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include "sim_bridge_node.hpp"
 
@@ -62,7 +63,7 @@ class SimBridgeNode {
     person_waiter_.add(gait_);
     const auto& cam = env_.robot().camera;
     image_msg_.header().frame_id(cam.frame);
-    image_msg_.encoding("rgb8");
+    image_msg_.encoding(options_.bgr ? "bgr8" : "rgb8");
     image_msg_.is_bigendian(0);
   }
 
@@ -279,6 +280,10 @@ class SimBridgeNode {
     const SimStep& s = env_.state();
     const auto stamp = node::to_time(t);
     env_.render(image_msg_.data());  // straight into the message: the writer's serialisation is the one copy
+    if (options_.bgr) {
+      auto& px = image_msg_.data();
+      for (std::size_t i = 0; i + 2 < px.size(); i += 3) std::swap(px[i], px[i + 2]);
+    }
     const auto& cam = env_.robot().camera;
     const RenderOptions& ro = render_options_;  // the size the renderer was made with
     image_msg_.header().stamp(stamp);

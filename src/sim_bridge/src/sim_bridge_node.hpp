@@ -12,6 +12,7 @@ struct NodeOptions {
   double realtime_factor = 0.0;  ///< 0: lockstep
   double person_timeout = 10.0;  ///< s to wait for the person's pose of a step
   std::int64_t clock_start_ns = 0;  ///< the clock of the first episode
+  bool bgr = false;  ///< publish bgr8 (as many real cameras do) instead of rgb8
 };
 
 /// Serves the environment until shutdown is requested; 0 when it stopped cleanly.
