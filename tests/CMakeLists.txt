@@ -33,6 +33,16 @@ if(BUILD_TESTING)
     CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>")
   add_dependencies(test_cyclone_interop cyclone_peer)
 
+  # follow_deploy as a robot runs it: frames in, commands out, the safety layer seen from
+  # outside; a Cyclone DDS camera drives it too.
+  follow_find_node(FOLLOW_DEPLOY_EXE follow_deploy)
+  follow_add_gtest(test_deploy_node
+    SOURCES deploy/test_deploy_node.cpp
+    DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces
+    DEFINITIONS FOLLOW_DEPLOY="${FOLLOW_DEPLOY_EXE}" CYCLONE_PEER="$<TARGET_FILE:cyclone_peer>"
+    TIMEOUT 180)
+  add_dependencies(test_deploy_node cyclone_peer)
+
   # Nodes as their own processes over DDS; the orchestrator's graph check tells when a
   # test and the nodes it spawned are matched both ways.
   find_package(orchestrator REQUIRED)
@@ -87,6 +97,6 @@ if(BUILD_TESTING)
   find_program(A2C_AGENT_EXE a2c_agent HINTS "${a2c_agent_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
   find_program(BASELINE_POLICY_EXE baseline_policy HINTS "${follow_policies_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
   add_test(NAME policy_nodes_link_no_simulator
-    COMMAND ${CMAKE_COMMAND} "-DEXECUTABLES=${A2C_AGENT_EXE};${BASELINE_POLICY_EXE}"
+    COMMAND ${CMAKE_COMMAND} "-DEXECUTABLES=${A2C_AGENT_EXE};${BASELINE_POLICY_EXE};${FOLLOW_DEPLOY_EXE}"
             "-DFORBIDDEN=libBullet;libLinearMath;libOSMesa" -P "${CMAKE_CURRENT_SOURCE_DIR}/policies/check_no_link.cmake")
 endif()

@@ -10,6 +10,7 @@
   <depend>follow_interfaces</depend>
   <depend>follow_dds</depend>
   <depend>follow_node</depend>
+  <depend>follow_deploy</depend>
   <test_depend>reward_monitor</test_depend>
   <test_depend>actor_driver</test_depend>
   <test_depend>sim_bridge</test_depend>

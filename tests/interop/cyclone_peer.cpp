@@ -2,12 +2,14 @@
 // rmw_cyclonedds would: types compiled by idlc from the same ROS-style IDL, registered
 // under ROS's DDS type names, on rt/ topics with ROS QoS.
 //
-//   cyclone_peer --mode receive|publish|list --domain D [--timeout S]
+//   cyclone_peer --mode receive|publish|list|camera --domain D [--timeout S]
 //
 // receive: takes one sample of each message our side publishes, checks every field
 //          against interop_values.hpp, prints one line per topic; exit 0 when all match.
 // publish: writes geometry_msgs/Twist on rt/cmd_vel every 20 ms until the timeout.
 // list:    prints the topics it discovers as `ros2 topic list -t` shows them.
+// camera:  a camera driver: sensor_msgs/Image 320x240 bgr8 on rt/interop_camera/image_raw,
+//          best effort, every 100 ms with advancing stamps, until the timeout.
 #include <dds/dds.h>
 
 #include <chrono>
@@ -222,6 +224,31 @@ int publish(dds_entity_t participant, double timeout_s) {
   return 0;
 }
 
+int camera(dds_entity_t participant, double timeout_s) {
+  Endpoint image;
+  make_endpoint(image, participant, sensor_msgs_msg_Image_desc, "rt/interop_camera/image_raw", false, 5, true);
+  constexpr std::uint32_t kW = 320, kH = 240;
+  std::string pixels(kW * kH * 3, '\0');
+  for (std::size_t i = 0; i < pixels.size(); ++i) pixels[i] = static_cast<char>((i * 13) >> 4);
+  sensor_msgs_msg_Image m{};
+  m.header.frame_id = const_cast<char*>("head_front_camera_rgb_optical_frame");
+  m.height = kH;
+  m.width = kW;
+  m.encoding = const_cast<char*>("bgr8");
+  m.step = kW * 3;
+  m.data._length = m.data._maximum = static_cast<std::uint32_t>(pixels.size());
+  m.data._buffer = reinterpret_cast<std::uint8_t*>(pixels.data());
+  m.data._release = false;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  for (std::int32_t i = 1; Clock::now() < deadline; ++i) {
+    m.header.stamp.sec = i / 10;
+    m.header.stamp.nanosec = static_cast<std::uint32_t>((i % 10) * 100000000);
+    dds_write(image.entity, &m);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return 0;
+}
+
 // As `ros2 topic list -t` prints: "/name [pkg/msg/Type]", for rt/ topics with ROS types.
 int list(dds_entity_t participant, double duration_s) {
   const dds_entity_t readers[2] = {
@@ -265,7 +292,7 @@ int main(int argc, char** argv) {
     else if (f == "--timeout") timeout_s = std::atof(argv[i + 1]);
   }
   if (mode.empty() || domain < 0 || domain > 232 || !(timeout_s > 0)) {
-    std::fprintf(stderr, "usage: cyclone_peer --mode receive|publish|list --domain D [--timeout S]\n");
+    std::fprintf(stderr, "usage: cyclone_peer --mode receive|publish|list|camera --domain D [--timeout S]\n");
     return 2;
   }
   const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(domain), interop::kCycloneConfig);
@@ -282,6 +309,7 @@ int main(int argc, char** argv) {
   if (mode == "receive") rc = receive(participant, timeout_s);
   else if (mode == "publish") rc = publish(participant, timeout_s);
   else if (mode == "list") rc = list(participant, timeout_s);
+  else if (mode == "camera") rc = camera(participant, timeout_s);
   else std::fprintf(stderr, "cyclone_peer: unknown mode '%s'\n", mode.c_str());
   std::fflush(stdout);
   dds_delete(dom);
