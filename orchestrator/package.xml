@@ -19,6 +19,7 @@
   <depend>nlohmann-json3-dev</depend>
   <depend>follow_scenarios</depend>
   <depend>libopencv-dev</depend>
+  <exec_depend>follow_deploy</exec_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

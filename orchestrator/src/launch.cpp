@@ -146,6 +146,10 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     const std::string& file = scenario_of_env(mix, k)->file;
     std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
     if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});
+    if (policy.deploy)  // the robot as a real TIAGo shows itself: its camera and base topics
+      sim.insert(sim.end(), {"--width", "640", "--height", "480", "--encoding", "bgr8", "--remap",
+                             std::string("camera/image_raw:=") + kTiagoCamera, "--remap",
+                             std::string("cmd_vel:=") + kTiagoCmdVel});
     add("sim_bridge", "sim_bridge" + tag, sim);
     add("actor_driver", "actor_driver" + tag, {find_executable("actor_driver", "actor_driver"), file, "--namespace", ns});
     std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
@@ -160,6 +164,14 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     add("reward_monitor", "reward_monitor" + tag, judge);
   }
   std::vector<std::string> argv;
+  if (policy.deploy) {
+    argv = {find_executable("follow_deploy", "follow_deploy"), "--policy", policy.policy_file, "--harness", "/env0",
+            "--camera-topic", kTiagoCamera, "--cmd-topic", kTiagoCmdVel};
+    argv.insert(argv.end(), policy.deploy_flags.begin(), policy.deploy_flags.end());
+    argv.insert(argv.end(), {"--domain", std::to_string(domain)});
+    nodes.push_back({"policy", (dir / "logs" / "policy.log").string(), std::move(argv)});
+    return nodes;
+  }
   if (!policy.agent_config.empty()) {
     argv = {find_executable("a2c_agent", "a2c_agent"), "--mode", "train", "--out", (dir / "agent").string(),
             "--config", policy.agent_config};

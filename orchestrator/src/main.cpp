@@ -7,6 +7,7 @@
 //   orchestrator eval [SCENARIO...|paper|generalization] [--policy P] [--episodes N] [--envs N] [--seed S] [--out DIR]
 //   orchestrator train [SCENARIO...] [--steps S] [--envs N] [--resume CHECKPOINT] [training flags]
 //   orchestrator demo [SCENARIO] [--policy P] [--realtime 1]
+//   orchestrator deploy-check [SCENARIO] [--policy P] [--episodes 10] [--deploy-flags "..."]
 //   orchestrator replay RUN_DIR
 //   orchestrator bench [--episodes 16] [--envs 1,2,4]
 //   orchestrator report RUN_DIR [RUN_DIR...]
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "a2c_agent/config.hpp"
@@ -24,6 +26,7 @@
 #include "follow_node/shutdown.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "orchestrator/bench.hpp"
+#include "orchestrator/deploy_check.hpp"
 #include "orchestrator/launch.hpp"
 #include "orchestrator/run.hpp"
 #include "orchestrator/run_dir.hpp"
@@ -171,6 +174,16 @@ int main(int argc, char** argv) {
   bench->add_option("--train-steps", bench_train_steps, "environment steps of the training it times")
       ->capture_default_str()
       ->check(CLI::Range(100L, 10000000L));
+  auto* deploy_check = app.add_subcommand(
+      "deploy-check", "a policy in follow_deploy, live against the simulator in real time on TIAGo's topics, beside "
+                      "its lockstep evaluation on the same episodes");
+  std::string deploy_scenario = "test_base_square", deploy_flags;
+  deploy_check->add_option("scenario", deploy_scenario, "scenario name or file")->capture_default_str();
+  deploy_check->add_option("--policy", policy, "a policy file (default: the shipped policy)");
+  deploy_check->add_option("--episodes", episodes, "episodes of each run (default 10)")->check(CLI::Range(1, 100000));
+  deploy_check->add_option("--seed", seed, "run seed (default: the scenario's)");
+  deploy_check->add_option("--out", out, "folder for both runs (default: runs/deploy-check-SCENARIO)");
+  deploy_check->add_option("--deploy-flags", deploy_flags, "more follow_deploy flags, in one string (e.g. \"--lost-steps 0\")");
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
   std::vector<std::string> report_dirs;
   report->add_option("run_dir", report_dirs,
@@ -193,6 +206,20 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*report) return report_dirs_command(report_dirs, compare_out);
+    if (*deploy_check) {
+      const auto s = sc::load_scenario(sc::resolve_scenario(deploy_scenario));
+      o::DeployCheckSettings d;
+      d.policy_file = fs::absolute(policy.empty() ? o::shipped_policy() : policy).string();
+      if (!fs::is_regular_file(d.policy_file)) throw std::runtime_error("--policy " + policy + ": no such policy file");
+      o::check_policy_file(d.policy_file);
+      d.episodes = episodes > 0 ? episodes : 10;
+      d.seed = seed.value_or(s.seed);
+      d.out = out.empty() ? fs::path("runs") / ("deploy-check-" + s.name) : fs::path(out);
+      std::istringstream words(deploy_flags);
+      for (std::string w; words >> w;) d.deploy_flags.push_back(w);
+      follow::node::install_shutdown_handlers();
+      return o::run_deploy_check(s, d);
+    }
     if (*bench) return o::run_bench(episodes > 0 ? episodes : 16, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
     if (*replay) {
       const fs::path from(replay_dir);

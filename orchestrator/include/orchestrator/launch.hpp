@@ -52,7 +52,15 @@ struct PolicyPlan {
   bool sample = false;
   std::string replay_actions;  ///< an episode log to play (baseline_policy --kind replay)
   std::string agent_config;    ///< training: the options file (a2c_agent --mode train)
+  /// deploy-check: policy_file runs in follow_deploy on TIAGo's topic names, live against
+  /// sim_bridge in real time with a 640x480 bgr8 camera (one environment).
+  bool deploy = false;
+  std::vector<std::string> deploy_flags;  ///< more follow_deploy flags
 };
+
+/// What deploy-check's sim_bridge and follow_deploy use: TIAGo's names on Humble.
+inline constexpr const char* kTiagoCamera = "/head_front_camera/rgb/image_raw";
+inline constexpr const char* kTiagoCmdVel = "/mobile_base_controller/cmd_vel_unstamped";
 
 /// One node process of a run.
 struct NodeSpec {
