@@ -143,7 +143,10 @@ class DeployNode {
         reject(why);
         continue;
       }
-      if (!safety_.frame(now, node::to_ns(img.header().stamp()))) continue;  // not newer than the last
+      const std::int64_t stamp = node::to_ns(img.header().stamp());
+      const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
+          std::chrono::system_clock::now().time_since_epoch()).count();
+      if (!safety_.frame(now, stamp, static_cast<double>(wall - stamp) * 1e-9)) continue;  // not fresh
       last_fresh_ = now;
       frame_taken_ = Clock::now();
       have_fresh_ = true;

@@ -58,6 +58,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-angular-accel", o.safety.limits.max_angular_accel, "rad/s^2")->capture_default_str()->check(CLI::PositiveNumber);
   app.add_option("--frame-timeout", frame_timeout, "s without a fresh frame before stopping (default: two control periods)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--max-frame-age", o.safety.max_frame_age,
+                 "s: a frame stamped longer ago than this by our wall clock is not fresh (0: not judged; only with "
+                 "the camera's clock in step with ours)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   app.add_option("--resume-frames", o.safety.resume_frames, "fresh frames after a stale stop before moving again")
       ->capture_default_str()->check(CLI::Range(1, 1000));
   app.add_option("--lost-steps", o.safety.lost_steps, "steps without seeing the person before searching (0: never)")

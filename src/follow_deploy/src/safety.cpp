@@ -18,7 +18,8 @@ const char* to_string(SafetyState s) {
 std::string check_options(const SafetyOptions& o) {
   const auto& l = o.limits;
   for (double v : {l.max_linear, l.max_reverse, l.max_angular, l.max_linear_accel, l.max_angular_accel,
-                   o.control_period, o.frame_timeout, o.search_angle, o.search_speed, o.max_accel_interval})
+                   o.control_period, o.frame_timeout, o.search_angle, o.search_speed, o.max_accel_interval,
+                   o.max_frame_age})
     if (!std::isfinite(v) || v < 0) return "every limit, period and timeout must be a finite number >= 0";
   if (l.max_linear <= 0 || l.max_angular <= 0) return "the speed limits must be above 0";
   if (l.max_linear_accel <= 0 || l.max_angular_accel <= 0) return "the acceleration limits must be above 0";
@@ -33,7 +34,11 @@ std::string check_options(const SafetyOptions& o) {
 
 SafetyLayer::SafetyLayer(const SafetyOptions& options) : options_(options) {}
 
-bool SafetyLayer::frame(double now, std::int64_t stamp_ns) {
+bool SafetyLayer::frame(double now, std::int64_t stamp_ns, double age) {
+  if (options_.max_frame_age > 0 && std::isfinite(age) && age > options_.max_frame_age) {
+    ++stale_stamps_;  // delivered late (a backed-up network, a replayed buffer)
+    return false;
+  }
   if (have_frame_ && stamp_ns <= last_stamp_) {
     ++stale_stamps_;  // the same frame again, or an older one: not a sign of a live camera
     return false;

@@ -81,6 +81,18 @@ TEST(Safety, AFrameWhoseStampDoesNotAdvanceIsNotFresh) {
   EXPECT_EQ(s.stale_stamps(), 21u);
 }
 
+TEST(Safety, WithClocksInStepAFrameOlderThanTheMaximumAgeIsNotFresh) {
+  SafetyOptions o;
+  o.max_frame_age = 0.3;
+  SafetyLayer s(o);
+  EXPECT_TRUE(s.frame(0.0, stamp(0.0), 0.05));
+  EXPECT_FALSE(s.frame(0.1, stamp(0.1), 0.31));  // newer than the last, but delivered late
+  EXPECT_TRUE(s.frame(0.2, stamp(0.2), std::numeric_limits<double>::quiet_NaN()));  // age unknown: by stamp order
+  o.max_frame_age = 0.0;  // not judged
+  SafetyLayer t(o);
+  EXPECT_TRUE(t.frame(0.0, stamp(0.0), 100.0));
+}
+
 TEST(Safety, EStopIsZeroAtOnceLatchesAndNeedsAnExplicitRelease) {
   SafetyLayer s(SafetyOptions{});
   drive(s, 0.0, 2.0);

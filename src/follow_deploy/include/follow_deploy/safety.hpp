@@ -14,6 +14,7 @@
 //   - is zero after shutdown().
 // Every state change is kept for the caller to publish and log.
 #include <cstdint>
+#include <limits>
 #include <string>
 
 namespace follow::deploy {
@@ -40,6 +41,9 @@ struct SafetyOptions {
   double control_period = 0.5;   ///< s between policy steps
   double frame_timeout = 1.0;    ///< s without a fresh frame before stopping (two periods)
   int resume_frames = 2;         ///< fresh frames after a stale stop before moving again
+  /// A frame whose header stamp is older than this (s, by the caller's wall clock) is not
+  /// fresh; 0: not judged (the camera's clock and ours may differ, or run on sim time).
+  double max_frame_age = 0.0;
   int lost_steps = 6;            ///< policy steps without the person before searching (0: never)
   double search_angle = 3.1416;  ///< rad turned in place, at most, while searching
   double search_speed = 0.5;     ///< rad/s of that turn
@@ -59,9 +63,10 @@ class SafetyLayer {
  public:
   explicit SafetyLayer(const SafetyOptions& options);
 
-  /// A frame that passed the image checks arrived at `now`, stamped `stamp_ns` (its header);
-  /// false when it is not fresh (its stamp is not newer than the last fresh one's).
-  bool frame(double now, std::int64_t stamp_ns);
+  /// A frame that passed the image checks arrived at `now`, stamped `stamp_ns` (its header),
+  /// `age` seconds before the wall clock (NaN: unknown); false when it is not fresh (its
+  /// stamp is not newer than the last fresh one's, or it is older than max_frame_age).
+  bool frame(double now, std::int64_t stamp_ns, double age = std::numeric_limits<double>::quiet_NaN());
   /// The e-stop topic said `on` (true latches, false releases).
   void estop(bool on);
   /// The policy's command for the step on the last fresh frame (non-finite values are
