@@ -44,6 +44,8 @@ int run_deploy_check(const scenario::Scenario& scenario, const DeployCheckSettin
   RunSettings live = base;
   live.plan.deploy = true;
   live.plan.deploy_flags = d.deploy_flags;
+  live.plan.deploy_width = d.width;
+  live.plan.deploy_height = d.height;
   live.realtime = 1.0;
   live.policy = "follow_deploy:" + label;
   live.dir = d.out / "deploy";
@@ -72,8 +74,8 @@ int run_deploy_check(const scenario::Scenario& scenario, const DeployCheckSettin
   std::string md = "# Deploy check: " + scenario.name + ", " + label + "\n\n";
   md += "The same policy file on the same " + std::to_string(d.episodes) + " episodes (seed " + std::to_string(d.seed) +
         "), judged by the same reward monitor:\n\n";
-  md += "- **live**: follow_deploy against sim_bridge stepping on its own in real time (factor 1), the camera 640x480 "
-        "bgr8 on " + std::string(kTiagoCamera) + ", commands on " + kTiagoCmdVel + ", the safety layer on" +
+  md += "- **live**: follow_deploy against sim_bridge stepping on its own in real time (factor 1), the camera " +
+        std::to_string(d.width) + "x" + std::to_string(d.height) + " bgr8 on " + std::string(kTiagoCamera) + ", commands on " + kTiagoCmdVel + ", the safety layer on" +
         (flags.empty() ? "" : " (flags: `" + flags + "`)") + ";\n";
   md += "- **lockstep**: `orchestrator eval`, a2c_agent stepping the simulator, 128x128 rgb8 frames.\n\n";
   md += "| run | episodes | failure rate (95%) | mean accumulated reward | mean length | wall time |\n";
@@ -93,6 +95,7 @@ int run_deploy_check(const scenario::Scenario& scenario, const DeployCheckSettin
   j["policy"] = d.policy_file;
   j["seed"] = d.seed;
   j["deploy_flags"] = d.deploy_flags;
+  j["camera"] = {d.width, d.height};
   std::ofstream(d.out / "deploy_check.json") << j.dump(2) << "\n";
   std::printf("%s", md.c_str());
   return 0;

@@ -147,7 +147,8 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
     if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});
     if (policy.deploy)  // the robot as a real TIAGo shows itself: its camera and base topics
-      sim.insert(sim.end(), {"--width", "640", "--height", "480", "--encoding", "bgr8", "--remap",
+      sim.insert(sim.end(), {"--width", std::to_string(policy.deploy_width), "--height",
+                             std::to_string(policy.deploy_height), "--encoding", "bgr8", "--remap",
                              std::string("camera/image_raw:=") + kTiagoCamera, "--remap",
                              std::string("cmd_vel:=") + kTiagoCmdVel});
     add("sim_bridge", "sim_bridge" + tag, sim);

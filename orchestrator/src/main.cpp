@@ -183,6 +183,9 @@ int main(int argc, char** argv) {
   deploy_check->add_option("--episodes", episodes, "episodes of each run (default 10)")->check(CLI::Range(1, 100000));
   deploy_check->add_option("--seed", seed, "run seed (default: the scenario's)");
   deploy_check->add_option("--out", out, "folder for both runs (default: runs/deploy-check-SCENARIO)");
+  std::string camera_size = "640x480";
+  deploy_check->add_option("--camera", camera_size, "the simulated camera's image, WxH (at most 640x480)")
+      ->capture_default_str();
   deploy_check->add_option("--deploy-flags", deploy_flags, "more follow_deploy flags, in one string (e.g. \"--lost-steps 0\")");
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
   std::vector<std::string> report_dirs;
@@ -215,6 +218,9 @@ int main(int argc, char** argv) {
       d.episodes = episodes > 0 ? episodes : 10;
       d.seed = seed.value_or(s.seed);
       d.out = out.empty() ? fs::path("runs") / ("deploy-check-" + s.name) : fs::path(out);
+      if (std::sscanf(camera_size.c_str(), "%dx%d", &d.width, &d.height) != 2 || d.width < 16 || d.width > 640 ||
+          d.height < 16 || d.height > 480)
+        throw std::runtime_error("--camera " + camera_size + ": not WxH within 16x16 and 640x480");
       std::istringstream words(deploy_flags);
       for (std::string w; words >> w;) d.deploy_flags.push_back(w);
       follow::node::install_shutdown_handlers();

@@ -17,6 +17,7 @@ struct DeployCheckSettings {
   std::uint64_t seed = 0;
   std::filesystem::path out;  ///< deploy/ and lockstep/ run directories, deploy_check.md
   std::vector<std::string> deploy_flags;  ///< more follow_deploy flags
+  int width = 640, height = 480;          ///< the simulated camera's image (TIAGo's head camera: 640x480)
   double heartbeat_timeout = 10.0;
   double stall_timeout = 60.0;
 };

@@ -56,6 +56,7 @@ struct PolicyPlan {
   /// sim_bridge in real time with a 640x480 bgr8 camera (one environment).
   bool deploy = false;
   std::vector<std::string> deploy_flags;  ///< more follow_deploy flags
+  int deploy_width = 640, deploy_height = 480;  ///< the simulated camera's image in deploy-check
 };
 
 /// What deploy-check's sim_bridge and follow_deploy use: TIAGo's names on Humble.
