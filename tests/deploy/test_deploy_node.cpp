@@ -16,6 +16,7 @@
 #include "follow_msgs/msg/DeployStatusPubSubTypes.h"
 #include "follow_node/convert.hpp"
 #include "geometry_msgs/msg/TwistPubSubTypes.h"
+#include "geometry_msgs/msg/TwistStampedPubSubTypes.h"
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
 #include "std_msgs/msg/BoolPubSubTypes.h"
 
@@ -34,7 +35,7 @@ struct Command {
 
 class DeployNodeTest : public ::testing::Test {
  protected:
-  void start(int domain, const std::string& camera, std::vector<std::string> extra = {}) {
+  void start(int domain, const std::string& camera, std::vector<std::string> extra = {}, bool stamped = false) {
     follow::dds::ParticipantOptions o;
     o.name = "deploy_test";
     o.domain_id = domain;
@@ -42,7 +43,10 @@ class DeployNodeTest : public ::testing::Test {
     p_ = std::make_unique<follow::dds::Participant>(o);
     image_.emplace(p_->make_writer<sensor_msgs::msg::ImagePubSubType>(camera, QosPreset::kSensorData));
     estop_.emplace(p_->make_writer<std_msgs::msg::BoolPubSubType>("/t/estop", QosPreset::kDefault));
-    cmd_.emplace(p_->make_reader<geometry_msgs::msg::TwistPubSubType>("/t/cmd_vel", QosPreset::kDefault, 1000));
+    if (stamped)
+      stamped_.emplace(p_->make_reader<geometry_msgs::msg::TwistStampedPubSubType>("/t/cmd_vel", QosPreset::kDefault, 1000));
+    else
+      cmd_.emplace(p_->make_reader<geometry_msgs::msg::TwistPubSubType>("/t/cmd_vel", QosPreset::kDefault, 1000));
     status_.emplace(p_->make_reader<follow_msgs::msg::DeployStatusPubSubType>("/t/status", QosPreset::kDefault, 100));
     std::vector<std::string> argv = {FOLLOW_DEPLOY, "--domain", std::to_string(domain), "--camera-topic", camera,
                                      "--cmd-topic", "/t/cmd_vel", "--estop-topic", "/t/estop", "--status-topic",
@@ -52,7 +56,8 @@ class DeployNodeTest : public ::testing::Test {
     follow::proc::SpawnOptions so;
     so.env = {"ROS_LOCALHOST_ONLY=1"};
     node_.emplace(argv, so);
-    cmd_->wait_for_matched(1, 60s);
+    if (stamped) stamped_->wait_for_matched(1, 60s);
+    else cmd_->wait_for_matched(1, 60s);
     status_->wait_for_matched(1, 60s);
     estop_->wait_for_matched(1, 60s);
   }
@@ -85,7 +90,12 @@ class DeployNodeTest : public ::testing::Test {
     const auto end = Clock::now() + for_;
     do {
       geometry_msgs::msg::Twist t;
-      while (cmd_->take(t)) cmds_.push_back({Clock::now(), t.linear().x(), t.angular().z()});
+      while (cmd_ && cmd_->take(t)) cmds_.push_back({Clock::now(), t.linear().x(), t.angular().z()});
+      geometry_msgs::msg::TwistStamped ts;
+      while (stamped_ && stamped_->take(ts)) {
+        cmds_.push_back({Clock::now(), ts.twist().linear().x(), ts.twist().angular().z()});
+        last_stamped_ = ts;
+      }
       follow_msgs::msg::DeployStatus s;
       while (status_->take(s)) last_status_ = s;
       std::this_thread::sleep_for(5ms);
@@ -101,6 +111,8 @@ class DeployNodeTest : public ::testing::Test {
   std::optional<follow::dds::Writer<sensor_msgs::msg::ImagePubSubType>> image_;
   std::optional<follow::dds::Writer<std_msgs::msg::BoolPubSubType>> estop_;
   std::optional<follow::dds::Reader<geometry_msgs::msg::TwistPubSubType>> cmd_;
+  std::optional<follow::dds::Reader<geometry_msgs::msg::TwistStampedPubSubType>> stamped_;
+  geometry_msgs::msg::TwistStamped last_stamped_;
   std::optional<follow::dds::Reader<follow_msgs::msg::DeployStatusPubSubType>> status_;
   std::optional<follow::proc::Child> node_;
   std::vector<Command> cmds_;
@@ -199,6 +211,18 @@ TEST_F(DeployNodeTest, FollowsOnFramesStopsWhenTheyStopAndOnEStopRefusesBadFrame
   ASSERT_FALSE(cmds_.empty());
   EXPECT_EQ(cmds_.back().linear, 0.0);
   EXPECT_EQ(cmds_.back().angular, 0.0);
+}
+
+TEST_F(DeployNodeTest, WithStampedItSendsTwistStampedInTheBaseFrameOnTheWallClock) {
+  start(test_domain(2), "/t/camera", {"--stamped"}, true);
+  wait_camera_matched();
+  const auto t0 = Clock::now();
+  stream(2.0);
+  EXPECT_TRUE(moving_since(t0));
+  EXPECT_EQ(last_stamped_.header().frame_id(), "base_footprint");
+  const double stamp_s = last_stamped_.header().stamp().sec() + last_stamped_.header().stamp().nanosec() * 1e-9;
+  const double wall_s = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  EXPECT_NEAR(stamp_s, wall_s, 5.0);
 }
 
 TEST_F(DeployNodeTest, ACycloneDdsCameraDrivesIt) {

@@ -39,6 +39,12 @@ using namespace std::chrono_literals;
 using Clock = std::chrono::steady_clock;
 namespace control = follow_msgs::msg::EpisodeControl_Constants;
 
+// Nanoseconds of the wall clock (what header stamps of live sensors count).
+std::int64_t wall_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
 class DeployNode {
  public:
   DeployNode(dds::Participant& p, const DeployOptions& o)
@@ -144,8 +150,7 @@ class DeployNode {
         continue;
       }
       const std::int64_t stamp = node::to_ns(img.header().stamp());
-      const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
-          std::chrono::system_clock::now().time_since_epoch()).count();
+      const std::int64_t wall = wall_ns();
       if (!safety_.frame(now, stamp, static_cast<double>(wall - stamp) * 1e-9)) continue;  // not fresh
       last_fresh_ = now;
       frame_taken_ = Clock::now();
@@ -211,8 +216,7 @@ class DeployNode {
       cmd_->write(m);
     } else {
       geometry_msgs::msg::TwistStamped m;
-      const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
-          std::chrono::system_clock::now().time_since_epoch()).count();
+      const std::int64_t wall = wall_ns();
       m.header().stamp(node::to_time(wall));
       m.header().frame_id(options_.cmd_frame);
       m.twist().linear().x(t.linear);
@@ -230,8 +234,7 @@ class DeployNode {
 
   void publish_status(double now) {
     follow_msgs::msg::DeployStatus s;
-    const auto wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::system_clock::now().time_since_epoch()).count();
+    const std::int64_t wall = wall_ns();
     s.header().stamp(node::to_time(wall));
     s.state(static_cast<std::uint8_t>(safety_.state()));
     s.state_name(to_string(safety_.state()));
