@@ -124,6 +124,9 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     std::fprintf(stderr, "bench: learner and the machine's GEMM peak...\n");
     const Json learner =
         json_of(run_tool({find_executable("a2c_agent", "a2c_bench"), "--envs", "8", "--json"}, 600s), "a2c_bench");
+    std::fprintf(stderr, "bench: follow_deploy, frame in to command out...\n");
+    const Json deploy = json_of(run_tool({find_executable("follow_deploy", "deploy_bench"), "--frames", "300"}, 300s),
+                                "deploy_bench");
     std::map<int, GraphRun> graph;
     for (int n : counts) {
       std::fprintf(stderr, "bench: %d environment(s) through DDS, oracle, %d episodes...\n", n, episodes);
@@ -211,11 +214,14 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
                 learner.at("threads").get<int>(), learner.at("gemm_gflops").get<double>(),
                 learner.at("conv_gflops").get<double>());
     std::printf("| learner alone (inference + update) | %.0f environment steps/s |\n", learner_rate);
+    std::printf("| follow_deploy, 640x480 bgr8 frame in to command out through DDS, median / p99 | %.1f / %.1f ms (aim 5 / 20) |\n",
+                deploy.at("median_ms").get<double>(), deploy.at("p99_ms").get<double>());
     std::printf("| peak RSS of the largest process | %.0f MiB |\n", peak_rss);
     Json js;
     js["sim"] = sim;
     js["dds"] = dds;
     js["learner"] = learner;
+    js["deploy"] = deploy;
     js["cores"] = cores;
     js["in_process_steps_per_s"] = in_process;
     js["graph"] = Json::array();
