@@ -26,7 +26,7 @@ follow_add_library(a2c_core
   PRIVATE_DEPS follow_episode::follow_episode)
 
 follow_add_executable(a2c_agent
-  SOURCES src/main.cpp src/agent_node.cpp
+  SOURCES src/main.cpp src/agent_node.cpp src/update_worker.cpp
   DEPS a2c_core follow_node::follow_node follow_policies::follow_policies CLI11::CLI11)
 
 follow_add_executable(a2c_bench

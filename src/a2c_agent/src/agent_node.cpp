@@ -16,11 +16,7 @@
 // episode's own, seeded from the RESET's seed and the episode's index: an episode draws
 // the same numbers whichever environment runs it and whatever runs beside it.
 #include <chrono>
-#include <condition_variable>
-#include <exception>
 #include <functional>
-#include <mutex>
-#include <thread>
 #include <cstdio>
 #include <cstring>
 #include <array>
@@ -32,6 +28,7 @@
 #include <optional>
 
 #include "agent_node.hpp"
+#include "update_worker.hpp"
 
 #include "a2c_agent/a2c.hpp"
 #include "a2c_agent/returns.hpp"
@@ -48,6 +45,7 @@
 namespace {
 
 using follow::a2c::Options;
+using follow::a2c::UpdateWorker;
 namespace fs = std::filesystem;
 namespace a2c = follow::a2c;
 using namespace std::chrono_literals;
@@ -65,86 +63,6 @@ struct EnvSlot {
   std::optional<follow::policies::ClearanceMap> map;  // its world, for a teacher that keeps clear
   std::mt19937_64 actions;  // the running episode's draws of sampled actions...
   std::mt19937_64 drive;    // ...and of the teacher taking over
-};
-
-// One thread that runs the learner's updates, one at a time, beside the thread that acts.
-class UpdateWorker {
- public:
-  struct Result {
-    a2c::UpdateStats stats;
-    Clock::duration took{};
-  };
-  UpdateWorker() : thread_([this] { loop(); }) {}
-  ~UpdateWorker() {
-    {
-      std::lock_guard<std::mutex> l(mutex_);
-      quit_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  UpdateWorker(const UpdateWorker&) = delete;
-  UpdateWorker& operator=(const UpdateWorker&) = delete;
-
-  bool busy() {
-    std::lock_guard<std::mutex> l(mutex_);
-    return busy_;
-  }
-  void start(std::function<a2c::UpdateStats()> job) {
-    {
-      std::lock_guard<std::mutex> l(mutex_);
-      job_ = std::move(job);
-      busy_ = true;
-    }
-    wake_.notify_all();
-  }
-  /// Waits for the update started last, calling `meanwhile` every `period` (the
-  /// heartbeat: an update may take longer than the supervisor's patience); rethrows what
-  /// it threw.
-  Result wait(const std::function<void()>& meanwhile = {}, std::chrono::milliseconds period = std::chrono::milliseconds(200)) {
-    std::unique_lock<std::mutex> l(mutex_);
-    while (!done_.wait_for(l, period, [&] { return !busy_; }))
-      if (meanwhile) {
-        l.unlock();
-        meanwhile();
-        l.lock();
-      }
-    if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
-    return result_;
-  }
-
- private:
-  void loop() {
-    std::unique_lock<std::mutex> l(mutex_);
-    for (;;) {
-      wake_.wait(l, [&] { return quit_ || job_; });
-      if (!job_) return;
-      auto job = std::move(job_);
-      job_ = nullptr;
-      l.unlock();
-      Result r;
-      std::exception_ptr error;
-      const auto t0 = Clock::now();
-      try {
-        r.stats = job();
-      } catch (...) {
-        error = std::current_exception();
-      }
-      r.took = Clock::now() - t0;
-      l.lock();
-      result_ = r;
-      error_ = error;
-      busy_ = false;
-      done_.notify_all();
-    }
-  }
-  std::mutex mutex_;
-  std::condition_variable wake_, done_;
-  std::function<a2c::UpdateStats()> job_;
-  Result result_;
-  std::exception_ptr error_;
-  bool busy_ = false, quit_ = false;
-  std::thread thread_;  // last: it starts once the rest is built
 };
 
 // An evaluating environment's group waits this long for a straggler before the others go on alone.
