@@ -45,6 +45,10 @@ std::int64_t wall_ns() {
       .count();
 }
 
+ImageView view_of(const sensor_msgs::msg::Image& m) {
+  return {m.width(), m.height(), m.step(), m.encoding(), m.data().data(), m.data().size()};
+}
+
 class DeployNode {
  public:
   DeployNode(dds::Participant& p, const DeployOptions& o)
@@ -92,8 +96,7 @@ class DeployNode {
       double wake = publish_period_ > 0 ? next_publish_ : now + 0.1;
       if (pending_) wake = std::min(wake, step_due(now) ? now : last_step_ + 0.9 * options_.safety.control_period);
       // The stale-frame stop is judged at every wake-up: wake when it falls due.
-      const double stale_at = last_fresh_ + options_.safety.frame_timeout + 1e-3;
-      if (have_fresh_ && stale_at > now) wake = std::min(wake, stale_at);
+      if (const auto due = safety_.stale_at(); due && *due + 1e-3 > now) wake = std::min(wake, *due + 1e-3);
       if (wake > now) waiter_.wait(std::chrono::duration<double>(std::min(wake - now, 0.1)));
       now = seconds();
       drain(now);
@@ -124,9 +127,8 @@ class DeployNode {
   void drain(double now) {
     std_msgs::msg::Bool b;
     while (estop_.take(b)) {
-      if (b.data() != estopped_)
+      if (b.data() != safety_.estopped())
         std::fprintf(stderr, "follow_deploy: e-stop %s on %s\n", b.data() ? "pressed" : "released", estop_.topic().c_str());
-      estopped_ = b.data();
       safety_.estop(b.data());
     }
     std_msgs::msg::Empty e;
@@ -144,17 +146,14 @@ class DeployNode {
     sensor_msgs::msg::Image img;
     while (image_.take(img)) {
       ++frames_;
-      const ImageView view{img.width(), img.height(), img.step(), img.encoding(), img.data().data(), img.data().size()};
-      if (auto why = check_image(view); !why.empty()) {
+      if (auto why = check_image(view_of(img)); !why.empty()) {
         reject(why);
         continue;
       }
       const std::int64_t stamp = node::to_ns(img.header().stamp());
       const std::int64_t wall = wall_ns();
       if (!safety_.frame(now, stamp, static_cast<double>(wall - stamp) * 1e-9)) continue;  // not fresh
-      last_fresh_ = now;
       frame_taken_ = Clock::now();
-      have_fresh_ = true;
       std::swap(latest_, img);
       pending_ = true;
     }
@@ -166,7 +165,6 @@ class DeployNode {
     if (detector_) detector_->reset();
     stepped_ = false;
     pending_ = false;
-    have_fresh_ = false;
     if (!why.empty()) std::fprintf(stderr, "follow_deploy: policy state reset (%s)\n", why.c_str());
   }
 
@@ -182,9 +180,7 @@ class DeployNode {
   // One policy step on the latest fresh frame: its command goes out before anything else.
   void step(double now) {
     pending_ = false;
-    const ImageView view{latest_.width(), latest_.height(), latest_.step(), latest_.encoding(), latest_.data().data(),
-                         latest_.data().size()};
-    if (auto why = adapter_.convert(view, frame_); !why.empty()) {
+    if (auto why = adapter_.convert(view_of(latest_), frame_); !why.empty()) {
       reject(why);
       return;
     }
@@ -283,13 +279,10 @@ class DeployNode {
   bool pending_ = false;
   Clock::time_point frame_taken_{};
   double step_ms_ = 0.0;
-  bool have_fresh_ = false;
   double publish_period_ = 0.0;
   double next_publish_ = 0.0;
   bool stepped_ = false;
-  bool estopped_ = false;
   double last_step_ = 0.0;
-  double last_fresh_ = 0.0;
   double last_status_ = -1e9;
   int last_action_ = -1;
   Twist2 last_cmd_;

@@ -15,6 +15,7 @@
 // Every state change is kept for the caller to publish and log.
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 
 namespace follow::deploy {
@@ -84,6 +85,13 @@ class SafetyLayer {
   Twist2 command(double now);
 
   SafetyState state() const { return state_; }
+  /// When the stale-frame stop falls due (the last fresh frame's receipt plus the
+  /// timeout); nothing before the first fresh frame.
+  std::optional<double> stale_at() const {
+    if (!have_frame_) return std::nullopt;
+    return last_fresh_ + options_.frame_timeout;
+  }
+  bool estopped() const { return estop_; }
   /// Why, in a few words: "e-stop", "frames stale", "person lost", "searching for the person", ...
   const std::string& reason() const { return reason_; }
   /// True once after each change of state or reason (for the caller's log line and status).
