@@ -169,8 +169,7 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     argv = {find_executable("follow_deploy", "follow_deploy"), "--policy", policy.policy_file, "--harness", "/env0",
             "--camera-topic", kTiagoCamera, "--cmd-topic", kTiagoCmdVel};
     argv.insert(argv.end(), policy.deploy_flags.begin(), policy.deploy_flags.end());
-    argv.insert(argv.end(), {"--domain", std::to_string(domain)});
-    nodes.push_back({"policy", (dir / "logs" / "policy.log").string(), std::move(argv)});
+    add("policy", "policy", argv);  // a live node: no episode log, its topics are TIAGo's
     return nodes;
   }
   if (!policy.agent_config.empty()) {
