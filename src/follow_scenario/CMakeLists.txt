@@ -10,6 +10,7 @@ include(CTest)
 
 follow_add_library(follow_scenario
   SOURCES src/world.cpp src/scenario.cpp src/shapes.cpp src/family.cpp src/procedural.cpp src/procedural_draw.cpp
+    src/pool.cpp
   PUBLIC_DEPS Eigen3::Eigen follow_episode::follow_episode
   PRIVATE_DEPS sdformat12::sdformat12 yaml-cpp)
 target_compile_definitions(follow_scenario PRIVATE
@@ -19,7 +20,7 @@ target_compile_definitions(follow_scenario PRIVATE
 add_compile_definitions(FOLLOW_SCENARIOS_DIR="${FOLLOW_SCENARIOS_DIR}")
 install(DIRECTORY models DESTINATION ${CMAKE_INSTALL_DATADIR}/follow_scenario)
 
-foreach(t world scenario procedural)
+foreach(t world scenario procedural pool)
   follow_add_gtest(test_${t} SOURCES test/test_${t}.cpp DEPS follow_scenario
     DEFINITIONS FOLLOW_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/test/data")
 endforeach()
