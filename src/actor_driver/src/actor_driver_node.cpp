@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
+#include <string>
 
 #include "actor_driver/script_player.hpp"
 #include "follow_dds/participant.hpp"
@@ -16,6 +18,7 @@
 #include "follow_node/node_main.hpp"
 #include "follow_node/shutdown.hpp"
 #include "follow_node/status.hpp"
+#include "follow_scenario/pool.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "geometry_msgs/msg/PoseStampedPubSubTypes.h"
 #include "rosgraph_msgs/msg/ClockPubSubTypes.h"
@@ -28,9 +31,10 @@ namespace control = follow_msgs::msg::EpisodeControl_Constants;
 
 class ActorDriverNode {
  public:
-  ActorDriverNode(dds::Participant& p, const scenario::Scenario& s)
-      : scenario_(s),
-        players_(script_players(s)),
+  ActorDriverNode(dds::Participant& p, scenario::ScenarioPool& pool)
+      : pool_(pool),
+        scenario_(&pool.front()),
+        players_(script_players(pool.front())),
         episode_(players_.front()),
         // The lockstep clock is read reliably: a lost tick would stall the graph.
         clock_(p.make_reader<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16)),
@@ -53,7 +57,8 @@ class ActorDriverNode {
       rosgraph_msgs::msg::Clock tick;
       while (clock_.take(tick)) on_clock(node::to_ns(tick.clock()));
       status_.report(node::NodeState::kRunning, {episode_index_, attempt_, steps_, gate_.handled(), rejected_,
-                                                 clock_.matched() > 0 && control_.matched() > 0});
+                                                 clock_.matched() > 0 && control_.matched() > 0},
+                     problem_);
     }
     status_.report(node::NodeState::kStopping, {episode_index_, attempt_, steps_, gate_.handled(), rejected_}, "shutdown", true);
     return 0;
@@ -62,10 +67,11 @@ class ActorDriverNode {
  private:
   void on_control(const follow_msgs::msg::EpisodeControl& c) {
     if (c.command() == control::RESET) {
+      if (!switch_scenario(c.scenario())) return;  // not handled: it is said again
       if (!gate_.accept({c.episode(), c.attempt()})) return;  // a repeat
       episode_index_ = c.episode();
       attempt_ = c.attempt();
-      variation_ = draw_variation(scenario_.randomize, c.seed(), c.episode(), players_.size());
+      variation_ = draw_variation(scenario_->randomize, c.seed(), c.episode(), players_.size());
       reset_pending_ = true;  // the episode's clock origin is its next tick
       steps_ = 0;
     } else if (c.command() == control::START) {
@@ -73,6 +79,24 @@ class ActorDriverNode {
     } else if (c.command() != control::STOP) {
       ++rejected_;
       std::fprintf(stderr, "actor_driver: rejected episode control with unknown command %u\n", c.command());
+    }
+  }
+
+  // The episode's scenario, named by its RESET ("" or the one playing: no change).
+  bool switch_scenario(const std::string& name) {
+    if (name.empty() || name == scenario_->name) return true;
+    try {
+      const scenario::Scenario& next = pool_.get(name);
+      players_ = script_players(next);
+      episode_ = ActorEpisode(players_.front());
+      scenario_ = &next;
+      return true;
+    } catch (const std::exception& e) {
+      ++rejected_;
+      const std::string why = e.what();
+      if (why != problem_) std::fprintf(stderr, "actor_driver: rejected a RESET: %s\n", why.c_str());
+      problem_ = why;
+      return false;
     }
   }
 
@@ -121,8 +145,10 @@ class ActorDriverNode {
     ++steps_;
   }
 
-  const scenario::Scenario& scenario_;
-  const std::vector<ScriptPlayer> players_;
+  scenario::ScenarioPool& pool_;
+  const scenario::Scenario* scenario_;
+  std::vector<ScriptPlayer> players_;
+  std::string problem_;
   ActorEpisode episode_;
   EpisodeVariation variation_;
   bool reset_pending_ = false;
@@ -148,14 +174,20 @@ class ActorDriverNode {
 int main(int argc, char** argv) {
   namespace dds = follow::dds;
   CLI::App app{"actor_driver: the walking person of a scenario, driven by the simulation clock"};
-  std::string scenario_name;
+  std::string scenario_name, pool_file;
   follow::node::NodeFlags flags{"actor_driver", {}, {}, "default", {}};
   app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
+  app.add_option("--pool", pool_file,
+                 "file listing more scenario files (one a line): a RESET that names one of them plays it")
+      ->check(CLI::ExistingFile);
   follow::node::add_node_flags(app, flags);
   CLI11_PARSE(app, argc, argv);
   return follow::node::run_node(flags, false, [&](dds::Participant& p) {
-    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
-    follow::actor::ActorDriverNode node(p, scenario);
+    namespace sc = follow::scenario;
+    auto scenario = sc::load_scenario(sc::resolve_scenario(scenario_name));
+    const auto pool = pool_file.empty() ? std::make_unique<sc::ScenarioPool>(std::move(scenario))
+                                        : std::make_unique<sc::ScenarioPool>(std::move(scenario), pool_file);
+    follow::actor::ActorDriverNode node(p, *pool);
     return node.spin();
   });
 }

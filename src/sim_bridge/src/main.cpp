@@ -2,8 +2,10 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <memory>
 
 #include "follow_node/node_main.hpp"
+#include "follow_scenario/pool.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "sim_bridge/robot_model.hpp"
 #include "sim_bridge_node.hpp"
@@ -12,11 +14,14 @@ int main(int argc, char** argv) {
   namespace dds = follow::dds;
   namespace sim = follow::sim;
   CLI::App app{"sim_bridge: the TIAGo base in Bullet and its head camera through OSMesa, over DDS"};
-  std::string scenario_name, urdf = FOLLOW_DEFAULT_URDF;
+  std::string scenario_name, pool_file, urdf = FOLLOW_DEFAULT_URDF;
   follow::node::NodeFlags flags{"sim_bridge", {}, {}, "default", {}};
   int width = 0, height = 0;
   sim::NodeOptions options;
   app.add_option("scenario", scenario_name, "scenario name or YAML file")->required();
+  app.add_option("--pool", pool_file,
+                 "file listing more scenario files (one a line): a RESET that names one of them plays it")
+      ->check(CLI::ExistingFile);
   follow::node::add_node_flags(app, flags);
   app.add_option("--urdf", urdf, "robot description")->capture_default_str();
   app.add_option("--width", width, "camera image width (default: the URDF's)")->check(CLI::Range(1, 640));
@@ -39,10 +44,13 @@ int main(int argc, char** argv) {
   options.clock_start_ns = clock_start * 1000000000LL;
   options.bgr = encoding == "bgr8";
   return follow::node::run_node(flags, false, [&](dds::Participant& p) {
-    const auto scenario = follow::scenario::load_scenario(follow::scenario::resolve_scenario(scenario_name));
+    namespace sc = follow::scenario;
+    auto scenario = sc::load_scenario(sc::resolve_scenario(scenario_name));
+    const auto pool = pool_file.empty() ? std::make_unique<sc::ScenarioPool>(std::move(scenario))
+                                        : std::make_unique<sc::ScenarioPool>(std::move(scenario), pool_file);
     const auto robot = sim::load_robot_model(urdf);
     const auto render = sim::render_options(robot.camera, width, height);
-    sim::EpisodeSim env(scenario, robot, render);
-    return sim::run_sim_bridge(p, env, render, options);
+    sim::EpisodeSim env(pool->front(), robot, render);
+    return sim::run_sim_bridge(p, env, *pool, render, options);
   });
 }

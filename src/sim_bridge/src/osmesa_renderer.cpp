@@ -84,7 +84,7 @@ class OsmesaRenderer final : public Renderer {
     glNewList(cylinder_, GL_COMPILE);
     unit_cylinder(16);
     glEndList();
-    for (const auto& s : world.solids) solids_.push_back(s);
+    set_world(world);
     glEnable(GL_DEPTH_TEST);
     glEnable(GL_LIGHTING);
     glEnable(GL_LIGHT0);
@@ -99,6 +99,7 @@ class OsmesaRenderer final : public Renderer {
   }
 
   int person_triangles() const override { return 9 * 12; }  // nine boxes
+  void set_world(const scenario::World& world) override { solids_ = world.solids; }
 
  protected:
   void do_render(const FrameState& s, std::uint8_t* rgb) override {

@@ -43,9 +43,11 @@ namespace control = follow_msgs::msg::EpisodeControl_Constants;
 
 class SimBridgeNode {
  public:
-  SimBridgeNode(dds::Participant& p, EpisodeSim& env, const RenderOptions& render, const NodeOptions& options)
+  SimBridgeNode(dds::Participant& p, EpisodeSim& env, scenario::ScenarioPool& pool, const RenderOptions& render,
+                const NodeOptions& options)
       : render_options_(render),
         env_(env),
+        pool_(pool),
         options_(options),
         cmd_(p.make_reader<geometry_msgs::msg::TwistPubSubType>(topics::kCmdVel, QosPreset::kDefault)),
         person_(p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 16)),
@@ -150,6 +152,7 @@ class SimBridgeNode {
 
   void on_control(const follow_msgs::msg::EpisodeControl& c) {
     if (c.command() == control::RESET) {
+      if (!switch_scenario(c.scenario())) return;  // not handled: it is said again, and the problem reported
       if (!gate_.accept({c.episode(), c.attempt()})) return;  // a repeat
       attempt_ = c.attempt();
       prepare_episode(c.seed(), c.episode());
@@ -163,6 +166,19 @@ class SimBridgeNode {
       prepared_ = false;
     } else {
       reject("episode control with unknown command " + std::to_string(c.command()));
+    }
+  }
+
+  // The episode's scenario, named by its RESET ("" or the one playing: no change).
+  bool switch_scenario(const std::string& name) {
+    if (name.empty() || name == env_.scenario().name) return true;
+    try {
+      env_.set_scenario(pool_.get(name));
+      std::fprintf(stderr, "sim_bridge: plays scenario %s from now on\n", name.c_str());
+      return true;
+    } catch (const std::exception& e) {
+      reject(std::string("a RESET: ") + e.what());
+      return false;
     }
   }
 
@@ -345,6 +361,7 @@ class SimBridgeNode {
 
   RenderOptions render_options_;
   EpisodeSim& env_;
+  scenario::ScenarioPool& pool_;
   NodeOptions options_;
   dds::Reader<geometry_msgs::msg::TwistPubSubType> cmd_;
   dds::Reader<geometry_msgs::msg::PoseStampedPubSubType> person_;
@@ -375,9 +392,9 @@ class SimBridgeNode {
 
 }  // namespace
 
-int run_sim_bridge(dds::Participant& participant, EpisodeSim& env, const RenderOptions& render,
-                   const NodeOptions& options) {
-  SimBridgeNode node(participant, env, render, options);
+int run_sim_bridge(dds::Participant& participant, EpisodeSim& env, scenario::ScenarioPool& pool,
+                   const RenderOptions& render, const NodeOptions& options) {
+  SimBridgeNode node(participant, env, pool, render, options);
   return node.spin();
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 
 #include "follow_dds/participant.hpp"
+#include "follow_scenario/pool.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
 namespace follow::sim {
@@ -15,8 +16,9 @@ struct NodeOptions {
   bool bgr = false;  ///< publish bgr8 (as many real cameras do) instead of rgb8
 };
 
-/// Serves the environment until shutdown is requested; 0 when it stopped cleanly.
-int run_sim_bridge(dds::Participant& participant, EpisodeSim& env, const RenderOptions& render,
-                   const NodeOptions& options);
+/// Serves the environment until shutdown is requested; 0 when it stopped cleanly. A RESET
+/// that names a scenario of `pool` other than the one playing switches `env` to it.
+int run_sim_bridge(dds::Participant& participant, EpisodeSim& env, scenario::ScenarioPool& pool,
+                   const RenderOptions& render, const NodeOptions& options);
 
 }  // namespace follow::sim

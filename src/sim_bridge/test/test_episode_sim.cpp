@@ -11,9 +11,10 @@
 namespace follow::sim {
 namespace {
 
-scenario::Scenario base_test() {
-  return scenario::load_scenario(std::string(FOLLOW_SCENARIOS_WORLDS) + "/../test_base_square.yaml");
+scenario::Scenario workspace(const std::string& name) {
+  return scenario::load_scenario(std::string(FOLLOW_SCENARIOS_WORLDS) + "/../" + name + ".yaml");
 }
+scenario::Scenario base_test() { return workspace("test_base_square"); }
 
 double walked(EpisodeSim& env, int steps) {
   const BasePose start = env.state().robot;
@@ -70,6 +71,43 @@ TEST(EpisodeSim, WithoutACameraRefusesToRender) {
   env.reset(1, 0);
   std::vector<std::uint8_t> rgb;
   EXPECT_THROW(env.render(rgb), std::logic_error);
+}
+
+// A simulator switched to another scenario (a pool's next world) plays exactly what one
+// made for that scenario plays: the same start, frames, contacts and motion; and back.
+TEST(EpisodeSim, SwitchedToAnotherScenarioPlaysItAsOneMadeForIt) {
+  const auto robot = load_robot_model(FOLLOW_DEFAULT_URDF);
+  const auto render = render_options(robot.camera);
+  const scenario::Scenario base = base_test(), room = workspace("test_irregular_room");
+  EpisodeSim switched(base, robot, render), fresh_room(room, robot, render), fresh_base(base, robot, render);
+  auto same = [&](EpisodeSim& a, EpisodeSim& b, std::uint32_t episode) {
+    a.reset(5, episode);
+    b.reset(5, episode);
+    std::vector<std::uint8_t> fa, fb;
+    for (int k = 0; k < 12; ++k) {
+      a.render(fa);
+      b.render(fb);
+      ASSERT_EQ(fa, fb) << "frame " << k;
+      EXPECT_EQ(a.state().robot.x, b.state().robot.x);
+      EXPECT_EQ(a.state().robot.yaw, b.state().robot.yaw);
+      EXPECT_EQ(a.state().contacts.size(), b.state().contacts.size());
+      a.step(episode::kPaperActions[k % 3].linear, episode::kPaperActions[k % 3].angular);
+      b.step(episode::kPaperActions[k % 3].linear, episode::kPaperActions[k % 3].angular);
+    }
+  };
+  switched.reset(5, 0);
+  switched.set_scenario(room);
+  EXPECT_EQ(switched.scenario().name, "test_irregular_room");
+  same(switched, fresh_room, 2);
+  std::vector<std::uint8_t> in_room, in_base;
+  switched.render(in_room);
+  switched.set_scenario(base);
+  same(switched, fresh_base, 2);
+  switched.reset(5, 2);
+  fresh_room.reset(5, 2);
+  switched.render(in_base);
+  fresh_room.render(in_room);
+  EXPECT_NE(in_base, in_room) << "the two worlds look alike: the test shows nothing";
 }
 
 }  // namespace

@@ -41,6 +41,9 @@ class EpisodeSim {
   /// The same with the person's state at the new time given from outside (the DDS node
   /// takes it from actor_driver).
   const SimStep& step(double linear, double angular, const actor::PersonState& person);
+  /// Plays `scenario` from the next reset on: its world's physics and solids, its scripts.
+  /// The scenario must outlive this (a ScenarioPool keeps them); the same one is a no-op.
+  void set_scenario(const scenario::Scenario& scenario);
   /// Renders the camera at the current state.
   void render(std::vector<std::uint8_t>& rgb);
 
@@ -49,17 +52,17 @@ class EpisodeSim {
   double control_period() const { return control_period_; }
   /// Achieved over commanded base speed in this episode.
   double robot_speed_scale() const { return speed_scale_; }
-  const scenario::Scenario& scenario() const { return scenario_; }
+  const scenario::Scenario& scenario() const { return *scenario_; }
   const RobotModel& robot() const { return robot_; }
   /// The script the current episode plays.
   const actor::ScriptPlayer& player() const { return episode_.player(); }
 
  private:
-  const scenario::Scenario& scenario_;
+  const scenario::Scenario* scenario_;
   RobotModel robot_;
   std::vector<actor::ScriptPlayer> players_;
   actor::ActorEpisode episode_;
-  PhysicsWorld physics_;
+  std::unique_ptr<PhysicsWorld> physics_;
   std::unique_ptr<Renderer> renderer_;
   Appearance appearance_;
   SimStep state_;

@@ -73,6 +73,8 @@ class Renderer {
   const RenderOptions& options() const { return options_; }
   /// Triangles drawn for the person (a budget the renderer keeps small).
   virtual int person_triangles() const = 0;
+  /// Draws `world`'s solids from now on (a new episode in another world).
+  virtual void set_world(const scenario::World& world) = 0;
 
  protected:
   explicit Renderer(const RenderOptions& options) : options_(options) {}
