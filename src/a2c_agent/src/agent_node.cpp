@@ -23,6 +23,7 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <numeric>
 #include <optional>
@@ -41,6 +42,7 @@
 #include "follow_episode/random.hpp"
 #include "follow_policies/clearance.hpp"
 #include "follow_policies/oracle.hpp"
+#include "follow_scenario/pool.hpp"
 
 namespace {
 
@@ -86,6 +88,8 @@ class Agent {
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
     }
+    if (!options_.training.teacher_pool.empty())
+      teacher_pool_ = std::make_unique<follow::scenario::ScenarioPool>(options_.training.teacher_pool);
     if (!options_.training.teacher_worlds.empty()) {
       auto maps = follow::policies::load_clearance_maps(options_.training.teacher_worlds, envs_.size(), "--teacher-world");
       for (std::size_t k = 0; k < envs_.size(); ++k) envs_[k].map.emplace(std::move(maps[k]));
@@ -314,7 +318,7 @@ class Agent {
       const std::int64_t i = row_ * n + j;
       r.frames[row_][j].copy_(frames[j]);
       r.starts[row_][j] = e.start;
-      if (ground_truth()) label(r, i, *e.ready, e.map ? &*e.map : nullptr);
+      if (ground_truth()) label(r, i, *e.ready, teacher_map(e));
       // DAgger's mixture: the teacher's action in place of the learner's draw, where it has one.
       const bool driven = drive > 0.0 && r.aux_known.data_ptr<float>()[i] > 0.0f &&
                           follow::episode::uniform(e.drive, 0.0, 1.0) < drive;
@@ -331,6 +335,21 @@ class Agent {
   // (odometry and the person's pose); the policy itself sees frames only.
   bool ground_truth() const {
     return options_.mode == "train" && (options_.training.a2c.aux_coef > 0.0f || options_.training.a2c.teacher_coef > 0.0f);
+  }
+
+  // The world the safe teacher keeps clear of in this step: the environment's own, or
+  // that of the pool scenario its episode plays (each read once); none for the plain oracle.
+  const follow::policies::ClearanceMap* teacher_map(const EnvSlot& e) {
+    if (!teacher_pool_) return e.map ? &*e.map : nullptr;
+    const std::string& name = e.ready->scenario;
+    auto it = pool_maps_.find(name);
+    if (it == pool_maps_.end()) {
+      if (!teacher_pool_->contains(name))
+        throw std::runtime_error("an episode of scenario '" + name + "', which --teacher-pool " +
+                                 teacher_pool_->source() + " does not list");
+      it = pool_maps_.emplace(name, follow::policies::ClearanceMap(teacher_pool_->get(name).world)).first;
+    }
+    return &it->second;
   }
 
   // The labels of rollout entry i (time-major), where the step came with the ground truth.
@@ -425,6 +444,8 @@ class Agent {
   follow::policies::SafeTeacherOptions safe_teacher_;  // the clearance of options_.training
   follow::dds::Waiter waiter_;
   std::vector<EnvSlot> envs_;
+  std::unique_ptr<follow::scenario::ScenarioPool> teacher_pool_;
+  std::map<std::string, follow::policies::ClearanceMap> pool_maps_;  // by scenario name
   a2c::A2CNet net_{nullptr};  // the network that acts
   std::unique_ptr<a2c::Learner> learner_;
   std::unique_ptr<follow::node::EpisodeLog> episode_log_;

@@ -115,6 +115,7 @@ std::string check_training_options(const TrainingOptions& o) {
   if (c.teacher_drive > 0.0 && !teacher) return "--teacher-drive needs a teacher (--teacher-coef > 0)";
   if (c.pg_coef == 0.0f && !teacher) return "--pg-coef 0 needs a teacher (--teacher-coef > 0)";
   if (!o.teacher_worlds.empty() && !teacher) return "--safe-teacher (a2c_agent --teacher-world) needs a teacher (--teacher-coef > 0)";
+  if (!o.teacher_pool.empty() && !teacher) return "--safe-teacher (a2c_agent --teacher-pool) needs a teacher (--teacher-coef > 0)";
   return "";
 }
 
@@ -138,6 +139,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["teacher_drive"] = {c.teacher_drive, c.teacher_drive_end};
   j["teacher_clearance"] = o.teacher_clearance;
   j["teacher_worlds"] = o.teacher_worlds;
+  if (!o.teacher_pool.empty()) j["teacher_pool"] = o.teacher_pool;
   j["seed"] = o.seed;
   j["checkpoint_every"] = o.checkpoint_every;
   j["synchronous"] = o.synchronous;
@@ -197,6 +199,8 @@ TrainingOptions read_training_options(const std::string& file) {
   take("pg_coef", c.pg_coef);
   take("teacher_clearance", o.teacher_clearance);
   take("teacher_worlds", o.teacher_worlds);
+  seen.insert("teacher_pool");  // only where the environments play a pool of worlds
+  if (j.contains("teacher_pool")) take("teacher_pool", o.teacher_pool);
   take("seed", o.seed);
   take("checkpoint_every", o.checkpoint_every);
   seen.insert("synchronous");  // absent in the files of runs before it existed: synchronous

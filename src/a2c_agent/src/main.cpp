@@ -44,6 +44,11 @@ int main(int argc, char** argv) {
                  "teacher then keeps clear of its walls and obstacles")
       ->delimiter(',')
       ->check(CLI::ExistingFile);
+  app.add_option("--teacher-pool", o.training.teacher_pool,
+                 "learning only: a scenario pool file; the teacher keeps clear of the world of the scenario each "
+                 "episode plays (its RESET names it)")
+      ->check(CLI::ExistingFile)
+      ->excludes("--teacher-world");
   app.add_option("--act-groups", o.act_groups,
                  "eval: groups of environments that take turns, one simulating while another is inferred in one "
                  "forward pass (default: 2 from 4 environments, else 1)")

@@ -65,8 +65,12 @@ std::vector<PolicyStep> EnvLink::poll() {
     if (c.command() != control::RESET) continue;
     if (!gate_.accept({c.episode(), c.attempt()})) continue;  // a repeat
     // The episode so far may not have ended here yet: its last step can still come.
-    if (record_.steps > 0) ending_ = record_;
+    if (record_.steps > 0) {
+      ending_ = record_;
+      ending_scenario_ = scenario_;
+    }
     record_ = EpisodeRecord{c.episode(), c.attempt(), c.seed(), 0, kFnvOffset, {}};
+    scenario_ = c.scenario();
   }
   sensor_msgs::msg::Image img;
   while (image_.take(img)) {
@@ -106,6 +110,7 @@ std::vector<PolicyStep> EnvLink::poll() {
     step.episode = rec.episode;
     step.attempt = rec.attempt;
     step.seed = rec.seed;
+    step.scenario = previous ? ending_scenario_ : scenario_;
     step.step = reward.step();
     step.reward = reward.reward();
     step.status = reward.status();

@@ -73,6 +73,9 @@ struct TrainingOptions {
   /// The world file of each environment (one for all, or one per namespace); with them
   /// the teacher keeps clear of their walls and obstacles.
   std::vector<std::string> teacher_worlds;
+  /// A scenario pool file (follow_scenario/pool.hpp): the teacher keeps clear of the world
+  /// of the scenario each episode's RESET names, in place of teacher_worlds.
+  std::string teacher_pool;
   double teacher_clearance = 0.42;  ///< m from the robot's centre
   /// The paper's strictly synchronous A2C (the default): the environments wait while the
   /// learner updates, and every rollout is collected with the weights of the update just

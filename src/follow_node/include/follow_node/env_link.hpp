@@ -46,6 +46,7 @@ struct PolicyStep {
   std::uint8_t status = 0; ///< StepReward status and cause
   std::uint8_t cause = 0;
   std::uint64_t seed = 0;  ///< the seed of the episode's RESET
+  std::string scenario;    ///< the scenario its RESET named (a pool's member, or the run's one)
   episode::Frame image;  ///< rgb8, as the camera sent it (checked: encoding, step, size)
   std::optional<PlanarPose> robot;   ///< ground truth, with EnvLinkOptions::ground_truth
   std::optional<PlanarPose> person;
@@ -100,6 +101,7 @@ class EnvLink {
   episode::StampPairer<sensor_msgs::msg::Image, follow_msgs::msg::StepReward, PlanarPose, PlanarPose> pending_;
   EpisodeRecord record_;  ///< of the last RESET's episode: its id, and what was received and done so far
   std::optional<EpisodeRecord> ending_;  ///< the episode before the last RESET, not yet ended
+  std::string scenario_, ending_scenario_;  ///< what the RESETs of record_ and ending_ named
   episode::ResetGate gate_;
   std::uint64_t rejected_ = 0;
 };
