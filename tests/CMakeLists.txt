@@ -81,7 +81,7 @@ if(BUILD_TESTING)
     SOURCES episode/test_training.cpp
     DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
          a2c_agent::a2c_config
-    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" FOLLOW_SCENARIOS="${FOLLOW_SCENARIOS_EXE}"
     TIMEOUT 300)
 
   # The vision follower on frames the simulator renders (follow_policies itself stays off

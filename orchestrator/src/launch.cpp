@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "follow_dds/domain.hpp"
+#include "follow_episode/random.hpp"
 #include "follow_dds/process.hpp"
 #include "sim_bridge/robot_model.hpp"
 
@@ -126,8 +127,14 @@ std::string exact(double v) {  // std::to_string would print 1e-7 as 0.000000
 
 }  // namespace
 
+const std::string& drawn_scenario(const ScenarioDraw& draw, std::uint64_t seed, std::uint32_t episode) {
+  if (draw.names.empty()) throw std::logic_error("drawn_scenario: an empty pool");
+  auto rng = episode::component_rng(seed, episode, "orchestrator.scenario");
+  return draw.names[static_cast<std::size_t>(rng() % draw.names.size())];  // the same with any standard library
+}
+
 std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs, const fs::path& dir,
-                                 int domain, double realtime, const PolicyPlan& policy) {
+                                 int domain, double realtime, const PolicyPlan& policy, const std::string& pool_file) {
   const scenario::Scenario& first = *mix.front();
   // The field of view the URDF gives the camera, for the judge and the vision follower.
   const std::string hfov_deg = exact(sim::load_robot_model(FOLLOW_DEFAULT_URDF).camera.horizontal_fov * 180.0 / M_PI);
@@ -146,13 +153,16 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     const std::string& file = scenario_of_env(mix, k)->file;
     std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
     if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});
+    if (!pool_file.empty()) sim.insert(sim.end(), {"--pool", pool_file});
     if (policy.deploy)  // the robot as a real TIAGo shows itself: its camera and base topics
       sim.insert(sim.end(), {"--width", std::to_string(policy.deploy_width), "--height",
                              std::to_string(policy.deploy_height), "--encoding", "bgr8", "--remap",
                              std::string("camera/image_raw:=") + kTiagoCamera, "--remap",
                              std::string("cmd_vel:=") + kTiagoCmdVel});
     add("sim_bridge", "sim_bridge" + tag, sim);
-    add("actor_driver", "actor_driver" + tag, {find_executable("actor_driver", "actor_driver"), file, "--namespace", ns});
+    std::vector<std::string> actor = {find_executable("actor_driver", "actor_driver"), file, "--namespace", ns};
+    if (!pool_file.empty()) actor.insert(actor.end(), {"--pool", pool_file});
+    add("actor_driver", "actor_driver" + tag, actor);
     std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
                                       "--namespace", ns,
                                       "--csv", (dir / "episodes.csv").string(),

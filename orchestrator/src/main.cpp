@@ -24,10 +24,13 @@
 #include "a2c_agent/config.hpp"
 #include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
+#include "follow_scenario/pool.hpp"
+#include "follow_scenario/procedural.hpp"
 #include "follow_scenario/scenario.hpp"
 #include "orchestrator/bench.hpp"
 #include "orchestrator/deploy_check.hpp"
 #include "orchestrator/launch.hpp"
+#include "orchestrator/procedural.hpp"
 #include "orchestrator/run.hpp"
 #include "orchestrator/run_dir.hpp"
 #include "orchestrator/summaries.hpp"
@@ -77,10 +80,11 @@ int report_dirs_command(const std::vector<std::string>& dirs, const std::string&
 std::vector<const sc::Scenario*> training_mix(const std::vector<sc::Scenario>& suite, bool allow_lookalikes) {
   std::vector<const sc::Scenario*> mix;
   for (const auto& s : suite) {
-    if (s.tag("split") == "test")
-      throw std::runtime_error("train " + s.name + ": a scenario of the test split of family " + s.tag("family") +
-                               ", held out for the final evaluation; train on its train split (follow_scenarios "
-                               "generate " + s.tag("family") + " --split train ...)");
+    if (s.tag("split") == "test" || s.tag("split") == "validation")
+      throw std::runtime_error("train " + s.name + ": a scenario of the " + s.tag("split") + " split of family " +
+                               s.tag("family") + ", held out " +
+                               (s.tag("split") == "test" ? "for the final evaluation" : "for choosing between runs") +
+                               "; train on its train split (train --train-worlds N)");
     if (!s.derived_from.empty() && !allow_lookalikes)
       throw std::runtime_error("train " + s.name + ": a look-alike of " + s.derived_from_text() + " (derived_from in " +
                                s.file + "); pass --allow-lookalikes to train on it all the same");
@@ -130,9 +134,21 @@ int main(int argc, char** argv) {
   std::string family_name = "rooms-v1";
   eval->add_option("--family", family_name, "generalization: the procedural family whose test split is held out")
       ->capture_default_str();
+  std::string held_split = "test";
+  eval->add_option("--split", held_split,
+                   "generalization: test (its worlds, then the five tests: for a final recipe, once) or validation "
+                   "(its worlds alone: for choosing between runs)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"test", "validation"}));
   train->add_option("scenarios", scenario_names,
-                    "scenario name or file (default: train_base_square); several train on a mix, environment k "
-                    "running the (k mod n)th, with the first one's reward and termination");
+                    "scenario name or file (default: train_base_square, or none with --train-worlds); several train "
+                    "on a mix, environment k running the (k mod n)th, with the first one's reward and termination");
+  int train_worlds = 0;
+  train->add_option("--train-worlds", train_worlds,
+                    "train on the first N worlds of the procedural family's train split (--family), generated into "
+                    "the run directory; each episode plays one drawn from them (and from the scenarios named)")
+      ->check(CLI::Range(1, 10000));
+  train->add_option("--family", family_name, "--train-worlds: the procedural family")->capture_default_str();
   demo->add_option("scenario", scenario_names, "scenario name or file (default: test_base_square)")->expected(0, 1);
   for (CLI::App* sub : {eval, train, demo}) {
     sub->add_option("--episodes", episodes, "episodes (default: the scenario's)")->check(CLI::Range(1, 1000000));
@@ -245,7 +261,8 @@ int main(int argc, char** argv) {
       if (realtime == 0.0) realtime = 1.0;
       if (episodes == 0) episodes = 1;
     }
-    if (scenario_names.empty()) scenario_names = {training ? "train_base_square" : eval->parsed() ? "paper" : "test_base_square"};
+    if (scenario_names.empty() && !(training && train_worlds > 0))
+      scenario_names = {training ? "train_base_square" : eval->parsed() ? "paper" : "test_base_square"};
     std::vector<std::string> names;
     bool generalization = false;
     for (const auto& n : scenario_names) {
@@ -261,9 +278,46 @@ int main(int argc, char** argv) {
       throw std::runtime_error("eval generalization is a suite of its own: name no other scenario with it");
     std::vector<sc::Scenario> suite;
     for (const auto& n : names) suite.push_back(sc::load_scenario(sc::resolve_scenario(n)));
+    // Training on a family's train split: its worlds in the run directory, and a pool of
+    // them (with the scenarios named) from which each episode draws its own.
+    o::ScenarioDraw draw;
+    fs::path pool_dir;
+    if (training && train_worlds > 0) {
+      const sc::Family family = sc::load_family(sc::resolve_family(family_name));
+      const sc::Split& split = sc::find_split(family, "train");
+      draw.label = family.name + "-train-" + std::to_string(train_worlds);
+      pool_dir = out.empty() ? fs::path("runs") / (draw.label + "-a2c-train-seed" + std::to_string(seed.value_or(1)))
+                             : fs::path(out);
+      if (!seed) seed = 1;
+      if (fs::exists(pool_dir / "episodes.csv"))
+        throw std::runtime_error((pool_dir / "episodes.csv").string() + " exists: choose a new --out (a run directory holds one run)");
+      std::vector<std::string> files;
+      const fs::path worlds_dir = pool_dir / "worlds";
+      if (fs::exists(worlds_dir / "index.csv")) {  // made by an earlier try of this run: the same files
+        files = sc::list_scenario_files(worlds_dir.string());
+        if (files.size() != static_cast<std::size_t>(train_worlds))
+          throw std::runtime_error(worlds_dir.string() + " holds " + std::to_string(files.size()) + " worlds, not --train-worlds " +
+                                   std::to_string(train_worlds) + ": choose a new --out");
+        std::fprintf(stderr, "orchestrator: %zu train worlds of %s already in %s\n", files.size(), family.name.c_str(), worlds_dir.c_str());
+      } else {
+        std::fprintf(stderr, "orchestrator: writing %d worlds of %s's train split (seeds %llu-%llu) to %s, each checked with the oracle (about 1 s a world here)\n",
+                     train_worlds, family.name.c_str(), static_cast<unsigned long long>(split.first),
+                     static_cast<unsigned long long>(split.first + static_cast<std::uint64_t>(train_worlds) - 1), worlds_dir.c_str());
+        files = o::generate_split(family, "train", split.first, train_worlds, worlds_dir.string());
+      }
+      for (const auto& f : files) suite.push_back(sc::load_scenario(f));
+      std::vector<std::string> pool_files;
+      for (const auto& sc_ : suite) {
+        pool_files.push_back(sc_.file);
+        draw.names.push_back(sc_.name);
+      }
+      draw.pool_file = fs::absolute(pool_dir / "pool.txt").string();
+      sc::write_pool_file(draw.pool_file, pool_files, draw.label + ": each episode plays one of these, drawn for it");
+    }
     // Training on several scenarios is one run of their mix; an evaluation of several, a suite.
     std::vector<const sc::Scenario*> mix;
     if (training) mix = training_mix(suite, allow_lookalikes);
+    if (!draw.empty()) mix.resize(1);  // every environment starts in the first, then plays what is drawn
     o::RunSettings settings;
     settings.train = training;
     settings.step_budget = steps;
@@ -273,7 +327,8 @@ int main(int argc, char** argv) {
       if (mix.size() > static_cast<std::size_t>(envs))
         throw std::runtime_error("train: " + std::to_string(mix.size()) +
                                  " scenarios need at least as many environments (--envs " + std::to_string(envs) + ")");
-      if (safe_teacher) learner.teacher_worlds = o::world_files(mix, envs);
+      if (safe_teacher && draw.empty()) learner.teacher_worlds = o::world_files(mix, envs);
+      if (safe_teacher && !draw.empty()) learner.teacher_pool = draw.pool_file;
       if (const std::string why = follow::a2c::check_training_options(learner); !why.empty())
         throw std::runtime_error(why);
       if (!learner.resume.empty()) settings.first_episode = o::checkpoint_episodes(learner.resume);
@@ -296,15 +351,17 @@ int main(int argc, char** argv) {
         training ? "a2c-train" : (settings.plan.policy_file.empty() ? policy : sample ? "a2c-sampled" : "a2c");
     // One run directory a scenario; a suite's runs lie in one folder with its own report.
     const fs::path suite_dir =
-        out.empty() ? fs::path("runs") / ((generalization ? "generalization-" : "suite-") + label) : fs::path(out);
+        out.empty() ? fs::path("runs") / ((generalization ? (held_split == "test" ? "generalization-" : "validation-") : "suite-") + label)
+                    : fs::path(out);
     std::vector<o::LabelledRun> labels;  // the generalization suite's, a run each
     if (generalization) {
       if (fs::exists(suite_dir / "summary.json"))
         throw std::runtime_error((suite_dir / "summary.json").string() + " exists: choose a new --out");
-      labels = o::generalization_scenarios(family_name, worlds, suite_dir, suite);
+      labels = o::generalization_scenarios(family_name, worlds, suite_dir, suite, held_split);
     }
     const bool several = !training && suite.size() > 1;
     auto dir_of = [&](const std::string& name, std::uint64_t scenario_seed) {
+      if (!pool_dir.empty()) return pool_dir;
       if (several) return suite_dir / name;
       return out.empty() ? fs::path("runs") / (name + "-" + label + "-seed" + std::to_string(seed.value_or(scenario_seed)))
                          : fs::path(out);
@@ -327,11 +384,12 @@ int main(int argc, char** argv) {
     settings.domain = domain;
     settings.heartbeat_timeout = heartbeat_timeout;
     settings.stall_timeout = stall_timeout;
+    settings.draw = draw;
     std::vector<o::RunSummary> done;
     int rc = 0;
     for (const auto& members : runs) {  // what differs between a suite's runs
       const auto& scenario = *members.front();
-      const std::string name = o::mix_name(members);
+      const std::string name = draw.empty() ? o::mix_name(members) : draw.label;
       o::RunSettings run_settings = settings;
       run_settings.episodes = episodes > 0 ? episodes : scenario.episodes;
       run_settings.seed = seed.value_or(scenario.seed);

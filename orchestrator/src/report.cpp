@@ -231,12 +231,14 @@ std::string generalization_markdown(const std::vector<std::vector<LabelledRun>>&
   if (suites.empty()) return o.str();
   const auto& first = suites.front();
   int worlds = 0;
-  std::string family;
+  std::string family, split;
   for (const auto& r : first)
-    if (r.group == "worlds") ++worlds, family = tag_of(r, "family") + " " + tag_of(r, "split");
+    if (r.group == "worlds") ++worlds, family = tag_of(r, "family"), split = tag_of(r, "split");
   if (worlds > 0) {
-    o << "## Held-out worlds: " << worlds << " worlds of " << family << " split\n\n";
-    table(o, suites, "worlds", {"all held-out worlds"}, [](const LabelledRun& r, const std::string&) { return r.group == "worlds"; },
+    const std::string kind = split == "validation" ? "validation" : "held-out";
+    o << "## " << (split == "validation" ? "Validation" : "Held-out") << " worlds: " << worlds << " worlds of " << family
+      << " " << split << " split\n\n";
+    table(o, suites, "worlds", {"all " + kind + " worlds"}, [](const LabelledRun& r, const std::string&) { return r.group == "worlds"; },
           false);
     o << "Mean accumulated reward (Eq. 1) over them:";
     for (const auto& s : suites) {

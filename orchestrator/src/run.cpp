@@ -83,7 +83,7 @@ struct Run::Impl {
     o.domain_id = s.domain;
     participant = std::make_unique<dds::Participant>(o);
     std::vector<std::string> names;
-    for (auto& spec : plan_nodes(scenarios, s.envs, s.dir, s.domain, s.realtime, s.plan)) {
+    for (auto& spec : plan_nodes(scenarios, s.envs, s.dir, s.domain, s.realtime, s.plan, s.draw.pool_file)) {
       names.push_back(spec.name);
       procs.push_back({std::move(spec), nullptr});
     }
@@ -311,7 +311,7 @@ struct Run::Impl {
     m.episode(c.key.episode);
     m.attempt(c.key.attempt);
     m.seed(settings.seed);
-    m.scenario(env.scenario->name);
+    m.scenario(settings.draw.empty() ? env.scenario->name : drawn_scenario(settings.draw, settings.seed, c.key.episode));
     m.command(c.kind == EnvCommand::Kind::kStart ? C::START : C::RESET);
     env.control->write(m);
   }
@@ -388,7 +388,7 @@ int Run::execute() {
   fs::create_directories(settings_.dir / "logs");
   const scenario::Scenario& first = *scenarios_.front();
   RunConfig config;
-  config.scenario = mix_name(scenarios_);
+  config.scenario = settings_.draw.empty() ? mix_name(scenarios_) : settings_.draw.label;
   config.scenario_file = first.file;
   config.world = first.world.file;
   config.policy = settings_.policy;
@@ -401,6 +401,7 @@ int Run::execute() {
   config.reward = first.reward;
   config.termination = first.termination;
   for (const auto* s : scenarios_) config.mix.push_back(s->file);
+  config.pool = settings_.draw.pool_file;
   config.agent_config = settings_.plan.agent_config;
   config.git_revision = git_revision();
   write_config(settings_.dir, config);

@@ -68,6 +68,7 @@ void write_config(const fs::path& dir, const RunConfig& c) {
                       {"lost_steps", c.termination.lost_steps_limit},
                       {"max_steps", c.termination.max_steps}};
   j["mix"] = c.mix;
+  if (!c.pool.empty()) j["pool"] = c.pool;
   if (!c.agent_config.empty()) j["agent_config"] = c.agent_config;
   j["git_revision"] = c.git_revision;
   j["version"] = c.version;
@@ -89,6 +90,7 @@ RunConfig read_config(const fs::path& dir) {
   c.realtime = get<double>(j, "realtime", file);
   c.domain = get<int>(j, "domain", file);
   if (j.contains("mix")) c.mix = get<std::vector<std::string>>(j, "mix", file);
+  if (j.contains("pool")) c.pool = get<std::string>(j, "pool", file);
   if (j.contains("agent_config")) c.agent_config = get<std::string>(j, "agent_config", file);
   if (j.contains("git_revision")) c.git_revision = get<std::string>(j, "git_revision", file);
   return c;

@@ -190,19 +190,23 @@ void write_suite_report(const fs::path& dir, const std::vector<RunSummary>& rows
 }
 
 std::vector<LabelledRun> generalization_scenarios(const std::string& family_name, int worlds, const fs::path& dir,
-                                                  std::vector<scenario::Scenario>& suite) {
+                                                  std::vector<scenario::Scenario>& suite, const std::string& split) {
   namespace sc = scenario;
+  if (split != "test" && split != "validation")
+    throw std::runtime_error("generalization --split " + split + ": test or validation (the train split is trained on)");
   const sc::Family family = sc::load_family(sc::resolve_family(family_name));
-  const sc::Split& test = sc::find_split(family, "test");
-  std::fprintf(stderr, "orchestrator: generalization: writing %d held-out worlds of %s (test split %llu-%llu) to %s\n",
-               worlds, family.name.c_str(), static_cast<unsigned long long>(test.first),
-               static_cast<unsigned long long>(test.first + static_cast<std::uint64_t>(worlds) - 1),
+  const sc::Split& held = sc::find_split(family, split);
+  std::fprintf(stderr, "orchestrator: generalization: writing %d %s worlds of %s (%s split %llu-%llu) to %s\n", worlds,
+               split == "test" ? "held-out" : "validation", family.name.c_str(), split.c_str(),
+               static_cast<unsigned long long>(held.first),
+               static_cast<unsigned long long>(held.first + static_cast<std::uint64_t>(worlds) - 1),
                (dir / "worlds").c_str());
   std::vector<LabelledRun> labels;
-  for (const auto& f : generate_split(family, "test", test.first, worlds, (dir / "worlds").string())) {
+  for (const auto& f : generate_split(family, split, held.first, worlds, (dir / "worlds").string())) {
     suite.push_back(sc::load_scenario(f));
     labels.push_back({{}, "worlds", "", suite.back().tags});
   }
+  if (split == "validation") return labels;  // the paper's tests are tests: never chosen on
   fs::create_directories(dir / "variants");
   for (const char* group : {"fresh", "varied"}) {
     for (const char* test_name : kPaperTests) {

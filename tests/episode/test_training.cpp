@@ -2,6 +2,8 @@
 // resumption, the teacher and auxiliary labels, mixes of scenarios, a killed learner.
 #include "orchestrator_fixture.hpp"
 
+#include <map>
+
 #include "a2c_agent/config.hpp"
 #include "reward_monitor/episode_csv.hpp"
 
@@ -149,6 +151,53 @@ TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {
   ASSERT_EQ(worlds.size(), 2u);
   EXPECT_NE(worlds[0].find("/training_room.world"), std::string::npos) << worlds[0];
   EXPECT_NE(worlds[1].find("/training_l_room.world"), std::string::npos) << worlds[1];
+}
+
+// Training on a procedural family's train split: the worlds are generated into the run
+// directory, and every episode plays one drawn from them, its world switched in each
+// environment's nodes, the safe teacher keeping clear of that episode's own world.
+TEST_F(Training, EachEpisodePlaysAWorldDrawnFromTheFamilysTrainSplit) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--train-worlds", "3", "--episodes", "8", "--envs", "2", "--rollout", "5", "--teacher-coef",
+                  "1", "--safe-teacher", "--pg-coef", "0", "--teacher-drive", "1", "1000000", "--out", run.string()});
+  const auto st = t.wait_for(280s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  for (const char* w : {"rooms-v1-0", "rooms-v1-1", "rooms-v1-2"})
+    EXPECT_TRUE(fs::exists(run / "worlds" / (std::string(w) + ".yaml"))) << w;
+  const std::string pool = slurp(run / "pool.txt");
+  EXPECT_NE(pool.find("rooms-v1-2.yaml"), std::string::npos) << pool;
+  const std::string config = slurp(run / "config.json");
+  EXPECT_NE(config.find("\"scenario\":\"rooms-v1-train-3\""), std::string::npos) << config;
+  EXPECT_NE(config.find("pool.txt"), std::string::npos) << config;
+  EXPECT_EQ(follow::a2c::read_training_options((run / "agent_config.json").string()).teacher_pool,
+            fs::absolute(run / "pool.txt").string());
+  std::map<std::string, int> per_world;
+  for (const auto& e : follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes)
+    ++per_world[e.id.scenario];
+  EXPECT_GE(per_world.size(), 2u) << "8 episodes drawn from 3 worlds all played one";
+  const std::string sims = slurp(run / "logs" / "sim_bridge_env0.log") + slurp(run / "logs" / "sim_bridge_env1.log");
+  for (const auto& [world, n] : per_world) {
+    EXPECT_TRUE(world == "rooms-v1-0" || world == "rooms-v1-1" || world == "rooms-v1-2") << world;
+    // The environments start in the first world; any other was switched to.
+    if (world != "rooms-v1-0") {
+      EXPECT_NE(sims.find("plays scenario " + world), std::string::npos) << world << " never played:\n" << sims;
+    }
+  }
+  EXPECT_EQ(sims.find("rejected"), std::string::npos) << sims;
+}
+
+// A validation world is for choosing between runs: it is refused as training data.
+TEST_F(Training, AValidationWorldIsNotTrainedOn) {
+  follow::proc::Child gen({FOLLOW_SCENARIOS, "generate", "rooms-v1", "--split", "validation", "--count", "1", "--out",
+                           (dir_ / "val").string()});
+  const auto g = gen.wait_for(120s);
+  ASSERT_TRUE(g && g->ok()) << (g ? g->describe() : "did not finish");
+  auto t = start({"train", (dir_ / "val" / "rooms-v1-10000.yaml").string(), "--episodes", "2", "--out",
+                  (dir_ / "train").string()});
+  const auto st = t.wait_for(60s);
+  ASSERT_TRUE(st.has_value());
+  EXPECT_NE(st->code, 0);
+  EXPECT_FALSE(fs::exists(dir_ / "train" / "episodes.csv"));
 }
 
 TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {

@@ -63,6 +63,18 @@ struct PolicyPlan {
 inline constexpr const char* kTiagoCamera = "/head_front_camera/rgb/image_raw";
 inline constexpr const char* kTiagoCmdVel = "/mobile_base_controller/cmd_vel_unstamped";
 
+/// The scenarios each episode of a run draws from (a procedural family's train split).
+struct ScenarioDraw {
+  std::string pool_file;            ///< as sim_bridge and actor_driver read it (follow_scenario/pool.hpp)
+  std::vector<std::string> names;   ///< its scenarios' names, in its order
+  std::string label;                ///< the run's name in reports, e.g. "rooms-v1-train-200"
+  bool empty() const { return names.empty(); }
+};
+/// The scenario of `episode` of a run seeded `seed`: one of `draw`'s, uniformly, from
+/// (seed, episode, "orchestrator.scenario") alone, so every attempt of an episode and a
+/// resumed run play the same world.
+const std::string& drawn_scenario(const ScenarioDraw& draw, std::uint64_t seed, std::uint32_t episode);
+
 /// One node process of a run.
 struct NodeSpec {
   std::string name;  ///< as it reports itself in NodeStatus
@@ -73,8 +85,9 @@ struct NodeSpec {
 /// Every node of a run into `dir`: per environment k (namespace /envK) its sim_bridge,
 /// actor_driver and reward_monitor, in that order, then the one policy that serves them
 /// all. Environment k's nodes are 3k..3k+2; the policy is last.
+/// With a pool file, every sim_bridge and actor_driver reads it, to play what each RESET names.
 std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs,
                                  const std::filesystem::path& dir, int domain, double realtime,
-                                 const PolicyPlan& policy);
+                                 const PolicyPlan& policy, const std::string& pool_file = {});
 
 }  // namespace follow::orchestrator

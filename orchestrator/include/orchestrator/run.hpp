@@ -29,6 +29,7 @@ struct RunSettings {
   long step_budget = 0;         ///< 0: episodes alone
   std::uint32_t first_episode = 0;  ///< a resumed training goes on counting
   double realtime = 0.0;            ///< > 0: sim_bridge steps on its own at this real-time factor
+  ScenarioDraw draw;                ///< non-empty: each episode plays a scenario drawn from this pool
 };
 
 class Run {

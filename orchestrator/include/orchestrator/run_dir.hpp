@@ -28,6 +28,7 @@ struct RunConfig {
   episode::RewardParams reward;
   episode::TerminationParams termination;
   std::vector<std::string> mix;
+  std::string pool;  ///< a scenario pool file: each episode plays the one of its scenarios drawn for it
   std::string agent_config;  ///< the training options file, for a training run
   std::string git_revision = "unknown";
   std::string version = "0.1.0";

@@ -41,9 +41,12 @@ void report_suite_folder(const std::filesystem::path& dir);
 /// the first `worlds` of the family's test split (worlds/), then the paper's five tests
 /// with fresh seeds, then the same with the robot's speed scaled by 0.8-1.2 and an action
 /// lasting 0.4-0.6 s, drawn per episode (variants/). Returns their labels in run order.
+/// With split "validation": the first `worlds` of the validation split alone, the suite
+/// that chooses between runs (the paper's tests are tests, and never chosen on).
 std::vector<LabelledRun> generalization_scenarios(const std::string& family, int worlds,
                                                   const std::filesystem::path& dir,
-                                                  std::vector<scenario::Scenario>& suite);
+                                                  std::vector<scenario::Scenario>& suite,
+                                                  const std::string& split = "test");
 /// A generalization suite's runs read back from its folder, with their labels.
 std::vector<LabelledRun> read_generalization(const std::filesystem::path& dir);
 /// report.md, summary.json (a row a run) and plots/worst_worlds.png of a suite.
