@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include <opencv2/imgcodecs.hpp>
@@ -169,11 +170,11 @@ CheckedScenario generate_checked(const scenario::Family& f, const std::string& s
 }
 
 std::vector<std::string> generate_split(const scenario::Family& f, const std::string& split, std::uint64_t first,
-                                        int count, const std::string& out, bool quiet) {
+                                        int count, const std::string& out, bool quiet, bool skip_infeasible) {
   const scenario::Split& sp = scenario::find_split(f, split);
   if (count < 1) throw scenario::ScenarioError("--count " + std::to_string(count) + ": must be at least 1");
   const std::uint64_t last = first + static_cast<std::uint64_t>(count) - 1;
-  if (!sp.contains(first) || !sp.contains(last))
+  if (!sp.contains(first) || (!skip_infeasible && !sp.contains(last)))
     throw scenario::ScenarioError("family " + f.name + ": seeds " + std::to_string(first) + "-" + std::to_string(last) +
                                   " are not all in its " + sp.name + " split [" + std::to_string(sp.first) + ", " +
                                   std::to_string(sp.last) + "]");
@@ -193,8 +194,22 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
     bool header = false;
     int draws = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    for (std::uint64_t seed = first; seed <= last; ++seed) {
-      const CheckedScenario c = generate_checked(f, split, seed, robot, staging.string());
+    int skipped = 0;
+    for (std::uint64_t seed = first; names.size() < static_cast<std::size_t>(count); ++seed) {
+      if (!sp.contains(seed))
+        throw scenario::ScenarioError("family " + f.name + ": its " + sp.name + " split ends at seed " +
+                                      std::to_string(sp.last) + " with " + std::to_string(names.size()) + " of " +
+                                      std::to_string(count) + " worlds feasible");
+      std::optional<CheckedScenario> checked;
+      try {
+        checked = generate_checked(f, split, seed, robot, staging.string());
+      } catch (const scenario::ScenarioError& e) {
+        if (!skip_infeasible) throw;
+        ++skipped;
+        if (!quiet) std::fprintf(stderr, "follow_scenarios: seed %llu skipped: %s\n", static_cast<unsigned long long>(seed), e.what());
+        continue;
+      }
+      const CheckedScenario& c = *checked;
       if (!header) {
         for (const auto& [k, v] : c.generated.tags)
           if (indexed(k)) index << "," << k;
@@ -225,8 +240,9 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr,
                    "follow_scenarios: %d scenario(s) generated and checked in %.1f s (%.2f s each): %d draws, %d oracle "
-                   "episodes\n",
-                   count, s, s / count, draws, draws * f.check_episodes);
+                   "episodes%s\n",
+                   count, s, s / count, draws, draws * f.check_episodes,
+                   skipped > 0 ? (", " + std::to_string(skipped) + " seed(s) without a feasible draw skipped").c_str() : "");
     }
   } catch (...) {
     std::error_code ignored;

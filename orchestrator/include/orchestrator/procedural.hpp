@@ -44,9 +44,12 @@ CheckedScenario generate_checked(const scenario::Family& family, const std::stri
 /// Generates seeds [first, first + count) of `split` into `out` with their maps, their
 /// check files and index.csv. All or nothing: the files are made in a staging folder
 /// beside `out` and moved in at the end; a failure leaves `out` as it was. Progress goes
-/// to stderr. Returns the scenario files in seed order.
+/// to stderr. Returns the scenario files in seed order. With `skip_infeasible` (training
+/// worlds), a seed with no feasible draw is passed over and the next taken, until `count`
+/// worlds are kept or the split ends; otherwise it fails the whole.
 std::vector<std::string> generate_split(const scenario::Family& family, const std::string& split, std::uint64_t first,
-                                        int count, const std::string& out, bool quiet = false);
+                                        int count, const std::string& out, bool quiet = false,
+                                        bool skip_infeasible = false);
 
 /// A picture sheet: each scenario's map beside the robot's first camera frame of its
 /// episode 0, `columns` pairs a row, a caption above each; written as PNG (throws on failure).
