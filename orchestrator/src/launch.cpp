@@ -14,6 +14,7 @@
 
 #include "follow_dds/domain.hpp"
 #include "follow_episode/random.hpp"
+#include "follow_scenario/pool.hpp"
 #include "follow_dds/process.hpp"
 #include "sim_bridge/robot_model.hpp"
 
@@ -127,14 +128,37 @@ std::string exact(double v) {  // std::to_string would print 1e-7 as 0.000000
 
 }  // namespace
 
-const std::string& drawn_scenario(const ScenarioDraw& draw, std::uint64_t seed, std::uint32_t episode) {
-  if (draw.names.empty()) throw std::logic_error("drawn_scenario: an empty pool");
+ScenarioDraw share_out(const std::vector<std::string>& files, const std::vector<std::string>& names, int envs,
+                       const fs::path& dir, const std::string& label) {
+  if (files.empty() || files.size() != names.size() || envs < 1) throw std::logic_error("share_out: no scenarios");
+  ScenarioDraw d;
+  d.label = label;
+  d.all_file = fs::absolute(dir / "pool.txt").string();
+  scenario::write_pool_file(d.all_file, files, label + ": every scenario of the run");
+  const auto n = static_cast<std::size_t>(envs);
+  for (std::size_t k = 0; k < n; ++k) {
+    std::vector<std::string> shard_files, shard_names;
+    for (std::size_t i = files.size() < n ? 0 : k; i < files.size(); i += files.size() < n ? 1 : n) {
+      shard_files.push_back(files[i]);
+      shard_names.push_back(names[i]);
+    }
+    d.pool_files.push_back(fs::absolute(dir / ("pool_env" + std::to_string(k) + ".txt")).string());
+    scenario::write_pool_file(d.pool_files.back(), shard_files,
+                              label + ": environment /env" + std::to_string(k) + "'s episodes each play one of these");
+    d.names.push_back(std::move(shard_names));
+  }
+  return d;
+}
+
+const std::string& drawn_scenario(const ScenarioDraw& draw, int env, std::uint64_t seed, std::uint32_t episode) {
+  const auto& shard = draw.names.at(static_cast<std::size_t>(env));
   auto rng = episode::component_rng(seed, episode, "orchestrator.scenario");
-  return draw.names[static_cast<std::size_t>(rng() % draw.names.size())];  // the same with any standard library
+  return shard[static_cast<std::size_t>(rng() % shard.size())];  // the same with any standard library
 }
 
 std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs, const fs::path& dir,
-                                 int domain, double realtime, const PolicyPlan& policy, const std::string& pool_file) {
+                                 int domain, double realtime, const PolicyPlan& policy,
+                                 const std::vector<std::string>& pool_files) {
   const scenario::Scenario& first = *mix.front();
   // The field of view the URDF gives the camera, for the judge and the vision follower.
   const std::string hfov_deg = exact(sim::load_robot_model(FOLLOW_DEFAULT_URDF).camera.horizontal_fov * 180.0 / M_PI);
@@ -153,7 +177,8 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     const std::string& file = scenario_of_env(mix, k)->file;
     std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
     if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});
-    if (!pool_file.empty()) sim.insert(sim.end(), {"--pool", pool_file});
+    const std::string pool = pool_files.empty() ? std::string() : pool_files.at(static_cast<std::size_t>(k));
+    if (!pool.empty()) sim.insert(sim.end(), {"--pool", pool});
     if (policy.deploy)  // the robot as a real TIAGo shows itself: its camera and base topics
       sim.insert(sim.end(), {"--width", std::to_string(policy.deploy_width), "--height",
                              std::to_string(policy.deploy_height), "--encoding", "bgr8", "--remap",
@@ -161,7 +186,7 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
                              std::string("cmd_vel:=") + kTiagoCmdVel});
     add("sim_bridge", "sim_bridge" + tag, sim);
     std::vector<std::string> actor = {find_executable("actor_driver", "actor_driver"), file, "--namespace", ns};
-    if (!pool_file.empty()) actor.insert(actor.end(), {"--pool", pool_file});
+    if (!pool.empty()) actor.insert(actor.end(), {"--pool", pool});
     add("actor_driver", "actor_driver" + tag, actor);
     std::vector<std::string> judge = {find_executable("reward_monitor", "reward_monitor"),
                                       "--namespace", ns,

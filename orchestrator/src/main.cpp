@@ -31,6 +31,7 @@
 #include "orchestrator/deploy_check.hpp"
 #include "orchestrator/launch.hpp"
 #include "orchestrator/procedural.hpp"
+#include "orchestrator/recipes.hpp"
 #include "orchestrator/run.hpp"
 #include "orchestrator/run_dir.hpp"
 #include "orchestrator/summaries.hpp"
@@ -73,6 +74,12 @@ int report_dirs_command(const std::vector<std::string>& dirs, const std::string&
   }
   o::summarise_dir(first);
   return 0;
+}
+
+std::string recipe_list() {
+  std::string n;
+  for (const auto& r : o::recipes()) n += (n.empty() ? "" : ", ") + r.name;
+  return n;
 }
 
 // The scenarios of a training run as one mix: none from a test split, no look-alike
@@ -165,6 +172,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1.0, 3600.0));
   }
   train->add_option("--steps", steps, "stop after this many environment steps as well")->check(CLI::Range(1L, 1000000000L));
+  std::string recipe_name, expanded_command;
   bool allow_lookalikes = false;
   train->add_flag("--allow-lookalikes", allow_lookalikes,
                   "train on scenarios shaped after the paper's tests (derived_from in their files); what such a "
@@ -212,7 +220,34 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingDirectory);
   std::string compare_out;
   report->add_option("--out", compare_out, "with several generalization suites: the Markdown file to write (default: print)");
-  CLI11_PARSE(app, argc, argv);
+  train->add_option("--recipe", recipe_name,
+                    "a named training command (" + recipe_list() + "); the flags given beside it override its own, and "
+                    "scenarios named join its own (default, with no scenario, --train-worlds or --resume named: " +
+                    o::default_recipe().name + ")");
+  // A recipe is its flags in front of the user's: expand it before parsing.
+  std::vector<std::string> cli_words(argv, argv + argc);
+  if (argc > 1 && cli_words[1] == "train") {
+    try {
+      const std::vector<std::string> rest(cli_words.begin() + 2, cli_words.end());
+      const auto expanded = o::expand_recipe(
+          rest,
+          [&](const std::string& flag) {
+            const CLI::Option* opt = train->get_option_no_throw(flag);
+            return opt ? opt->get_items_expected_min() : -1;
+          },
+          recipe_name);
+      cli_words.resize(2);
+      cli_words.insert(cli_words.end(), expanded.begin(), expanded.end());
+      for (const auto& w : cli_words) expanded_command += (expanded_command.empty() ? "" : " ") + w;
+      expanded_command = "orchestrator" + expanded_command.substr(cli_words[0].size());
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "orchestrator: %s\n", e.what());
+      return 2;
+    }
+  }
+  std::vector<char*> parsed_argv;
+  for (auto& w : cli_words) parsed_argv.push_back(w.data());
+  CLI11_PARSE(app, static_cast<int>(parsed_argv.size()), parsed_argv.data());
 
   try {
     if (*scenarios) {
@@ -276,6 +311,16 @@ int main(int argc, char** argv) {
     }
     if (generalization && !names.empty())
       throw std::runtime_error("eval generalization is a suite of its own: name no other scenario with it");
+    if (training && !recipe_name.empty()) {
+      const o::Recipe& r = o::find_recipe(recipe_name);
+      const long budget = steps > 0 ? steps : r.typical_steps;
+      std::fprintf(stderr,
+                   "orchestrator: recipe %s, %s: %s\norchestrator: %s\norchestrator: %s on a 2-core machine like "
+                   "ours (%.0f steps/s measured)%s\n",
+                   r.name.c_str(), r.method.c_str(), r.summary.c_str(), expanded_command.c_str(),
+                   o::duration_estimate(r, budget, train_worlds).c_str(), r.steps_per_s,
+                   steps > 0 ? "" : ", while its episodes stay as short as an untrained policy's");
+    }
     std::vector<sc::Scenario> suite;
     for (const auto& n : names) suite.push_back(sc::load_scenario(sc::resolve_scenario(n)));
     // Training on a family's train split: its worlds in the run directory, and a pool of
@@ -283,6 +328,11 @@ int main(int argc, char** argv) {
     o::ScenarioDraw draw;
     fs::path pool_dir;
     if (training && train_worlds > 0) {
+      // The learner's options first: bad flags must not cost the worlds' generation.
+      follow::a2c::TrainingOptions check = learner;
+      if (safe_teacher) check.teacher_pool = "pool.txt";
+      if (const std::string why = follow::a2c::check_training_options(check); !why.empty()) throw std::runtime_error(why);
+      if (!suite.empty()) (void)training_mix(suite, allow_lookalikes);
       const sc::Family family = sc::load_family(sc::resolve_family(family_name));
       const sc::Split& split = sc::find_split(family, "train");
       draw.label = family.name + "-train-" + std::to_string(train_worlds);
@@ -300,19 +350,17 @@ int main(int argc, char** argv) {
                                    std::to_string(train_worlds) + ": choose a new --out");
         std::fprintf(stderr, "orchestrator: %zu train worlds of %s already in %s\n", files.size(), family.name.c_str(), worlds_dir.c_str());
       } else {
-        std::fprintf(stderr, "orchestrator: writing %d worlds of %s's train split (seeds %llu-%llu) to %s, each checked with the oracle (about 1 s a world here)\n",
-                     train_worlds, family.name.c_str(), static_cast<unsigned long long>(split.first),
-                     static_cast<unsigned long long>(split.first + static_cast<std::uint64_t>(train_worlds) - 1), worlds_dir.c_str());
-        files = o::generate_split(family, "train", split.first, train_worlds, worlds_dir.string());
+        std::fprintf(stderr, "orchestrator: writing %d worlds of %s's train split (from seed %llu, any seed without a feasible draw skipped) to %s, each checked with the oracle (about 1 s a world here)\n",
+                     train_worlds, family.name.c_str(), static_cast<unsigned long long>(split.first), worlds_dir.c_str());
+        files = o::generate_split(family, "train", split.first, train_worlds, worlds_dir.string(), false, true);
       }
       for (const auto& f : files) suite.push_back(sc::load_scenario(f));
-      std::vector<std::string> pool_files;
-      for (const auto& sc_ : suite) {
-        pool_files.push_back(sc_.file);
-        draw.names.push_back(sc_.name);
+      std::vector<std::string> pool_files, pool_names;
+      for (const auto& member : suite) {
+        pool_files.push_back(member.file);
+        pool_names.push_back(member.name);
       }
-      draw.pool_file = fs::absolute(pool_dir / "pool.txt").string();
-      sc::write_pool_file(draw.pool_file, pool_files, draw.label + ": each episode plays one of these, drawn for it");
+      draw = o::share_out(pool_files, pool_names, envs > 0 ? envs : 8, pool_dir, draw.label);
     }
     // Training on several scenarios is one run of their mix; an evaluation of several, a suite.
     std::vector<const sc::Scenario*> mix;
@@ -328,7 +376,7 @@ int main(int argc, char** argv) {
         throw std::runtime_error("train: " + std::to_string(mix.size()) +
                                  " scenarios need at least as many environments (--envs " + std::to_string(envs) + ")");
       if (safe_teacher && draw.empty()) learner.teacher_worlds = o::world_files(mix, envs);
-      if (safe_teacher && !draw.empty()) learner.teacher_pool = draw.pool_file;
+      if (safe_teacher && !draw.empty()) learner.teacher_pool = draw.all_file;
       if (const std::string why = follow::a2c::check_training_options(learner); !why.empty())
         throw std::runtime_error(why);
       if (!learner.resume.empty()) settings.first_episode = o::checkpoint_episodes(learner.resume);
@@ -399,6 +447,7 @@ int main(int argc, char** argv) {
         learner.seed = run_settings.seed;
         run_settings.plan.agent_config = fs::absolute(run_settings.dir / "agent_config.json").string();
         follow::a2c::write_training_options(run_settings.plan.agent_config, learner);
+        std::ofstream(run_settings.dir / "command.txt") << (expanded_command.empty() ? "orchestrator train" : expanded_command) << "\n";
       }
       std::fprintf(stderr, "orchestrator: %s, policy %s, %d episodes, %d env(s), seed %llu, DDS domain %d, run directory %s\n",
                    name.c_str(), policy.c_str(), run_settings.episodes, envs,

@@ -68,6 +68,7 @@ struct Run::Impl {
   };
   struct Env {
     std::string ns;
+    int index = 0;
     const scenario::Scenario* scenario = nullptr;
     std::vector<int> nodes;                      // its views, in order
     std::vector<std::vector<Endpoint>> endpoints;  // as each view last reported
@@ -83,7 +84,7 @@ struct Run::Impl {
     o.domain_id = s.domain;
     participant = std::make_unique<dds::Participant>(o);
     std::vector<std::string> names;
-    for (auto& spec : plan_nodes(scenarios, s.envs, s.dir, s.domain, s.realtime, s.plan, s.draw.pool_file)) {
+    for (auto& spec : plan_nodes(scenarios, s.envs, s.dir, s.domain, s.realtime, s.plan, s.draw.pool_files)) {
       names.push_back(spec.name);
       procs.push_back({std::move(spec), nullptr});
     }
@@ -92,7 +93,8 @@ struct Run::Impl {
     for (int k = 0; k < s.envs; ++k) {
       Env env;
       env.ns = "/env" + std::to_string(k);
-      env.scenario = scenario_of_env(scenarios, k);
+      env.index = k;
+      env.scenario = s.draw.empty() ? scenario_of_env(scenarios, k) : nullptr;
       env.nodes = {3 * k, 3 * k + 1, 3 * k + 2, policy};
       env.endpoints.resize(env.nodes.size());
       env.control.emplace(participant->make_writer<follow_msgs::msg::EpisodeControlPubSubType>(
@@ -311,7 +313,8 @@ struct Run::Impl {
     m.episode(c.key.episode);
     m.attempt(c.key.attempt);
     m.seed(settings.seed);
-    m.scenario(settings.draw.empty() ? env.scenario->name : drawn_scenario(settings.draw, settings.seed, c.key.episode));
+    m.scenario(settings.draw.empty() ? env.scenario->name
+                                     : drawn_scenario(settings.draw, env.index, settings.seed, c.key.episode));
     m.command(c.kind == EnvCommand::Kind::kStart ? C::START : C::RESET);
     env.control->write(m);
   }
@@ -401,7 +404,7 @@ int Run::execute() {
   config.reward = first.reward;
   config.termination = first.termination;
   for (const auto* s : scenarios_) config.mix.push_back(s->file);
-  config.pool = settings_.draw.pool_file;
+  config.pool = settings_.draw.all_file;
   config.agent_config = settings_.plan.agent_config;
   config.git_revision = git_revision();
   write_config(settings_.dir, config);

@@ -63,17 +63,26 @@ struct PolicyPlan {
 inline constexpr const char* kTiagoCamera = "/head_front_camera/rgb/image_raw";
 inline constexpr const char* kTiagoCmdVel = "/mobile_base_controller/cmd_vel_unstamped";
 
-/// The scenarios each episode of a run draws from (a procedural family's train split).
+/// The scenarios the episodes of a run draw from (a procedural family's train split),
+/// shared out between the environments: environment k plays the scenarios of its own
+/// shard, so that each node loads only those (a world's SDF takes about 0.1 s to parse).
 struct ScenarioDraw {
-  std::string pool_file;            ///< as sim_bridge and actor_driver read it (follow_scenario/pool.hpp)
-  std::vector<std::string> names;   ///< its scenarios' names, in its order
-  std::string label;                ///< the run's name in reports, e.g. "rooms-v1-train-200"
+  std::vector<std::string> pool_files;            ///< one per environment (follow_scenario/pool.hpp)
+  std::vector<std::vector<std::string>> names;    ///< the scenarios of each, in its order
+  std::string all_file;                           ///< every scenario: the learner's teacher reads it
+  std::string label;                              ///< the run's name in reports, e.g. "rooms-v1-train-200"
   bool empty() const { return names.empty(); }
 };
-/// The scenario of `episode` of a run seeded `seed`: one of `draw`'s, uniformly, from
-/// (seed, episode, "orchestrator.scenario") alone, so every attempt of an episode and a
-/// resumed run play the same world.
-const std::string& drawn_scenario(const ScenarioDraw& draw, std::uint64_t seed, std::uint32_t episode);
+/// Shares `files` (with their scenario names) out over `envs` environments: environment k
+/// gets files k, k + envs, ...; each shard's pool file is written to `dir`/pool_envK.txt
+/// and all of them to `dir`/pool.txt. Fewer files than environments: every environment
+/// gets them all.
+ScenarioDraw share_out(const std::vector<std::string>& files, const std::vector<std::string>& names, int envs,
+                       const std::filesystem::path& dir, const std::string& label);
+/// The scenario of `episode` in environment `env` of a run seeded `seed`: one of the
+/// environment's shard, uniformly, from (seed, episode, "orchestrator.scenario"), so every
+/// attempt of an episode plays the same world.
+const std::string& drawn_scenario(const ScenarioDraw& draw, int env, std::uint64_t seed, std::uint32_t episode);
 
 /// One node process of a run.
 struct NodeSpec {
@@ -85,9 +94,10 @@ struct NodeSpec {
 /// Every node of a run into `dir`: per environment k (namespace /envK) its sim_bridge,
 /// actor_driver and reward_monitor, in that order, then the one policy that serves them
 /// all. Environment k's nodes are 3k..3k+2; the policy is last.
-/// With a pool file, every sim_bridge and actor_driver reads it, to play what each RESET names.
+/// With pool files (one per environment), each environment's sim_bridge and actor_driver
+/// read its own, to play what each RESET names.
 std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs,
                                  const std::filesystem::path& dir, int domain, double realtime,
-                                 const PolicyPlan& policy, const std::string& pool_file = {});
+                                 const PolicyPlan& policy, const std::vector<std::string>& pool_files = {});
 
 }  // namespace follow::orchestrator
