@@ -18,7 +18,7 @@ include(CTest)
 # The pure tier: reports, the graph check, the sequencer and supervisor (time handed in),
 # and the run directory's files.
 follow_add_library(orchestrator_core
-  SOURCES src/report.cpp src/graph.cpp src/sequencer.cpp src/supervisor.cpp src/run_dir.cpp
+  SOURCES src/report.cpp src/graph.cpp src/sequencer.cpp src/supervisor.cpp src/run_dir.cpp src/recipes.cpp
   PUBLIC_DEPS reward_monitor::reward_monitor_core follow_episode::follow_episode
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
@@ -53,6 +53,7 @@ follow_add_gtest(test_report SOURCES test/test_report.cpp DEPS orchestrator_core
 follow_add_gtest(test_graph SOURCES test/test_graph.cpp DEPS orchestrator_core)
 follow_add_gtest(test_supervisor SOURCES test/test_supervisor.cpp DEPS orchestrator_core)
 follow_add_gtest(test_run_dir SOURCES test/test_run_dir.cpp DEPS orchestrator_core)
+follow_add_gtest(test_recipes SOURCES test/test_recipes.cpp DEPS orchestrator_core)
 follow_add_gtest(test_plots SOURCES test/test_plots.cpp DEPS orchestrator_plots opencv_imgcodecs)
 
 follow_export_package()

@@ -21,7 +21,7 @@ class Training : public Orchestrator {};
 // checkpoints (only while the learner is idle) and keeps the choice in its options file.
 TEST_F(Training, TheUpdateBesideTheActingTrainsAndCheckpoints) {
   const auto run = dir_ / "train";
-  auto t = start({"train", "--overlap-update", "--episodes", "10", "--envs", "2", "--rollout", "5",
+  auto t = start({"train", "--recipe", "paper", "--overlap-update", "--episodes", "10", "--envs", "2", "--rollout", "5",
                   "--checkpoint-every", "4", "--out", run.string()});
   const auto st = t.wait_for(240s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
@@ -39,7 +39,7 @@ TEST_F(Training, TheUpdateBesideTheActingTrainsAndCheckpoints) {
 
 TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
-  auto t = start({"train", "--episodes", "12", "--envs", "2", "--rollout", "5", "--checkpoint-every", "4",
+  auto t = start({"train", "--recipe", "paper", "--episodes", "12", "--envs", "2", "--rollout", "5", "--checkpoint-every", "4",
                   "--out", run.string()});
   const auto st = t.wait_for(240s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
@@ -78,7 +78,7 @@ TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
 // the frames: with no labels paired with the frames their losses would be 0.
 TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
   const auto run = dir_ / "train";
-  auto t = start({"train", "--episodes", "6", "--envs", "2", "--rollout", "5", "--teacher-coef", "1", "--aux-coef",
+  auto t = start({"train", "--recipe", "paper", "--episodes", "6", "--envs", "2", "--rollout", "5", "--teacher-coef", "1", "--aux-coef",
                   "0.5", "--out", run.string()});
   const auto st = t.wait_for(240s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
@@ -106,7 +106,7 @@ TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
 // lose the person within some 20 steps.
 TEST_F(Training, TheTeacherCanDriveTheLearnersEpisodes) {
   const auto run = dir_ / "train";
-  auto t = start({"train", "--episodes", "2", "--envs", "2", "--rollout", "10", "--teacher-coef", "1", "--pg-coef",
+  auto t = start({"train", "--recipe", "paper", "--episodes", "2", "--envs", "2", "--rollout", "10", "--teacher-coef", "1", "--pg-coef",
                   "0", "--teacher-drive", "1", "1000000", "--out", run.string()});
   const auto st = t.wait_for(240s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
@@ -202,7 +202,7 @@ TEST_F(Training, AValidationWorldIsNotTrainedOn) {
 
 TEST_F(Training, AKilledLearnerGoesOnFromItsLastCheckpoint) {
   const auto run = dir_ / "train";
-  auto t = start({"train", "--episodes", "30", "--envs", "2", "--rollout", "5", "--checkpoint-every", "3",
+  auto t = start({"train", "--recipe", "paper", "--episodes", "30", "--envs", "2", "--rollout", "5", "--checkpoint-every", "3",
                   "--stall-timeout", "15", "--out", run.string()});
   const auto deadline = std::chrono::steady_clock::now() + 120s;
   bool killed = false;
