@@ -92,6 +92,13 @@ if(BUILD_TESTING)
     DEPS follow_policies::follow_vision sim_bridge::sim_bridge_core
     DEFINITIONS FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
 
+  # The shipped policy file, pinned on a fixed subset of the held-out suite.
+  follow_add_gtest(test_shipped_policy
+    SOURCES policies/test_shipped_policy.cpp
+    DEPS follow_dds::follow_dds follow_node::follow_node reward_monitor::reward_monitor_core
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
+    TIMEOUT 900)
+
   # The policy nodes run where no simulator is: neither links Bullet or OSMesa, whatever
   # a change to a library they use pulls in.
   find_program(A2C_AGENT_EXE a2c_agent HINTS "${a2c_agent_DIR}/../../../bin" NO_DEFAULT_PATH REQUIRED)
