@@ -32,15 +32,16 @@ std::string canonical(const std::string& flag) {
 
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
+      {"imitation", "imitation of the safe teacher (DAgger, the learner driving)",
+       "the shipped policy's recipe: 300,000 steps on 200 worlds of rooms-v1's train split, a world drawn each "
+       "episode, 8 environments",
+       with({{"--train-worlds", "200"}}, kImitation), 100, 300000},
       {"imitation-lookalikes", "imitation of the safe teacher (DAgger, the learner driving)",
-       "the shipped policy's recipe: 300,000 steps on three look-alikes of tests 3 and 5 and an L-shaped room, "
-       "8 environments",
+       "the recipe of the policy shipped before (IM-mix3): 300,000 steps on three look-alikes of tests 3 and 5 "
+       "and an L-shaped room, 8 environments",
        with({{"train_obstacle_colours"}, {"train_randomized_turns"}, {"train_l_room_both_ways"}, {"--allow-lookalikes"}},
             kImitation),
        230, 300000},
-      {"imitation", "imitation of the safe teacher (DAgger, the learner driving)",
-       "300,000 steps on 200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
-       with({{"--train-worlds", "200"}}, kImitation), 230, 300000},
       {"paper", "A2C from Eq. 1 (the paper's method, no teacher)",
        "the paper's setup: train_base_square, its 1000 episodes, 8 environments", {{"train_base_square"}}, 210,
        25000},
@@ -48,7 +49,7 @@ const std::vector<Recipe>& recipes() {
   return all;
 }
 
-const Recipe& default_recipe() { return find_recipe("imitation-lookalikes"); }
+const Recipe& default_recipe() { return find_recipe("imitation"); }
 
 const Recipe& find_recipe(const std::string& name) {
   std::string known;

@@ -93,10 +93,10 @@ TEST(Recipes, ABadRecipeIsNamedWithTheKnownOnes) {
 }
 
 TEST(Recipes, EstimatesCountStepsAndWorlds) {
-  const Recipe& r = find_recipe("imitation");
-  EXPECT_EQ(duration_estimate(r, 300000, 0), "about 22 min");
-  EXPECT_EQ(duration_estimate(r, 300000, 200), "about 26 min");
-  EXPECT_EQ(duration_estimate(r, 2300, 0), "about 10 s");
+  const Recipe& r = find_recipe("paper");  // 210 steps/s
+  EXPECT_EQ(duration_estimate(r, 300000, 0), "about 24 min");
+  EXPECT_EQ(duration_estimate(r, 300000, 200), "about 28 min");
+  EXPECT_EQ(duration_estimate(r, 2100, 0), "about 10 s");
 }
 
 }  // namespace

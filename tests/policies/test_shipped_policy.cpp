@@ -14,11 +14,10 @@ using namespace follow::testing;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-// Measured with the shipped file on this subset (docs/results.md), and the bound each
-// count may reach: three episodes more. The shipped policy (IM-mix3) fails 39 of the 40
-// held-out episodes, so that bound pins nothing yet; the five tests' does.
-constexpr int kWorldEpisodes = 40, kWorldFailuresMeasured = 39, kWorldFailuresBound = 40;
-constexpr int kTestEpisodes = 40, kTestFailuresMeasured = 0, kTestFailuresBound = 3;
+// Measured with the shipped file (P-IM) on this subset, the first 4 episodes of each run of
+// its full suite (docs/results.md), and the bound each count may reach: three episodes more.
+constexpr int kWorldEpisodes = 40, kWorldFailuresMeasured = 30, kWorldFailuresBound = 33;
+constexpr int kTestEpisodes = 40, kTestFailuresMeasured = 9, kTestFailuresBound = 12;
 
 class ShippedPolicy : public Orchestrator {};
 
