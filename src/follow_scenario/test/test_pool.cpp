@@ -45,6 +45,15 @@ TEST_F(Pool, SwitchesByNameAndLoadsEachWorldOnce) {
   EXPECT_EQ(read_pool_file((dir_ / "pool.txt").string()).size(), 2u);
 }
 
+// The learner's teacher reads a pool with no scenario of its own: the first listed is front.
+TEST_F(Pool, APoolFileAloneStartsWithItsFirstScenario) {
+  write_pool_file((dir_ / "pool.txt").string(), {workspace("test_trapezoid"), workspace("test_eight")}, "two");
+  ScenarioPool pool((dir_ / "pool.txt").string());
+  EXPECT_EQ(pool.size(), 2u);
+  EXPECT_EQ(pool.front().name, "test_trapezoid");
+  EXPECT_EQ(&pool.get("test_trapezoid"), &pool.front());
+}
+
 TEST_F(Pool, RelativePathsCommentsAndTheNodesOwnScenarioListed) {
   fs::copy_file(workspace("test_eight"), dir_ / "eight.yaml");
   // Only its name is read until an episode asks for it (its world lies elsewhere).
@@ -74,6 +83,13 @@ TEST_F(Pool, BadPoolsAreOneLineNamingFileAndLine) {
   expect(write("bad.txt", "bad.yaml\n"), {"bad.txt:1", "bad.yaml"});
   write("same_name.yaml", "name: test_base_square\nworld: elsewhere.world\n");
   expect(write("twice.txt", "same_name.yaml\n"), {"twice.txt:1", "test_base_square", "is also"});
+
+  try {
+    ScenarioPool empty(write("empty.txt", "# nothing\n"));
+    ADD_FAILURE() << "an empty pool was taken";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("lists no scenario"), std::string::npos) << e.what();
+  }
 
   ScenarioPool pool(load_scenario(workspace("test_base_square")));
   try {
