@@ -136,9 +136,10 @@ ScenarioDraw share_out(const std::vector<std::string>& files, const std::vector<
   d.all_file = fs::absolute(dir / "pool.txt").string();
   scenario::write_pool_file(d.all_file, files, label + ": every scenario of the run");
   const auto n = static_cast<std::size_t>(envs);
+  const bool all = files.size() < n;  // too few to share: every environment plays them all
   for (std::size_t k = 0; k < n; ++k) {
     std::vector<std::string> shard_files, shard_names;
-    for (std::size_t i = files.size() < n ? 0 : k; i < files.size(); i += files.size() < n ? 1 : n) {
+    for (std::size_t i = all ? 0 : k; i < files.size(); i += all ? 1 : n) {
       shard_files.push_back(files[i]);
       shard_names.push_back(names[i]);
     }

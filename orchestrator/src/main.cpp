@@ -321,6 +321,7 @@ int main(int argc, char** argv) {
                    o::duration_estimate(r, budget, train_worlds).c_str(), r.steps_per_s,
                    steps > 0 ? "" : ", while its episodes stay as short as an untrained policy's");
     }
+    if (envs == 0) envs = training ? 8 : 1;
     std::vector<sc::Scenario> suite;
     for (const auto& n : names) suite.push_back(sc::load_scenario(sc::resolve_scenario(n)));
     // Training on a family's train split: its worlds in the run directory, and a pool of
@@ -336,9 +337,8 @@ int main(int argc, char** argv) {
       const sc::Family family = sc::load_family(sc::resolve_family(family_name));
       const sc::Split& split = sc::find_split(family, "train");
       draw.label = family.name + "-train-" + std::to_string(train_worlds);
-      pool_dir = out.empty() ? fs::path("runs") / (draw.label + "-a2c-train-seed" + std::to_string(seed.value_or(1)))
-                             : fs::path(out);
       if (!seed) seed = 1;
+      pool_dir = out.empty() ? fs::path("runs") / (draw.label + "-a2c-train-seed" + std::to_string(*seed)) : fs::path(out);
       if (fs::exists(pool_dir / "episodes.csv"))
         throw std::runtime_error((pool_dir / "episodes.csv").string() + " exists: choose a new --out (a run directory holds one run)");
       std::vector<std::string> files;
@@ -360,7 +360,7 @@ int main(int argc, char** argv) {
         pool_files.push_back(member.file);
         pool_names.push_back(member.name);
       }
-      draw = o::share_out(pool_files, pool_names, envs > 0 ? envs : 8, pool_dir, draw.label);
+      draw = o::share_out(pool_files, pool_names, envs, pool_dir, draw.label);
     }
     // Training on several scenarios is one run of their mix; an evaluation of several, a suite.
     std::vector<const sc::Scenario*> mix;
@@ -369,7 +369,6 @@ int main(int argc, char** argv) {
     o::RunSettings settings;
     settings.train = training;
     settings.step_budget = steps;
-    if (envs == 0) envs = training ? 8 : 1;
     if (training) {
       policy = "a2c";
       if (mix.size() > static_cast<std::size_t>(envs))

@@ -343,12 +343,8 @@ class Agent {
     if (!teacher_pool_) return e.map ? &*e.map : nullptr;
     const std::string& name = e.ready->scenario;
     auto it = pool_maps_.find(name);
-    if (it == pool_maps_.end()) {
-      if (!teacher_pool_->contains(name))
-        throw std::runtime_error("an episode of scenario '" + name + "', which --teacher-pool " +
-                                 teacher_pool_->source() + " does not list");
+    if (it == pool_maps_.end())  // get() throws, naming the pool, for a scenario it does not list
       it = pool_maps_.emplace(name, follow::policies::ClearanceMap(teacher_pool_->get(name).world)).first;
-    }
     return &it->second;
   }
 

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <string>
 
 #include "actor_driver/script_player.hpp"
@@ -184,10 +183,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   return follow::node::run_node(flags, false, [&](dds::Participant& p) {
     namespace sc = follow::scenario;
-    auto scenario = sc::load_scenario(sc::resolve_scenario(scenario_name));
-    const auto pool = pool_file.empty() ? std::make_unique<sc::ScenarioPool>(std::move(scenario))
-                                        : std::make_unique<sc::ScenarioPool>(std::move(scenario), pool_file);
-    follow::actor::ActorDriverNode node(p, *pool);
+    sc::ScenarioPool pool(sc::load_scenario(sc::resolve_scenario(scenario_name)), pool_file);
+    follow::actor::ActorDriverNode node(p, pool);
     return node.spin();
   });
 }

@@ -58,30 +58,31 @@ ScenarioPool::ScenarioPool(Scenario first) : source_(first.file) {
 }
 
 ScenarioPool::ScenarioPool(Scenario first, const std::string& pool_file) : ScenarioPool(std::move(first)) {
+  if (pool_file.empty()) return;
   source_ = pool_file;
+  add_listed(pool_file);
+}
+
+ScenarioPool::ScenarioPool(const std::string& pool_file) : source_(pool_file) {
+  const std::string first = add_listed(pool_file);
+  if (first.empty()) throw ScenarioError(pool_file + ": the scenario pool lists no scenario");
+  front_ = &get(first);
+}
+
+std::string ScenarioPool::add_listed(const std::string& pool_file) {
+  std::string first;
   for (const auto& l : read_listed(pool_file)) {
     const std::string where = pool_file + ":" + std::to_string(l.line);
     const std::string name = read_name(l.file, where);
-    const auto it = entries_.find(name);
-    if (it != entries_.end()) {
-      if (fs::weakly_canonical(it->second.file) == fs::weakly_canonical(l.file)) continue;  // the node's own, listed
+    if (first.empty()) first = name;
+    if (const auto it = entries_.find(name); it != entries_.end()) {
+      const bool own = front_ != nullptr && it->second.loaded.get() == front_;
+      if (own && fs::weakly_canonical(it->second.file) == fs::weakly_canonical(l.file)) continue;  // the node's own, listed
       throw ScenarioError(where + ": scenario '" + name + "' is also " + it->second.file);
     }
     entries_.emplace(name, Entry{l.file, nullptr});
   }
-}
-
-ScenarioPool::ScenarioPool(const std::string& pool_file) : source_(pool_file) {
-  const auto listed = read_listed(pool_file);
-  if (listed.empty()) throw ScenarioError(pool_file + ": the scenario pool lists no scenario");
-  for (const auto& l : listed) {
-    const std::string where = pool_file + ":" + std::to_string(l.line);
-    const std::string name = read_name(l.file, where);
-    if (const auto it = entries_.find(name); it != entries_.end())
-      throw ScenarioError(where + ": scenario '" + name + "' is also " + it->second.file);
-    entries_.emplace(name, Entry{l.file, nullptr});
-    if (!front_) front_ = &get(name);
-  }
+  return first;
 }
 
 bool ScenarioPool::contains(const std::string& name) const { return entries_.count(name) > 0; }

@@ -2,7 +2,6 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
-#include <memory>
 
 #include "follow_node/node_main.hpp"
 #include "follow_scenario/pool.hpp"
@@ -45,12 +44,10 @@ int main(int argc, char** argv) {
   options.bgr = encoding == "bgr8";
   return follow::node::run_node(flags, false, [&](dds::Participant& p) {
     namespace sc = follow::scenario;
-    auto scenario = sc::load_scenario(sc::resolve_scenario(scenario_name));
-    const auto pool = pool_file.empty() ? std::make_unique<sc::ScenarioPool>(std::move(scenario))
-                                        : std::make_unique<sc::ScenarioPool>(std::move(scenario), pool_file);
+    sc::ScenarioPool pool(sc::load_scenario(sc::resolve_scenario(scenario_name)), pool_file);
     const auto robot = sim::load_robot_model(urdf);
     const auto render = sim::render_options(robot.camera, width, height);
-    sim::EpisodeSim env(pool->front(), robot, render);
-    return sim::run_sim_bridge(p, env, *pool, render, options);
+    sim::EpisodeSim env(pool.front(), robot, render);
+    return sim::run_sim_bridge(p, env, pool, render, options);
   });
 }

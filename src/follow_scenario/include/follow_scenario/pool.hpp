@@ -21,7 +21,7 @@ class ScenarioPool {
   /// pool file's folder unless absolute; blank lines and lines from '#' are skipped. Each
   /// file's name is read now and its world when an episode first asks for it. Throws
   /// ScenarioError naming the pool file and line for a missing file, one without a name,
-  /// or a name given twice.
+  /// or a name given twice. An empty `pool_file` is `first` alone.
   ScenarioPool(Scenario first, const std::string& pool_file);
   /// The scenarios `pool_file` lists, the first of them loaded now as front(); it lists
   /// at least one.
@@ -43,6 +43,8 @@ class ScenarioPool {
   const std::string& source() const { return source_; }
 
  private:
+  // Adds the scenarios `pool_file` lists (names only); returns the first one's name, "" for none.
+  std::string add_listed(const std::string& pool_file);
   struct Entry {
     std::string file;
     std::unique_ptr<const Scenario> loaded;
