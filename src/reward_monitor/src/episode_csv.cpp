@@ -138,6 +138,10 @@ void EpisodeCsv::append(const EpisodeMetrics& m) {
 CsvReadResult read_episode_csv(const std::string& path) {
   const std::string content = slurp(path);
   CsvReadResult result;
+  // A writer creates the file and then writes its header: a reader polling a live run
+  // can see it empty or with part of the header. That is a file with no episodes yet.
+  if (content.find('\n') == std::string::npos && episode_csv_header().compare(0, content.size(), content) == 0)
+    return result;
   std::istringstream in(content);
   std::string line;
   int number_of_line = 0;

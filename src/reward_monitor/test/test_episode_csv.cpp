@@ -113,6 +113,20 @@ TEST_F(EpisodeCsvTest, ForeignFileIsRefusedNamingIt) {
   EXPECT_THROW(EpisodeCsv((dir_ / "missing" / "x.csv").string()), std::runtime_error);
 }
 
+// A reader polling a live run can catch the file between its creation and its header.
+TEST_F(EpisodeCsvTest, AFileCaughtBeforeItsHeaderIsCompleteHasNoEpisodesYet) {
+  std::ofstream(path_).flush();
+  auto r = read_episode_csv(path_);
+  EXPECT_TRUE(r.episodes.empty());
+  EXPECT_TRUE(r.problems.empty());
+  std::ofstream(path_) << episode_csv_header().substr(0, 10);
+  r = read_episode_csv(path_);
+  EXPECT_TRUE(r.episodes.empty());
+  EXPECT_TRUE(r.problems.empty());
+  std::ofstream(path_) << "episode,sc";  // not the start of our header
+  EXPECT_THROW(read_episode_csv(path_), std::runtime_error);
+}
+
 TEST_F(EpisodeCsvTest, CorruptLinesAreReportedWithTheirLineNumber) {
   {
     EpisodeCsv csv(path_);

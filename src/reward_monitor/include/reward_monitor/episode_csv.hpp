@@ -47,8 +47,10 @@ struct CsvReadResult {
   std::vector<std::string> problems;
 };
 
-/// Reads an episode CSV; lines that do not parse are reported, not fatal. Throws
-/// std::runtime_error naming the file when it cannot be read or has the wrong header.
+/// Reads an episode CSV; lines that do not parse are reported, not fatal. An empty file,
+/// or one holding only the start of the header (a writer has just created it), has no
+/// episodes. Throws std::runtime_error naming the file when it cannot be read or has the
+/// wrong header.
 CsvReadResult read_episode_csv(const std::string& path);
 
 }  // namespace follow::reward
