@@ -87,7 +87,9 @@ Child::Child(const std::vector<std::string>& argv, const SpawnOptions& options) 
     if (stdout_fd_ >= 0) close(stdout_fd_);
     stdout_fd_ = -1;
     pid_ = -1;
-    throw std::runtime_error("cannot start " + program_ + ": " + std::strerror(rc));
+    // posix_spawn fails alike when the program or the log file cannot be opened: name both.
+    const std::string log = options.capture_stdout || options.log_file.empty() ? "" : " with its output to " + options.log_file;
+    throw std::runtime_error("cannot start " + program_ + log + ": " + std::strerror(rc));
   }
 }
 
