@@ -21,7 +21,14 @@ packages=(
   # simulation, rendering, learning
   libeigen3-dev libbullet-dev liburdfdom-dev libsdformat-dev
   libosmesa6-dev libopencv-dev libtorch-dev libopenblas0-openmp
+  # recording: the CRC-32 of MCAP files
+  zlib1g-dev
 )
+# Node.js and npm: the bag test reads our MCAP files with npm's @mcap/core. Debian's
+# packages unless the machine has them already (a Node.js from elsewhere ships its own npm,
+# which Debian's npm package would collide with).
+command -v node >/dev/null 2>&1 || packages+=(nodejs)
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 if [ "$(id -u)" -ne 0 ]; then
   if command -v sudo >/dev/null 2>&1; then exec sudo "$0" "$@"; fi

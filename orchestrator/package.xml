@@ -20,6 +20,7 @@
   <depend>follow_scenarios</depend>
   <depend>libopencv-dev</depend>
   <exec_depend>follow_deploy</exec_depend>
+  <exec_depend>follow_bag</exec_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -77,6 +77,15 @@ if(BUILD_TESTING)
          orchestrator::orchestrator_core a2c_agent::a2c_config
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" FOLLOW_SCENARIOS="${FOLLOW_SCENARIOS_EXE}"
     TIMEOUT 300)
+  # Episodes as ROS 2 bags, read back with npm's MCAP and ROS 2 readers (Node.js).
+  set(bag_check_dir "${CMAKE_CURRENT_BINARY_DIR}/bag_check")
+  configure_file(bag/package.json "${bag_check_dir}/package.json" COPYONLY)
+  configure_file(bag/check_bag.mjs "${bag_check_dir}/check_bag.mjs" COPYONLY)
+  follow_add_gtest(test_bag_record
+    SOURCES bag/test_bag_record.cpp
+    DEPS follow_dds::follow_dds reward_monitor::reward_monitor_core
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" BAG_CHECK_DIR="${bag_check_dir}"
+    TIMEOUT 300)
   follow_add_gtest(test_training
     SOURCES episode/test_training.cpp
     DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core

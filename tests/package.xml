@@ -17,6 +17,8 @@
   <test_depend>follow_policies</test_depend>
   <test_depend>orchestrator</test_depend>
   <test_depend>a2c_agent</test_depend>
+  <test_depend>follow_bag</test_depend>
+  <test_depend>nodejs</test_depend>
   <test_depend>cyclonedds</test_depend>
   <test_depend>gtest</test_depend>
   <export>

@@ -134,6 +134,14 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
                                                                 "--episodes", std::to_string(episodes), "--envs",
                                                                 std::to_string(n)});
     }
+    // Recording's cost: the 4-environment oracle run again with a bag of every topic.
+    std::fprintf(stderr, "bench: 4 environment(s) through DDS, oracle, %d episodes, recorded (--record)...\n", episodes);
+    const fs::path recorded_dir = out / "envs4-record";
+    const GraphRun recorded = graph_run(recorded_dir, {"eval", "test_base_square", "--policy", "oracle", "--episodes",
+                                                       std::to_string(episodes), "--envs", "4", "--record"});
+    std::uintmax_t bag_bytes = 0;
+    for (const auto& f : fs::directory_iterator(recorded_dir / "bag")) bag_bytes += fs::file_size(f.path());
+    const double bytes_per_episode = static_cast<double>(bag_bytes) / episodes;
     // The learned policy through the graph, and training: the learner and 8 environments
     // sharing the machine's cores, with the update beside the acting and synchronous.
     std::fprintf(stderr, "bench: the shipped policy through DDS, 4 env(s), %d episodes...\n", episodes);
@@ -196,6 +204,8 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     for (const auto& [n, g] : graph)
       std::printf("| environment steps/s through the DDS graph, oracle, %d env(s) | %.0f (%.1fx below one process, %.0fx the paper's 4.6) |\n",
                   n, g.steps_per_s, in_process / g.steps_per_s, g.steps_per_s / 4.6);
+    std::printf("| environment steps/s through the DDS graph, oracle, 4 env(s), recorded (--record) / not | %.0f / %.0f (%.2fx), %.1f MB of bag an episode |\n",
+                recorded.steps_per_s, oracle4, recorded.steps_per_s / oracle4, bytes_per_episode / 1e6);
     std::printf("| environment steps/s through the DDS graph, the shipped policy, 4 env(s) | %.0f |\n", policy.steps_per_s);
     std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), update beside the acting (--overlap-update) | %.0f (%.0f min for 250k steps) |\n",
                 train.steps_per_s, 250000.0 / train.steps_per_s / 60.0);
@@ -227,6 +237,11 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     js["graph"] = Json::array();
     for (const auto& [n, g] : graph)
       js["graph"].push_back({{"envs", n}, {"steps_per_s", g.steps_per_s}, {"cpu_ms_per_step", cpu_json(g)}});
+    js["recording"] = {{"envs", 4},
+                       {"steps_per_s", recorded.steps_per_s},
+                       {"unrecorded_steps_per_s", oracle4},
+                       {"bag_bytes_per_episode", bytes_per_episode},
+                       {"cpu_ms_per_step", cpu_json(recorded)}};
     js["policy_graph_steps_per_s"] = policy.steps_per_s;
     js["policy_graph_cpu_ms_per_step"] = cpu_json(policy);
     js["training_steps_per_s"] = train.steps_per_s;

@@ -130,6 +130,11 @@ int main(int argc, char** argv) {
     sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
         ->check(CLI::Range(0.0, 1000.0));
   }
+  bool record = false;
+  for (CLI::App* sub : {eval, demo})
+    sub->add_flag("--record", record,
+                  "record every environment's topics as a ROS 2 bag (MCAP storage) in the run directory's bag/, "
+                  "for ros2 bag play, Foxglove or rviz2");
   eval->add_option("scenarios", scenario_names,
                    "scenario names or files, 'paper' for the paper's five tests (default), or 'generalization' for "
                    "the held-out suite: procedural test worlds, then the five tests with fresh seeds, then with the "
@@ -441,6 +446,7 @@ int main(int argc, char** argv) {
       run_settings.episodes = episodes > 0 ? episodes : scenario.episodes;
       run_settings.seed = seed.value_or(scenario.seed);
       run_settings.dir = dir_of(name, scenario.seed);
+      if (record) run_settings.record = run_settings.dir / "bag";
       if (training) {  // the learner's options in one file of the run directory
         fs::create_directories(run_settings.dir);
         learner.seed = run_settings.seed;

@@ -75,6 +75,8 @@ struct Run::Impl {
     std::optional<dds::Writer<follow_msgs::msg::EpisodeControlPubSubType>> control;
     std::optional<dds::Reader<follow_msgs::msg::NodeStatusPubSubType>> status;
     std::optional<dds::Reader<follow_msgs::msg::EpisodeMetricsPubSubType>> metrics;
+    bool recorder_heard = false;
+    std::vector<Endpoint> recorder_endpoints;  // as bag_recorder last reported them here
   };
 
   Impl(const std::vector<const scenario::Scenario*>& scenarios, const RunSettings& s)
@@ -87,6 +89,16 @@ struct Run::Impl {
     for (auto& spec : plan_nodes(scenarios, s.envs, s.dir, s.domain, s.realtime, s.plan, s.draw.pool_files)) {
       names.push_back(spec.name);
       procs.push_back({std::move(spec), nullptr});
+    }
+    if (!s.record.empty()) {
+      std::string namespaces;
+      for (int k = 0; k < s.envs; ++k) namespaces += (k ? ",/env" : "/env") + std::to_string(k);
+      NodeSpec spec;
+      spec.name = "bag_recorder";
+      spec.log = (s.dir / "logs" / "bag_recorder.log").string();
+      spec.argv = {find_executable("follow_bag", "bag_recorder"), "--out", s.record.string(), "--namespace", namespaces,
+                   "--domain", std::to_string(s.domain)};
+      recorder = Proc{std::move(spec), nullptr};
     }
     const int policy = static_cast<int>(procs.size()) - 1;
     std::vector<std::vector<int>> env_nodes;
@@ -128,6 +140,14 @@ struct Run::Impl {
   void drain_status(Env& env, int k) {
     follow_msgs::msg::NodeStatus s;
     while (env.status->take(s)) {
+      if (recorder && recorder->child && s.node() == recorder->spec.name &&
+          static_cast<pid_t>(s.pid()) == recorder->child->pid()) {
+        env.recorder_heard = true;
+        env.recorder_endpoints.clear();
+        for (const auto& e : s.endpoints())
+          env.recorder_endpoints.push_back({e.topic(), e.writer(), static_cast<int>(e.matched())});
+        continue;
+      }
       for (std::size_t i = 0; i < env.nodes.size(); ++i) {
         const Proc& p = procs[static_cast<std::size_t>(env.nodes[i])];
         if (p.spec.name != s.node() || !p.child || static_cast<pid_t>(s.pid()) != p.child->pid()) continue;
@@ -143,24 +163,31 @@ struct Run::Impl {
     for (std::size_t k = 0; k < envs.size(); ++k) drain_status(envs[k], static_cast<int>(k));
   }
 
+  // Every node process of the run: the graph's, and the recorder when there is one.
+  std::vector<const Proc*> all_procs() const {
+    std::vector<const Proc*> all;
+    for (const auto& p : procs) all.push_back(&p);
+    if (recorder) all.push_back(&*recorder);
+    return all;
+  }
   // CPU seconds each running node process has used so far, by pid.
   std::map<pid_t, double> cpu_by_pid() const {
     std::map<pid_t, double> m;
-    for (const auto& p : procs)
-      if (p.child)
-        if (auto s = cpu_seconds_of(p.child->pid())) m[p.child->pid()] = *s;
+    for (const Proc* p : all_procs())
+      if (p->child)
+        if (auto s = cpu_seconds_of(p->child->pid())) m[p->child->pid()] = *s;
     return m;
   }
   // What each kind of node used since `before` was taken (a process started since then
   // counts whole), with the orchestrator's own.
   std::map<std::string, double> cpu_since(const std::map<pid_t, double>& before, double own_before) const {
     std::map<std::string, double> by_node;
-    for (const auto& p : procs) {
-      if (!p.child) continue;
-      const auto now = cpu_seconds_of(p.child->pid());
+    for (const Proc* p : all_procs()) {
+      if (!p->child) continue;
+      const auto now = cpu_seconds_of(p->child->pid());
       if (!now) continue;
-      const auto it = before.find(p.child->pid());
-      by_node[p.spec.name] += *now - (it == before.end() ? 0.0 : it->second);
+      const auto it = before.find(p->child->pid());
+      by_node[p->spec.name] += *now - (it == before.end() ? 0.0 : it->second);
     }
     by_node["orchestrator"] = own_cpu_seconds() - own_before;
     return by_node;
@@ -171,6 +198,8 @@ struct Run::Impl {
     for (const auto& env : envs)
       for (std::size_t i = 0; i < env.nodes.size(); ++i)
         g.push_back({procs[static_cast<std::size_t>(env.nodes[i])].spec.name, env.endpoints[i]});
+    for (const auto& env : envs)
+      if (recorder) g.push_back({recorder->spec.name, env.recorder_endpoints});
     return g;
   }
 
@@ -190,7 +219,9 @@ struct Run::Impl {
                                      " (see " + p.spec.log + ")");
           if (!v.heard) missing.push_back(p.spec.name + " in " + envs[k].ns + " (no heartbeat, or its readers not connected)");
         }
+        if (recorder && !envs[k].recorder_heard) missing.push_back("bag_recorder in " + envs[k].ns + " (no heartbeat)");
       }
+      check_recorder("at start");
       if (missing.empty()) missing = unmatched_endpoints(graph());
       if (missing.empty()) break;
       if (Clock::now() > deadline) {
@@ -201,7 +232,7 @@ struct Run::Impl {
       if (node::shutdown_requested()) return;
       waiter.wait(50ms);
     }
-    for (auto& env : envs) env.control->wait_for_matched(static_cast<int>(env.nodes.size()), 30s);
+    for (auto& env : envs) env.control->wait_for_matched(static_cast<int>(env.nodes.size()) + (recorder ? 1 : 0), 30s);
   }
 
   // Carries out a decision: the abandoned episodes on record, the nodes killed if alive,
@@ -298,6 +329,15 @@ struct Run::Impl {
     }
   }
 
+  // A recorder that died takes the run down with it: a bag that silently stopped would
+  // pass for a whole one. What was recorded until then stays in its finished chunks.
+  void check_recorder(const char* when) {
+    if (!recorder || !recorder->child) return;
+    if (auto st = recorder->child->poll())
+      throw std::runtime_error("bag_recorder " + st->describe() + " " + when + ": " + last_line(recorder->spec.log) +
+                               " (see " + recorder->spec.log + ")");
+  }
+
   std::vector<std::string> exits() {
     std::vector<std::string> exited;
     for (auto& p : procs) {
@@ -364,6 +404,14 @@ struct Run::Impl {
     // The learner writes its last checkpoint as it stops: give it time.
     for (auto& p : procs)
       if (p.child) p.child->stop(p.spec.name == "policy" ? 60s : 3s);
+    // The recorder last, once every writer is gone: it drains what is in flight and
+    // finishes the bag.
+    if (recorder && recorder->child && !recorder->child->poll()) {
+      const auto st = recorder->child->stop(30s);
+      if (!st.ok())
+        std::fprintf(stderr, "orchestrator: bag_recorder %s as it stopped: %s (see %s)\n", st.describe().c_str(),
+                     last_line(recorder->spec.log).c_str(), recorder->spec.log.c_str());
+    }
   }
 
   RunSettings settings;
@@ -374,6 +422,7 @@ struct Run::Impl {
   Clock::time_point t0;
   std::vector<reward::EpisodeMetrics> done;
   std::vector<Proc> procs;
+  std::optional<Proc> recorder;  // bag_recorder, with --record: not supervised, never restarted
   std::optional<Supervisor> supervisor;
   // Destroyed in reverse: the waiter lets go of the readers' conditions, then the readers
   // and writers go, then their participant.
@@ -412,6 +461,7 @@ int Run::execute() {
   impl_ = std::make_unique<Impl>(scenarios_, settings_);
   Impl& r = *impl_;
   r.name = config.scenario;
+  if (r.recorder) r.spawn(*r.recorder);  // first: its readers are there when the writers come
   for (auto& p : r.procs) r.spawn(p);
   r.wait_for_nodes();
 
@@ -429,6 +479,7 @@ int Run::execute() {
   try {
     while (!budget_spent() && !node::shutdown_requested()) {
       r.drain_all();
+      r.check_recorder("during the run");
       const Decision d = r.supervisor->check(Clock::now(), r.exits());
       if (!d.empty()) r.carry_out(d);
       for (int k = 0; k < settings_.envs; ++k) {

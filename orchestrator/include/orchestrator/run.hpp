@@ -30,6 +30,9 @@ struct RunSettings {
   std::uint32_t first_episode = 0;  ///< a resumed training goes on counting
   double realtime = 0.0;            ///< > 0: sim_bridge steps on its own at this real-time factor
   ScenarioDraw draw;                ///< non-empty: each episode plays a scenario drawn from this pool
+  /// Non-empty: bag_recorder records every environment's topics into this bag directory,
+  /// and episodes start only once it is matched with every writer.
+  std::filesystem::path record;
 };
 
 class Run {
