@@ -178,6 +178,9 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     const std::string& file = scenario_of_env(mix, k)->file;
     std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
     if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});
+    // Watched in real time: the first environment's clock is also the global /clock, for
+    // ROS 2 tools with use_sim_time. Lockstep keeps every clock in its namespace.
+    if (realtime > 0 && k == 0) sim.push_back("--global-clock");
     const std::string pool = pool_files.empty() ? std::string() : pool_files.at(static_cast<std::size_t>(k));
     if (!pool.empty()) sim.insert(sim.end(), {"--pool", pool});
     if (policy.deploy)  // the robot as a real TIAGo shows itself: its camera and base topics

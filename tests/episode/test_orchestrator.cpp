@@ -6,6 +6,7 @@
 #include "orchestrator_fixture.hpp"
 
 #include "follow_node/env_link.hpp"
+#include "rosgraph_msgs/msg/ClockPubSubTypes.h"
 #include "orchestrator/report.hpp"
 #include "orchestrator/run_dir.hpp"
 #include "reward_monitor/episode_csv.hpp"
@@ -234,6 +235,46 @@ TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
   EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | " + std::to_string(csv.episodes.size()) + " |"),
             std::string::npos)
       << slurp(dir_ / "report.md");
+}
+
+// Watched in real time, the first environment's clock is the global /clock that rviz2 with
+// use_sim_time reads, and it advances with the episode; in lockstep nobody writes /clock.
+TEST_F(Orchestrator, RealTimeRunsPublishTheGlobalClockAndLockstepRunsDoNot) {
+  const int domain = 140 + static_cast<int>((getpid() + 7) % 80);
+  follow::dds::ParticipantOptions po;
+  po.name = "clock_listener";
+  po.domain_id = domain;
+  po.localhost_only = true;
+  follow::dds::Participant listener(po);
+  auto clock = listener.make_reader<rosgraph_msgs::msg::ClockPubSubType>("/clock", follow::dds::QosPreset::kClock);
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "1", "--realtime", "25", "--out",
+                    (dir_ / "realtime").string()},
+                   domain);
+  std::int64_t first = -1, last = -1;
+  rosgraph_msgs::msg::Clock c;
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!run.poll() && std::chrono::steady_clock::now() < deadline) {
+    clock.wait_for_data(100ms);
+    while (clock.take(c)) {
+      const std::int64_t t = follow::node::to_ns(c.clock());
+      if (first < 0) first = t;
+      last = t;
+    }
+  }
+  const auto st = run.wait_for(60s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
+  EXPECT_GE(first, 0) << "no /clock during a real-time run";
+  EXPECT_GE(last - first, 30'000'000'000LL) << "the clock should run through the 75 s episode";
+  // Lockstep: no writer on /clock at all.
+  auto lockstep = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "1", "--out",
+                         (dir_ / "lockstep").string()},
+                        domain);
+  int writers = 0;
+  while (!lockstep.poll()) {
+    writers = std::max(writers, clock.matched());
+    std::this_thread::sleep_for(20ms);
+  }
+  EXPECT_EQ(writers, 0);
 }
 
 TEST_F(Orchestrator, PlainEvalRunsTheShippedPolicyOnThePapersFiveTests) {

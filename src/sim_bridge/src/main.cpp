@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   std::string encoding = "rgb8";
   app.add_option("--encoding", encoding, "camera image encoding")->capture_default_str()->check(
       CLI::IsMember({"rgb8", "bgr8"}));
+  app.add_flag("--global-clock", options.global_clock,
+               "also publish the clock on /clock, for rviz2 and other ROS 2 tools with use_sim_time");
   std::int64_t clock_start = 0;
   app.add_option("--clock-start", clock_start,
                  "s on the clock of the first episode (a restarted sim_bridge starts past its predecessor's)")

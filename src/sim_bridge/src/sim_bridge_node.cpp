@@ -58,6 +58,9 @@ class SimBridgeNode {
         clock_(p.make_writer<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16)),
         tf_(p.make_writer<tf2_msgs::msg::TFMessagePubSubType>(topics::kTf, QosPreset::kDefault, 16)),
         contacts_(p.make_writer<follow_msgs::msg::ContactsPubSubType>(topics::kContacts, QosPreset::kDefault, 16)),
+        global_clock_(options.global_clock ? std::make_optional(p.make_writer<rosgraph_msgs::msg::ClockPubSubType>(
+                                                 std::string("/") + topics::kClock, QosPreset::kDefault, 1))
+                                           : std::nullopt),
         status_(p, "sim_bridge") {
     waiter_.add(cmd_);
     waiter_.add(control_);
@@ -229,6 +232,7 @@ class SimBridgeNode {
     rosgraph_msgs::msg::Clock c;
     c.clock(node::to_time(t));
     clock_.write(c);
+    if (global_clock_) global_clock_->write(c);
   }
 
   // The person's pose and gait stamped exactly t, paired by stamp (two topics, so they
@@ -372,6 +376,7 @@ class SimBridgeNode {
   dds::Writer<rosgraph_msgs::msg::ClockPubSubType> clock_;
   dds::Writer<tf2_msgs::msg::TFMessagePubSubType> tf_;
   dds::Writer<follow_msgs::msg::ContactsPubSubType> contacts_;
+  std::optional<dds::Writer<rosgraph_msgs::msg::ClockPubSubType>> global_clock_;  // /clock, with --global-clock
   node::StatusReporter status_;
   dds::Waiter waiter_;
   dds::Waiter person_waiter_;

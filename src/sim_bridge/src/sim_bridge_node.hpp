@@ -14,6 +14,9 @@ struct NodeOptions {
   double person_timeout = 10.0;  ///< s to wait for the person's pose of a step
   std::int64_t clock_start_ns = 0;  ///< the clock of the first episode
   bool bgr = false;  ///< publish bgr8 (as many real cameras do) instead of rgb8
+  /// Also publish the clock on the global /clock, for ROS 2 tools with use_sim_time
+  /// (rviz2) watching one environment.
+  bool global_clock = false;
 };
 
 /// Serves the environment until shutdown is requested; 0 when it stopped cleanly. A RESET
