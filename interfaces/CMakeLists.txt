@@ -23,6 +23,9 @@ set(FOLLOW_IDL_FILES
   tf2_msgs/msg/TFMessage.idl
   nav_msgs/msg/Odometry.idl
   rosgraph_msgs/msg/Clock.idl
+  rmw_dds_common/msg/Gid.idl
+  rmw_dds_common/msg/NodeEntitiesInfo.idl
+  rmw_dds_common/msg/ParticipantEntitiesInfo.idl
   follow_msgs/msg/EpisodeControl.idl
   follow_msgs/msg/StepReward.idl
   follow_msgs/msg/EpisodeMetrics.idl

@@ -6,7 +6,7 @@ find_package(follow_interfaces REQUIRED)
 include(CTest)
 
 follow_add_library(follow_dds
-  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp
+  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp src/graph_info.cpp
   PUBLIC_DEPS fastrtps)
 
 follow_generate_fastdds(TARGET follow_bench_types NO_EXPORT
@@ -18,6 +18,8 @@ follow_add_executable(follow_dds_bench
 
 follow_add_gtest(test_names SOURCES test/test_names.cpp DEPS follow_dds)
 follow_add_gtest(test_domain_qos SOURCES test/test_domain_qos.cpp DEPS follow_dds)
+follow_add_gtest(test_graph_info SOURCES test/test_graph_info.cpp
+  DEPS follow_dds follow_interfaces::follow_interfaces)
 follow_add_gtest(test_pubsub SOURCES test/test_pubsub.cpp
   DEPS follow_dds follow_interfaces::follow_interfaces TIMEOUT 120)
 

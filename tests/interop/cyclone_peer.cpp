@@ -2,7 +2,7 @@
 // rmw_cyclonedds would: types compiled by idlc from the same ROS-style IDL, registered
 // under ROS's DDS type names, on rt/ topics with ROS QoS.
 //
-//   cyclone_peer --mode receive|publish|list|camera --domain D [--timeout S]
+//   cyclone_peer --mode receive|publish|list|camera|nodes --domain D [--timeout S]
 //
 // receive: takes one sample of each message our side publishes, checks every field
 //          against interop_values.hpp, prints one line per topic; exit 0 when all match.
@@ -10,6 +10,9 @@
 // list:    prints the topics it discovers as `ros2 topic list -t` shows them.
 // camera:  a camera driver: sensor_msgs/Image 320x240 bgr8 on rt/interop_camera/image_raw,
 //          best effort, every 100 ms with advancing stamps, until the timeout.
+// nodes:   reads ros_discovery_info as `ros2 node list` does (Humble's Gid layout) and
+//          prints each participant's nodes with their reader and writer counts, and each
+//          discovered participant's GUID and user data.
 #include <dds/dds.h>
 
 #include <chrono>
@@ -17,15 +20,18 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "geometry_msgs/msg/PoseStamped.h"
 #include "geometry_msgs/msg/Twist.h"
 #include "interop_values.hpp"
 #include "nav_msgs/msg/Odometry.h"
+#include "rmw_dds_common/msg/ParticipantEntitiesInfo.h"
 #include "rosgraph_msgs/msg/Clock.h"
 #include "sensor_msgs/msg/Image.h"
 #include "tf2_msgs/msg/TFMessage.h"
@@ -80,7 +86,7 @@ struct Endpoint {
 };
 
 void make_endpoint(Endpoint& e, dds_entity_t participant, const dds_topic_descriptor_t& base,
-                   const char* dds_topic, bool reliable, int depth, bool writer) {
+                   const char* dds_topic, bool reliable, int depth, bool writer, bool transient_local = false) {
   e.descriptor = ros_descriptor(base, e.type_name);
   e.topic = dds_create_topic(participant, e.descriptor.get(), dds_topic, nullptr, nullptr);
   if (e.topic < 0) {
@@ -89,7 +95,7 @@ void make_endpoint(Endpoint& e, dds_entity_t participant, const dds_topic_descri
   }
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT, DDS_SECS(1));
-  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  dds_qset_durability(qos, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, depth);
   e.entity = writer ? dds_create_writer(participant, e.topic, qos, nullptr)
                     : dds_create_reader(participant, e.topic, qos, nullptr);
@@ -279,6 +285,64 @@ int list(dds_entity_t participant, double duration_s) {
   return 0;
 }
 
+std::string hex(const std::uint8_t* p, std::size_t n) {
+  std::string out;
+  char b[3];
+  for (std::size_t i = 0; i < n; ++i) {
+    std::snprintf(b, sizeof b, "%02x", p[i]);
+    out += b;
+  }
+  return out;
+}
+
+int nodes(dds_entity_t participant, double duration_s) {
+  Endpoint info;
+  make_endpoint(info, participant, rmw_dds_common_msg_ParticipantEntitiesInfo_desc, "rt/ros_discovery_info", true, 64,
+                false, true);
+  const dds_entity_t parts = dds_create_reader(participant, DDS_BUILTIN_TOPIC_DCPSPARTICIPANT, nullptr, nullptr);
+  std::map<std::string, std::vector<std::string>> latest;  // participant GID -> its nodes' lines
+  std::set<std::string> participants;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(duration_s);
+  while (Clock::now() < deadline) {
+    void* samples[16] = {nullptr};
+    dds_sample_info_t si[16];
+    dds_return_t n = dds_take(info.entity, samples, si, 16, 16);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!si[i].valid_data) continue;
+      const auto* m = static_cast<const rmw_dds_common_msg_ParticipantEntitiesInfo*>(samples[i]);
+      std::vector<std::string> lines;
+      for (std::uint32_t k = 0; k < m->node_entities_info_seq._length; ++k) {
+        const auto& e = m->node_entities_info_seq._buffer[k];
+        const std::string ns = e.node_namespace;
+        lines.push_back("NODE " + (ns == "/" ? "" : ns) + "/" + e.node_name + " readers " +
+                        std::to_string(e.reader_gid_seq._length) + " writers " + std::to_string(e.writer_gid_seq._length) +
+                        " participant " + hex(m->gid.data, 16) + " padding " + hex(m->gid.data + 16, 8));
+      }
+      latest[hex(m->gid.data, 16)] = lines;
+    }
+    if (n > 0) dds_return_loan(info.entity, samples, n);
+    n = dds_take(parts, samples, si, 16, 16);
+    for (dds_return_t i = 0; i < n; ++i) {
+      if (!si[i].valid_data) continue;
+      const auto* p = static_cast<const dds_builtintopic_participant_t*>(samples[i]);
+      void* data = nullptr;
+      size_t size = 0;
+      std::string user;
+      if (dds_qget_userdata(p->qos, &data, &size) && data != nullptr) {
+        user.assign(static_cast<const char*>(data), size);
+        dds_free(data);
+      }
+      participants.insert("PARTICIPANT " + hex(p->key.v, 16) + " userdata " + user);
+    }
+    if (n > 0) dds_return_loan(parts, samples, n);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (const auto& p : participants) std::printf("%s\n", p.c_str());
+  for (const auto& [gid, lines] : latest)
+    for (const auto& l : lines) std::printf("%s\n", l.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -292,7 +356,7 @@ int main(int argc, char** argv) {
     else if (f == "--timeout") timeout_s = std::atof(argv[i + 1]);
   }
   if (mode.empty() || domain < 0 || domain > 232 || !(timeout_s > 0)) {
-    std::fprintf(stderr, "usage: cyclone_peer --mode receive|publish|list|camera --domain D [--timeout S]\n");
+    std::fprintf(stderr, "usage: cyclone_peer --mode receive|publish|list|camera|nodes --domain D [--timeout S]\n");
     return 2;
   }
   const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(domain), interop::kCycloneConfig);
@@ -310,6 +374,7 @@ int main(int argc, char** argv) {
   else if (mode == "publish") rc = publish(participant, timeout_s);
   else if (mode == "list") rc = list(participant, timeout_s);
   else if (mode == "camera") rc = camera(participant, timeout_s);
+  else if (mode == "nodes") rc = nodes(participant, timeout_s);
   else std::fprintf(stderr, "cyclone_peer: unknown mode '%s'\n", mode.c_str());
   std::fflush(stdout);
   dds_delete(dom);

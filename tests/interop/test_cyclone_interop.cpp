@@ -179,4 +179,41 @@ TEST(CycloneInterop, PeerListsOurTopicsAsRos2TopicListWould) {
   std::printf("%s", out.c_str());
 }
 
+TEST(CycloneInterop, PeerListsOurNodesFromRosDiscoveryInfoAsRos2NodeListWould) {
+  const int domain = test_domain(3);
+  follow::dds::ParticipantOptions a = options(domain);
+  a.name = "sim_bridge";
+  a.ros_namespace = "/env0";
+  Participant sim(a);
+  auto odom_w = sim.make_writer<nav_msgs::msg::OdometryPubSubType>("odom", QosPreset::kDefault);
+  auto image_w = sim.make_writer<sensor_msgs::msg::ImagePubSubType>("camera/image_raw", QosPreset::kDefault);
+  auto cmd_r = sim.make_reader<geometry_msgs::msg::TwistPubSubType>("cmd_vel", QosPreset::kDefault);
+  follow::dds::ParticipantOptions b = options(domain);
+  b.name = "policy";
+  b.ros_namespace = "/";
+  Participant policy(b);
+  auto cmd_w = policy.make_writer<geometry_msgs::msg::TwistPubSubType>("/env0/cmd_vel", QosPreset::kDefault);
+  // The peer joins after the announcements: transient local hands it the latest of each.
+  auto peer = spawn_peer("nodes", domain, 4.0);
+  const auto status = peer.wait_for(30s);
+  const std::string out = peer.read_output(2s);
+  ASSERT_TRUE(status && status->ok()) << out;
+  auto guid_hex = [](Participant& p) {
+    const auto g = p.native()->guid();
+    std::string s;
+    char c[3];
+    for (auto v : g.guidPrefix.value) std::snprintf(c, sizeof c, "%02x", v), s += c;
+    for (auto v : g.entityId.value) std::snprintf(c, sizeof c, "%02x", v), s += c;
+    return s;
+  };
+  for (const std::string& line : {"NODE /env0/sim_bridge readers 1 writers 2 participant " + guid_hex(sim) +
+                                     " padding 0000000000000000",
+                                 "NODE /policy readers 0 writers 1 participant " + guid_hex(policy) +
+                                     " padding 0000000000000000",
+                                 "PARTICIPANT " + guid_hex(sim) + " userdata enclave=/;",
+                                 "PARTICIPANT " + guid_hex(policy) + " userdata enclave=/;"})
+    EXPECT_NE(out.find(line + "\n"), std::string::npos) << "missing '" << line << "' in:\n" << out;
+  std::printf("%s", out.c_str());
+}
+
 }  // namespace

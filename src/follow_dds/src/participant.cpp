@@ -1,5 +1,7 @@
 #include "follow_dds/participant.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <thread>
 
@@ -11,7 +13,9 @@
 #include <fastrtps/utils/IPLocator.h>
 
 #include "follow_dds/domain.hpp"
+#include "follow_dds/graph_info.hpp"
 #include "follow_dds/names.hpp"
+#include "follow_dds/raw.hpp"
 
 namespace follow::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -54,6 +58,9 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(options.name);
+  // As rmw does: the security enclave in the user data ("/" without SROS2).
+  const std::string enclave = "enclave=/;";
+  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
   // A killed peer is forgotten after its lease: 5 s, not Fast DDS's 20, so a supervisor
   // that restarts a node waits no longer than that for the survivors to drop the dead one.
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
@@ -116,6 +123,48 @@ Participant::Participant(const ParticipantOptions& options)
     factory->delete_participant(participant_);
     throw DdsError("could not create publisher/subscriber of participant '" + options.name + "'");
   }
+  if (options.ros_graph) {
+    try {
+      node_name_ = options.name;
+      if (node_name_.empty() || std::isdigit(static_cast<unsigned char>(node_name_.front())) ||
+          node_name_.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+              std::string::npos)
+        throw InvalidName("node name '" + node_name_ + "': letters, digits and '_', not starting with a digit");
+      const char* distro = std::getenv("ROS_DISTRO");
+      gid_size_ = gid_size_for_distro(distro ? distro : "");
+      graph_publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+      auto* topic = topic_for(std::string("/") + kRosDiscoveryTopic,
+                              fdds::TypeSupport(new RawType(kParticipantEntitiesInfoType, 64 * 1024)));
+      fdds::DataWriterQos qos = writer_qos(QosPreset::kLatched, 1);
+      graph_writer_ = graph_publisher_ ? graph_publisher_->create_datawriter(topic, qos) : nullptr;
+      if (graph_writer_ == nullptr) throw DdsError("could not create the ros_discovery_info writer");
+      announce();
+    } catch (...) {
+      participant_->delete_contained_entities();
+      factory->delete_participant(participant_);
+      participant_ = nullptr;
+      throw;
+    }
+  }
+}
+
+void Participant::announce() {
+  if (graph_writer_ == nullptr) return;
+  auto guid_of = [](const eprosima::fastrtps::rtps::GUID_t& g) {
+    Guid out{};
+    std::copy(g.guidPrefix.value, g.guidPrefix.value + 12, out.begin());
+    std::copy(g.entityId.value, g.entityId.value + 4, out.begin() + 12);
+    return out;
+  };
+  NodeEntities node{namespace_, node_name_, {}, {}};
+  std::vector<fdds::DataWriter*> writers;
+  publisher_->get_datawriters(writers);
+  for (const fdds::DataWriter* w : writers) node.writers.push_back(guid_of(w->guid()));
+  std::vector<fdds::DataReader*> readers;
+  subscriber_->get_datareaders(readers);
+  for (const fdds::DataReader* r : readers) node.readers.push_back(guid_of(r->guid()));
+  RawSample sample{participant_entities_info_cdr(guid_of(participant_->guid()), {node}, gid_size_)};
+  graph_writer_->write(&sample);
 }
 
 Participant::~Participant() {

@@ -59,6 +59,9 @@ struct ParticipantOptions {
   /// Topic remappings, as ROS 2's `-r FROM:=TO`: a topic whose fully qualified name is a
   /// key goes to its value instead (both fully qualified; see parse_remap).
   std::map<std::string, std::string> remaps;
+  /// Announce this participant as one ROS 2 node, `name` in `ros_namespace`, with its
+  /// readers and writers on `ros_discovery_info`, for `ros2 node list` (graph_info.hpp).
+  bool ros_graph = true;
 };
 
 /// "FROM:=TO" into a remapping of fully qualified names, relative names resolved under
@@ -226,6 +229,7 @@ class Participant {
     auto* topic = topic_for(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     auto* writer = publisher_->create_datawriter(topic, qos);
     if (writer == nullptr) throw DdsError(creation_failure("writer", topic, qos_label));
+    announce();
     return Writer<PubSubType>(publisher_, writer, topic->get_name(), topic->get_type_name());
   }
 
@@ -241,6 +245,7 @@ class Participant {
     auto* topic = topic_for(name, eprosima::fastdds::dds::TypeSupport(new PubSubType()));
     auto* reader = subscriber_->create_datareader(topic, qos);
     if (reader == nullptr) throw DdsError(creation_failure("reader", topic, qos_label));
+    announce();
     return Reader<PubSubType>(subscriber_, reader, topic->get_name(), topic->get_type_name());
   }
 
@@ -249,6 +254,8 @@ class Participant {
                                            eprosima::fastdds::dds::TypeSupport type);
   static std::string creation_failure(const char* what, const eprosima::fastdds::dds::Topic* topic,
                                       const char* qos_label);
+  /// Publishes this participant's node and its readers and writers on ros_discovery_info.
+  void announce();
 
   int domain_id_ = 0;
   std::string namespace_;
@@ -257,6 +264,10 @@ class Participant {
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::map<std::string, eprosima::fastdds::dds::Topic*, std::less<>> topics_;
+  std::string node_name_;
+  std::size_t gid_size_ = 24;
+  eprosima::fastdds::dds::Publisher* graph_publisher_ = nullptr;  // its own: endpoints() leaves it out
+  eprosima::fastdds::dds::DataWriter* graph_writer_ = nullptr;
 };
 
 }  // namespace follow::dds

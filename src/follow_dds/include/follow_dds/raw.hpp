@@ -16,15 +16,14 @@ struct RawSample {
   std::vector<std::uint8_t> bytes;  ///< encapsulation header, then the CDR body
 };
 
-template <class PubSubType>
-class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
+/// Serialized samples of the type named `name`, at most `max_size` bytes each.
+class RawType : public eprosima::fastdds::dds::TopicDataType {
  public:
   using type = RawSample;
 
-  RawPubSubType() {
-    PubSubType typed;
-    setName(typed.getName());
-    m_typeSize = typed.m_typeSize;
+  RawType(const char* name, std::uint32_t max_size) {
+    setName(name);
+    m_typeSize = max_size;
     m_isGetKeyDefined = false;
   }
 
@@ -47,6 +46,13 @@ class RawPubSubType : public eprosima::fastdds::dds::TopicDataType {
   void* createData() override { return new RawSample(); }
   void deleteData(void* data) override { delete static_cast<RawSample*>(data); }
   bool getKey(void*, eprosima::fastrtps::rtps::InstanceHandle_t*, bool) override { return false; }
+};
+
+/// Serialized samples of the generated type `PubSubType`: its name and its size bound.
+template <class PubSubType>
+class RawPubSubType : public RawType {
+ public:
+  RawPubSubType() : RawType(PubSubType().getName(), PubSubType().m_typeSize) {}
 };
 
 }  // namespace follow::dds
