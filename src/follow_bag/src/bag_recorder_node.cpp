@@ -106,7 +106,7 @@ class Recorder {
     auto reader = std::make_shared<dds::Reader<Raw>>(
         participant_.make_reader<Raw>(name, dds::QosPreset::kDefault, depth));
     waiter_.add(*reader);
-    const std::string ros_type = bag::ros_type_of_dds(reader->type_name());
+    const std::string ros_type = dds::dds_to_ros_type(reader->type_name()).value_or(reader->type_name());
     Source s;
     s.topic = bag_.add_topic(name, ros_type, {true, false});
     s.env = env;

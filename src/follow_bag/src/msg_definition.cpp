@@ -395,17 +395,4 @@ bool MessageDefinitions::starts_with_stamp(const std::string& ros_name) const {
          t.fields.front().type.find('[') == std::string::npos;
 }
 
-std::string ros_type_of_dds(const std::string& dds_type) {
-  const std::string marker = "::dds_::";
-  const std::size_t m = dds_type.find(marker);
-  if (m == std::string::npos || dds_type.empty() || dds_type.back() != '_') return dds_type;
-  const std::size_t a = dds_type.find("::");
-  if (a >= m) return dds_type;
-  std::string pkg = dds_type.substr(0, a);
-  std::string sub = dds_type.substr(a + 2, m - a - 2);
-  std::string name = dds_type.substr(m + marker.size());
-  name.pop_back();
-  return pkg + "/" + sub + "/" + name;
-}
-
 }  // namespace follow::bag

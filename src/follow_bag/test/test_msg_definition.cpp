@@ -51,11 +51,6 @@ TEST(MsgDefinition, StampedTypesAreKnownFromTheirFirstMember) {
   EXPECT_THROW(d.type("sensor_msgs/msg/PointCloud2"), std::out_of_range);
 }
 
-TEST(MsgDefinition, DdsTypeNamesMapToRosNames) {
-  EXPECT_EQ(follow::bag::ros_type_of_dds("sensor_msgs::msg::dds_::Image_"), "sensor_msgs/msg/Image");
-  EXPECT_EQ(follow::bag::ros_type_of_dds("Probe"), "Probe");
-}
-
 TEST(MsgDefinition, IdlOutsideTheSubsetIsRefusedNamingFileAndLine) {
   auto error_of = [](const std::map<std::string, std::string>& files) {
     try {

@@ -52,8 +52,4 @@ class MessageDefinitions {
   std::map<std::string, MsgType> types_;
 };
 
-/// "sensor_msgs::msg::dds_::Image_" (the DDS type name) to "sensor_msgs/msg/Image";
-/// the name itself when it is not of that form.
-std::string ros_type_of_dds(const std::string& dds_type);
-
 }  // namespace follow::bag
