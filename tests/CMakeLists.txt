@@ -5,6 +5,7 @@ find_package(follow_interfaces REQUIRED)
 find_package(follow_dds REQUIRED)
 find_package(follow_node REQUIRED)
 include(CTest)
+include_directories(${CMAKE_CURRENT_SOURCE_DIR})  # common/ helpers for every test here
 
 # follow_find_node(VAR package): the package, and in VAR its installed executable of the
 # same name, which the process tests spawn.

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <string>
 
+#include "common/files.hpp"
 #include "follow_dds/process.hpp"
 #include "reward_monitor/episode_csv.hpp"
 
@@ -21,12 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using follow::testing::slurp;
 
 // The first integer after "KEY": at or after `from`.
 long number_after(const std::string& s, const std::string& key, std::size_t from = 0) {

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "common/files.hpp"
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
 #include "follow_dds/topics.hpp"
@@ -25,13 +26,6 @@ namespace follow::testing {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-inline std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Children of `parent` whose command name is `comm`.
 inline std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {

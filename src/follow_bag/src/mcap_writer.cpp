@@ -45,6 +45,15 @@ struct Out {
     u32(static_cast<std::uint32_t>(s.size()));
     bytes(s.data(), s.size());
   }
+  void id_map(const std::map<std::uint16_t, std::uint64_t>& m) {  // Map<uint16, uint64>
+    Out inner;
+    for (const auto& [k, v] : m) {
+      inner.u16(k);
+      inner.u64(v);
+    }
+    u32(static_cast<std::uint32_t>(inner.b.size()));
+    bytes(inner.b.data(), inner.b.size());
+  }
   void string_map(const std::map<std::string, std::string>& m) {
     Out inner;
     for (const auto& [k, v] : m) {
@@ -239,13 +248,7 @@ void McapWriter::close() {
     s.u32(stats_.chunks);
     s.u64(stats_.start_time);
     s.u64(stats_.end_time);
-    Out counts;
-    for (const auto& [channel, n] : stats_.per_channel) {
-      counts.u16(channel);
-      counts.u64(n);
-    }
-    s.u32(static_cast<std::uint32_t>(counts.b.size()));
-    s.bytes(counts.b.data(), counts.b.size());
+    s.id_map(stats_.per_channel);
     group(kStatistics, {record(kStatistics, s)});
   }
   std::vector<std::vector<std::uint8_t>> indexes;
@@ -255,13 +258,7 @@ void McapWriter::close() {
     r.u64(ci.end);
     r.u64(ci.offset);
     r.u64(ci.length);
-    Out offsets;
-    for (const auto& [channel, at] : ci.index_offsets) {
-      offsets.u16(channel);
-      offsets.u64(at);
-    }
-    r.u32(static_cast<std::uint32_t>(offsets.b.size()));
-    r.bytes(offsets.b.data(), offsets.b.size());
+    r.id_map(ci.index_offsets);
     r.u64(ci.index_length);
     r.str("");
     r.u64(ci.size);  // compressed size: stored as is
