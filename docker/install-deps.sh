@@ -21,8 +21,8 @@ packages=(
   # simulation, rendering, learning
   libeigen3-dev libbullet-dev liburdfdom-dev libsdformat-dev
   libosmesa6-dev libopencv-dev libtorch-dev libopenblas0-openmp
-  # recording: the CRC-32 of MCAP files
-  zlib1g-dev
+  # recording: the CRC-32 of MCAP files; DDS-Security: keystores and their checks
+  zlib1g-dev libssl-dev openssl
 )
 # Node.js and npm: the bag test reads our MCAP files with npm's @mcap/core. Debian's
 # packages unless the machine has them already (a Node.js from elsewhere ships its own npm,

@@ -87,6 +87,12 @@ if(BUILD_TESTING)
     DEPS follow_dds::follow_dds reward_monitor::reward_monitor_core
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" BAG_CHECK_DIR="${bag_check_dir}"
     TIMEOUT 300)
+  # A whole run under DDS-Security, a participant without credentials beside it.
+  follow_add_gtest(test_secure_run
+    SOURCES security/test_secure_run.cpp
+    DEPS follow_dds::follow_dds follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
+    TIMEOUT 240)
   follow_add_gtest(test_training
     SOURCES episode/test_training.cpp
     DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "follow_dds/process.hpp"
+#include "follow_dds/security.hpp"
 #include "orchestrator/launch.hpp"
 #include "orchestrator/run_dir.hpp"
 
@@ -26,9 +27,11 @@ using namespace std::chrono_literals;
 namespace {
 
 // Runs a benchmark tool, its standard output captured; throws on failure naming it.
-std::string run_tool(const std::vector<std::string>& argv, std::chrono::seconds limit) {
+std::string run_tool(const std::vector<std::string>& argv, std::chrono::seconds limit,
+                     const std::vector<std::string>& env = {}) {
   proc::SpawnOptions o;
   o.capture_stdout = true;
+  o.env = env;
   proc::Child c(argv, o);
   const std::string out = c.read_output(limit);
   const auto st = c.wait_for(limit);
@@ -57,11 +60,11 @@ const Json& dds_result(const Json& dds, const std::string& label, std::size_t by
 }
 
 // An orchestrator run of `args` into `dir` (emptied first): its environment steps per second.
-double run_steps_per_second(const fs::path& dir, std::vector<std::string> args) {
+double run_steps_per_second(const fs::path& dir, std::vector<std::string> args, const std::vector<std::string>& env) {
   fs::remove_all(dir);
   args.insert(args.begin(), find_executable("orchestrator", "orchestrator"));
   args.insert(args.end(), {"--out", dir.string()});
-  run_tool(args, std::chrono::seconds(600));
+  run_tool(args, std::chrono::seconds(600), env);
   return read_steps_per_second(dir);
 }
 
@@ -77,9 +80,9 @@ struct GraphRun {
   double environment_cpu() const { return cpu("all") - cpu("policy"); }
 };
 
-GraphRun graph_run(const fs::path& dir, const std::vector<std::string>& args) {
+GraphRun graph_run(const fs::path& dir, const std::vector<std::string>& args, const std::vector<std::string>& env = {}) {
   GraphRun g;
-  g.steps_per_s = run_steps_per_second(dir, args);
+  g.steps_per_s = run_steps_per_second(dir, args, env);
   g.cpu_ms = read_cpu_ms_per_step(dir);
   return g;
 }
@@ -142,6 +145,19 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     std::uintmax_t bag_bytes = 0;
     for (const auto& f : fs::directory_iterator(recorded_dir / "bag")) bag_bytes += fs::file_size(f.path());
     const double bytes_per_episode = static_cast<double>(bag_bytes) / episodes;
+    // DDS-Security's cost: one environment with every participant secured (a keystore of
+    // its own), beside the same run unsecured. One: with more, Fast DDS 2.9's handshakes
+    // fail under the start-up load (docs/ros2.md).
+    std::fprintf(stderr, "bench: 1 environment through DDS, oracle, %d episodes, DDS-Security off, then on...\n", episodes);
+    const fs::path keystore = out / "keystore";
+    fs::remove_all(keystore);
+    follow::dds::create_keystore(keystore);
+    const std::vector<std::string> one = {"eval", "test_base_square", "--policy", "oracle", "--episodes",
+                                          std::to_string(episodes), "--envs", "1"};
+    const GraphRun unsecured = graph_run(out / "envs1-unsecured", one);
+    const GraphRun secured = graph_run(out / "envs1-secure", one,
+                                       {"ROS_SECURITY_ENABLE=true", "ROS_SECURITY_STRATEGY=Enforce",
+                                        "ROS_SECURITY_KEYSTORE=" + fs::absolute(keystore).string()});
     // The learned policy through the graph, and training: the learner and 8 environments
     // sharing the machine's cores, with the update beside the acting and synchronous.
     std::fprintf(stderr, "bench: the shipped policy through DDS, 4 env(s), %d episodes...\n", episodes);
@@ -206,6 +222,8 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
                   n, g.steps_per_s, in_process / g.steps_per_s, g.steps_per_s / 4.6);
     std::printf("| environment steps/s through the DDS graph, oracle, 4 env(s), recorded (--record) / not | %.0f / %.0f (%.2fx), %.1f MB of bag an episode |\n",
                 recorded.steps_per_s, oracle4, recorded.steps_per_s / oracle4, bytes_per_episode / 1e6);
+    std::printf("| environment steps/s through the DDS graph, oracle, 1 env, DDS-Security on / off | %.0f / %.0f (%.2fx) |\n",
+                secured.steps_per_s, unsecured.steps_per_s, secured.steps_per_s / unsecured.steps_per_s);
     std::printf("| environment steps/s through the DDS graph, the shipped policy, 4 env(s) | %.0f |\n", policy.steps_per_s);
     std::printf("| training steps/s through the DDS graph, A2C, 8 env(s), update beside the acting (--overlap-update) | %.0f (%.0f min for 250k steps) |\n",
                 train.steps_per_s, 250000.0 / train.steps_per_s / 60.0);
@@ -242,6 +260,10 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
                        {"unrecorded_steps_per_s", oracle4},
                        {"bag_bytes_per_episode", bytes_per_episode},
                        {"cpu_ms_per_step", cpu_json(recorded)}};
+    js["security"] = {{"envs", 1},
+                      {"steps_per_s", secured.steps_per_s},
+                      {"unsecured_steps_per_s", unsecured.steps_per_s},
+                      {"cpu_ms_per_step", cpu_json(secured)}};
     js["policy_graph_steps_per_s"] = policy.steps_per_s;
     js["policy_graph_cpu_ms_per_step"] = cpu_json(policy);
     js["training_steps_per_s"] = train.steps_per_s;

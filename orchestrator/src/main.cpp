@@ -22,6 +22,7 @@
 #include <stdexcept>
 
 #include "a2c_agent/config.hpp"
+#include "follow_dds/security.hpp"
 #include "follow_node/env_link.hpp"
 #include "follow_node/shutdown.hpp"
 #include "follow_scenario/pool.hpp"
@@ -216,6 +217,19 @@ int main(int argc, char** argv) {
   deploy_check->add_option("--camera", camera_size, "the simulated camera's image, WxH (at most 640x480)")
       ->capture_default_str();
   deploy_check->add_option("--deploy-flags", deploy_flags, "more follow_deploy flags, in one string (e.g. \"--lost-steps 0\")");
+  auto* keystore = app.add_subcommand("keystore", "DDS-Security keystores in SROS2's layout");
+  keystore->require_subcommand(1);
+  auto* keystore_create = keystore->add_subcommand("create", "a new keystore: its CA, governance and enclaves");
+  std::string keystore_dir;
+  follow::dds::KeystoreOptions keystore_options;
+  keystore_create->add_option("dir", keystore_dir, "the keystore directory to create (new or empty)")->required();
+  keystore_create->add_option("--enclave", keystore_options.enclaves,
+                              "an enclave to create, as ROS_SECURITY_ENCLAVE_OVERRIDE names it (repeat it; default: /, "
+                              "the one every node uses unless told otherwise)")
+      ->take_all();
+  keystore_create->add_option("--days", keystore_options.days, "days the certificates and permissions are valid")
+      ->capture_default_str()
+      ->check(CLI::Range(1.0, 36500.0));
   auto* report = app.add_subcommand("report", "rebuild summary.json and report.md of a run directory");
   std::vector<std::string> report_dirs;
   report->add_option("run_dir", report_dirs,
@@ -265,6 +279,16 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*report) return report_dirs_command(report_dirs, compare_out);
+    if (*keystore) {
+      follow::dds::create_keystore(keystore_dir, keystore_options);
+      for (const auto& e : keystore_options.enclaves) follow::dds::check_enclave(keystore_dir, e);
+      std::printf("keystore %s: enclave(s)", keystore_dir.c_str());
+      for (const auto& e : keystore_options.enclaves) std::printf(" %s", e.c_str());
+      std::printf(" (valid %.0f days); run with\n  export ROS_SECURITY_ENABLE=true ROS_SECURITY_STRATEGY=Enforce "
+                  "ROS_SECURITY_KEYSTORE=%s\n",
+                  keystore_options.days, fs::absolute(keystore_dir).c_str());
+      return 0;
+    }
     if (*deploy_check) {
       const auto s = sc::load_scenario(sc::resolve_scenario(deploy_scenario));
       o::DeployCheckSettings d;

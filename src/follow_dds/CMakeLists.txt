@@ -2,12 +2,14 @@ cmake_minimum_required(VERSION 3.22)
 project(follow_dds CXX)
 find_package(follow_cmake REQUIRED)
 find_package(fastrtps REQUIRED)
+find_package(OpenSSL REQUIRED)
 find_package(follow_interfaces REQUIRED)
 include(CTest)
 
 follow_add_library(follow_dds
-  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp src/graph_info.cpp
-  PUBLIC_DEPS fastrtps)
+  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp src/graph_info.cpp src/security.cpp
+  PUBLIC_DEPS fastrtps
+  PRIVATE_DEPS OpenSSL::Crypto)
 
 follow_generate_fastdds(TARGET follow_bench_types NO_EXPORT
   IDL_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/bench/idl"
@@ -18,6 +20,8 @@ follow_add_executable(follow_dds_bench
 
 follow_add_gtest(test_names SOURCES test/test_names.cpp DEPS follow_dds)
 follow_add_gtest(test_domain_qos SOURCES test/test_domain_qos.cpp DEPS follow_dds)
+follow_add_gtest(test_security SOURCES test/test_security.cpp
+  DEPS follow_dds follow_interfaces::follow_interfaces TIMEOUT 120)
 follow_add_gtest(test_graph_info SOURCES test/test_graph_info.cpp
   DEPS follow_dds follow_interfaces::follow_interfaces)
 follow_add_gtest(test_pubsub SOURCES test/test_pubsub.cpp

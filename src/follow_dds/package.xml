@@ -9,6 +9,8 @@
   <build_depend>follow_cmake</build_depend>
   <depend>follow_interfaces</depend>
   <depend>fastrtps</depend>
+  <depend>libssl-dev</depend>
+  <test_depend>openssl</test_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

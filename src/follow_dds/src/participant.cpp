@@ -16,6 +16,7 @@
 #include "follow_dds/graph_info.hpp"
 #include "follow_dds/names.hpp"
 #include "follow_dds/raw.hpp"
+#include "follow_dds/security.hpp"
 
 namespace follow::dds {
 namespace fdds = eprosima::fastdds::dds;
@@ -54,10 +55,13 @@ rtps::Locator_t udp_locator(const char* address, std::uint32_t port) {
   return locator;
 }
 
-fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id) {
+fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, int domain_id,
+                                           const std::optional<SecurityFiles>& security) {
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos = factory->get_default_participant_qos();
   qos.name(options.name);
+  if (security)
+    for (const auto& [name, value] : security->properties()) qos.properties().properties().emplace_back(name, value);
   // As rmw does: the security enclave in the user data ("/" without SROS2).
   const std::string enclave = "enclave=/;";
   qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(enclave.begin(), enclave.end()));
@@ -76,7 +80,10 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
   udp->maxInitialPeersRange = options.max_local_participants;
   if (local) udp->interfaceWhiteList.emplace_back("127.0.0.1");
   qos.transport().use_builtin_transports = false;
-  if (options.transport == TransportProfile::kDefault) {
+  // Secured participants talk UDP alone: with shared memory beside it, Fast DDS 2.9 left
+  // some pairs of secured participants unauthenticated for good when many started at once
+  // (4 of 14 processes never matched; over UDP alone, 16 of 16 did).
+  if (options.transport == TransportProfile::kDefault && !security) {
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(options.shm_segment_bytes);
     shm->max_message_size(options.shm_segment_bytes / 2);
@@ -112,10 +119,12 @@ Participant::Participant(const ParticipantOptions& options)
     validate_ros_name(to, "remapping target");
   }
   auto* factory = fdds::DomainParticipantFactory::get_instance();
-  participant_ = factory->create_participant(domain_id_, participant_qos(options, domain_id_));
+  const auto security =
+      options.security_from_environment ? security_from_environment(options.name) : std::optional<SecurityFiles>();
+  participant_ = factory->create_participant(domain_id_, participant_qos(options, domain_id_, security));
   if (participant_ == nullptr)
     throw DdsError("could not create DDS participant '" + options.name + "' in domain " +
-                   std::to_string(domain_id_));
+                   std::to_string(domain_id_) + (security ? " with DDS-Security (see Fast DDS's log above)" : ""));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (publisher_ == nullptr || subscriber_ == nullptr) {

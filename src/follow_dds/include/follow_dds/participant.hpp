@@ -62,6 +62,8 @@ struct ParticipantOptions {
   /// Announce this participant as one ROS 2 node, `name` in `ros_namespace`, with its
   /// readers and writers on `ros_discovery_info`, for `ros2 node list` (graph_info.hpp).
   bool ros_graph = true;
+  /// DDS-Security as the ROS_SECURITY_* variables ask (security.hpp); false: never.
+  bool security_from_environment = true;
 };
 
 /// "FROM:=TO" into a remapping of fully qualified names, relative names resolved under
