@@ -13,6 +13,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs objdetect)
 find_package(follow_scenarios REQUIRED)
+find_package(follow_bag REQUIRED)
 include(CTest)
 
 # The pure tier: reports, the graph check, the sequencer and supervisor (time handed in),
@@ -21,6 +22,12 @@ follow_add_library(orchestrator_core
   SOURCES src/report.cpp src/graph.cpp src/sequencer.cpp src/supervisor.cpp src/run_dir.cpp src/recipes.cpp
   PUBLIC_DEPS reward_monitor::reward_monitor_core follow_episode::follow_episode
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
+
+# The episodes of a recorded bag, for replay.
+follow_add_library(orchestrator_bag
+  SOURCES src/bag_episodes.cpp
+  PUBLIC_DEPS follow_episode::follow_episode
+  PRIVATE_DEPS follow_bag::follow_bag follow_interfaces::follow_interfaces)
 
 # Plots of a run, drawn with OpenCV.
 follow_add_library(orchestrator_plots
@@ -43,7 +50,7 @@ follow_add_executable(follow_scenarios
 # and processes only), summaries and bench write what runs leave behind.
 follow_add_executable(orchestrator
   SOURCES src/main.cpp src/launch.cpp src/run.cpp src/summaries.cpp src/bench.cpp src/deploy_check.cpp
-  DEPS orchestrator_core orchestrator_plots orchestrator_procedural follow_node::follow_node sim_bridge::sim_bridge_core
+  DEPS orchestrator_core orchestrator_plots orchestrator_procedural orchestrator_bag follow_node::follow_node sim_bridge::sim_bridge_core
        a2c_agent::a2c_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 

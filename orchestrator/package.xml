@@ -18,9 +18,9 @@
   <depend>cli11</depend>
   <depend>nlohmann-json3-dev</depend>
   <depend>follow_scenarios</depend>
+  <depend>follow_bag</depend>
   <depend>libopencv-dev</depend>
   <exec_depend>follow_deploy</exec_depend>
-  <exec_depend>follow_bag</exec_depend>
   <test_depend>gtest</test_depend>
   <export>
     <build_type>cmake</build_type>

@@ -28,6 +28,7 @@
 #include "follow_scenario/pool.hpp"
 #include "follow_scenario/procedural.hpp"
 #include "follow_scenario/scenario.hpp"
+#include "orchestrator/bag_episodes.hpp"
 #include "orchestrator/bench.hpp"
 #include "orchestrator/deploy_check.hpp"
 #include "orchestrator/launch.hpp"
@@ -191,7 +192,10 @@ int main(int argc, char** argv) {
   follow::a2c::add_training_flags(*train, learner);
   auto* replay = app.add_subcommand("replay", "play a run's logged actions again and check its observation hashes");
   std::string replay_dir;
-  replay->add_option("run_dir", replay_dir, "the run directory to replay")->required()->check(CLI::ExistingDirectory);
+  replay->add_option("run_dir", replay_dir,
+                     "the run directory to replay, or a bag recorded with --record (its directory, e.g. RUN/bag)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   replay->add_option("--out", out, "run directory of the replay (default: RUN_DIR-replay)");
   replay->add_option("--envs", envs, "environment instances side by side")->check(CLI::Range(1, 64));
   auto* bench = app.add_subcommand("bench", "every performance figure of the workspace, as a table and JSON");
@@ -307,8 +311,33 @@ int main(int argc, char** argv) {
       return o::run_deploy_check(s, d);
     }
     if (*bench) return o::run_bench(episodes > 0 ? episodes : 16, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
-    if (*replay) {
+    fs::path replay_log;  // the episode log the replay plays and is compared with
+    if (*replay && (fs::exists(fs::path(replay_dir) / "metadata.yaml") || fs::exists(fs::path(replay_dir) / "bag_0.mcap"))) {
+      // A bag: its episodes as the run's log would have them, then the scenario they name.
       const fs::path from(replay_dir);
+      const auto bag = o::bag_episodes(from);
+      if (bag.episodes.empty()) throw std::runtime_error(from.string() + ": no finished episode in the bag to replay");
+      if (bag.scenarios.size() != 1 || bag.seeds.size() != 1)
+        throw std::runtime_error(from.string() + ": the bag's episodes play " + std::to_string(bag.scenarios.size()) +
+                                 " scenarios with " + std::to_string(bag.seeds.size()) +
+                                 " seeds; replay plays one scenario's runs only");
+      scenario_names = {*bag.scenarios.begin()};
+      seed = *bag.seeds.begin();
+      episodes = static_cast<int>(bag.episodes.rbegin()->first) + 1;
+      if (out.empty()) out = fs::absolute(from).lexically_normal().string() + "-replay";
+      if (fs::exists(fs::path(out) / "episodes.csv"))
+        throw std::runtime_error((fs::path(out) / "episodes.csv").string() + " exists: choose a new --out");
+      fs::create_directories(out);
+      replay_log = fs::absolute(fs::path(out) / "bag_episodes.jsonl");
+      fs::remove(replay_log);
+      follow::episode::EpisodeLog log(replay_log.string());
+      for (const auto& [e, r] : bag.episodes) log.append(r);
+      std::fprintf(stderr, "replay: %zu finished episodes in %s (%llu messages%s), scenario %s\n", bag.episodes.size(),
+                   from.c_str(), static_cast<unsigned long long>(bag.messages),
+                   bag.complete ? "" : "; the file stops short, as a killed recorder leaves it", scenario_names.front().c_str());
+    } else if (*replay) {
+      const fs::path from(replay_dir);
+      replay_log = fs::absolute(from / "actions.jsonl");
       const o::RunConfig config = o::read_config(from);
       if (config.scenario.find('+') != std::string::npos)
         throw std::runtime_error((from / "config.json").string() + ": a run of several scenarios; replay plays one scenario's runs only");
@@ -410,7 +439,7 @@ int main(int argc, char** argv) {
       if (!learner.resume.empty()) settings.first_episode = o::checkpoint_episodes(learner.resume);
     } else if (*replay) {
       policy = "replay";
-      settings.plan.replay_actions = fs::absolute(fs::path(replay_dir) / "actions.jsonl").string();
+      settings.plan.replay_actions = replay_log.string();
     } else if (policy != "oracle" && policy != "safe-oracle" && policy != "vision" && policy != "random") {
       if (policy.empty()) policy = o::shipped_policy();
       if (!fs::is_regular_file(policy))
@@ -494,8 +523,7 @@ int main(int argc, char** argv) {
       o::write_suite_report(suite_dir, done);
     }
     if (rc != 0 || !*replay) return rc;
-    return o::compare_replay(fs::path(replay_dir) / "actions.jsonl",
-                             dir_of(suite.front().name, suite.front().seed) / "actions.jsonl");
+    return o::compare_replay(replay_log, dir_of(suite.front().name, suite.front().seed) / "actions.jsonl");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "orchestrator: %s\n", e.what());
     return 2;

@@ -35,7 +35,7 @@ configure_file("${embedded}.in" "${embedded}" COPYONLY)  # touched only when it 
 
 # The pure core: MCAP records, .msg definitions, the bag directory; no DDS.
 follow_add_library(follow_bag
-  SOURCES src/mcap_writer.cpp src/msg_definition.cpp src/bag_writer.cpp "${embedded}"
+  SOURCES src/mcap_writer.cpp src/mcap_reader.cpp src/msg_definition.cpp src/bag_writer.cpp "${embedded}"
   PRIVATE_DEPS ZLIB::ZLIB)
 
 follow_add_executable(bag_recorder

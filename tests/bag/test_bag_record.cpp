@@ -11,7 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "common/files.hpp"
 #include "follow_dds/process.hpp"
@@ -109,6 +111,25 @@ TEST_F(BagRecord, AnEpisodesBagReadsBackWithForeignReadersFrameForFrame) {
   EXPECT_NE(result.find("\"width\": 128,\n  \"height\": 128,\n  \"encoding\": \"rgb8\""), std::string::npos) << result;
   EXPECT_EQ(number_after(result, "streamed"), number_after(result, "messages", result.find("\"statistics\"")));
   EXPECT_NE(slurp(out / "logs" / "bag_recorder.log").find("bag_recorder: "), std::string::npos);
+
+  // The bag replays: its episodes, read back in C++, are the run's episode log line for
+  // line, and playing their actions again reproduces every frame and reward.
+  const auto replay = run({ORCHESTRATOR, "replay", (out / "bag").string(), "--envs", "2", "--out",
+                           (dir_ / "replay").string()},
+                          dir_ / "replay.log", 120s);
+  const std::string replay_log = slurp(dir_ / "replay.log");
+  EXPECT_TRUE(replay.ok()) << replay.describe() << "\n" << replay_log;
+  EXPECT_NE(replay_log.find("replay: 2 of 2 episodes reproduced their observations and rewards bit for bit"),
+            std::string::npos)
+      << replay_log;
+  auto sorted_lines = [](const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    std::sort(lines.begin(), lines.end());
+    return lines;
+  };
+  EXPECT_EQ(sorted_lines(slurp(dir_ / "replay" / "bag_episodes.jsonl")), sorted_lines(slurp(out / "actions.jsonl")));
 }
 
 TEST_F(BagRecord, ABagDirectoryInUseStopsTheRunAtStartNamingIt) {

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "follow_bag/bag_writer.hpp"
+#include "follow_bag/mcap_reader.hpp"
 #include "follow_bag/mcap_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -228,4 +229,41 @@ TEST_F(McapWriterTest, ABagDirectoryHoldsItsFileAndRosbag2Metadata) {
                            "  relative_file_paths:\n    - episode_0.mcap\n"})
     EXPECT_NE(y.find(want), std::string::npos) << want << "\n" << y;
   EXPECT_THROW(follow::bag::BagWriter{bag}, std::runtime_error) << "a bag directory in use is refused";
+}
+
+TEST_F(McapWriterTest, TheReaderGetsBackEveryMessageAndWhatAKilledWriterLeft) {
+  const fs::path file = dir_ / "x.mcap";
+  follow::bag::McapOptions o;
+  o.chunk_bytes = 200;
+  {
+    McapWriter w(file.string(), o);
+    const auto s = w.add_schema("std_msgs/msg/Bool", "ros2msg", "bool data\n");
+    const auto a = w.add_channel(s, "/env0/a", "cdr", {});
+    for (std::uint8_t i = 0; i < 30; ++i) {
+      const std::uint8_t payload[5] = {0, 1, 0, 0, i};
+      w.write(a, 100u + i, 100u + i, payload, sizeof payload);
+    }
+  }
+  std::vector<std::uint8_t> seen;
+  EXPECT_TRUE(follow::bag::read_mcap(file, [&](const follow::bag::McapMessage& m) {
+    EXPECT_EQ(m.channel->topic, "/env0/a");
+    EXPECT_EQ(m.channel->schema, "std_msgs/msg/Bool");
+    EXPECT_EQ(m.log_time, 100u + m.sequence);
+    ASSERT_EQ(m.size, 5u);
+    seen.push_back(m.data[4]);
+  }));
+  ASSERT_EQ(seen.size(), 30u);
+  for (std::uint8_t i = 0; i < 30; ++i) EXPECT_EQ(seen[i], i);
+  // Cut in the middle of the file, as a killed recorder leaves it: the whole chunks before
+  // the cut are read, nothing after.
+  auto bytes = slurp(file);
+  bytes.resize(bytes.size() / 2);
+  std::ofstream(dir_ / "cut.mcap", std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()),
+                                                            static_cast<std::streamsize>(bytes.size()));
+  std::size_t n = 0;
+  EXPECT_FALSE(follow::bag::read_mcap(dir_ / "cut.mcap", [&](const follow::bag::McapMessage&) { ++n; }));
+  EXPECT_GT(n, 0u);
+  EXPECT_LT(n, 30u);
+  std::ofstream(dir_ / "not.mcap") << "hello";
+  EXPECT_THROW(follow::bag::read_mcap(dir_ / "not.mcap", [](const follow::bag::McapMessage&) {}), std::runtime_error);
 }
