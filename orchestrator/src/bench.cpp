@@ -146,8 +146,7 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     for (const auto& f : fs::directory_iterator(recorded_dir / "bag")) bag_bytes += fs::file_size(f.path());
     const double bytes_per_episode = static_cast<double>(bag_bytes) / episodes;
     // DDS-Security's cost: one environment with every participant secured (a keystore of
-    // its own), beside the same run unsecured. One: with more, Fast DDS 2.9's handshakes
-    // fail under the start-up load (docs/ros2.md).
+    // its own), beside the same run unsecured.
     std::fprintf(stderr, "bench: 1 environment through DDS, oracle, %d episodes, DDS-Security off, then on...\n", episodes);
     const fs::path keystore = out / "keystore";
     fs::remove_all(keystore);

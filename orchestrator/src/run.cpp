@@ -7,9 +7,11 @@
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -140,6 +142,7 @@ struct Run::Impl {
   void drain_status(Env& env, int k) {
     follow_msgs::msg::NodeStatus s;
     while (env.status->take(s)) {
+      heard_pids.insert(static_cast<pid_t>(s.pid()));
       if (recorder && recorder->child && s.node() == recorder->spec.name &&
           static_cast<pid_t>(s.pid()) == recorder->child->pid()) {
         env.recorder_heard = true;
@@ -161,6 +164,29 @@ struct Run::Impl {
   }
   void drain_all() {
     for (std::size_t k = 0; k < envs.size(); ++k) drain_status(envs[k], static_cast<int>(k));
+  }
+
+  // Under DDS-Security each node starts once the one before it is heard: started all at
+  // once, Fast DDS 2.9 gave up the authentication of some pairs under the start-up load.
+  // A node not heard within 10 s then is started again (up to twice): a handshake 2.9
+  // gave up is never tried again, but a new participant's are.
+  void spawn_settled(Proc& p, bool settle) {
+    spawn(p);
+    if (!settle) return;
+    for (int tries = 0;; ++tries) {
+      const auto deadline = Clock::now() + 10s;
+      while (!heard_pids.count(p.child->pid()) && Clock::now() < deadline && !node::shutdown_requested()) {
+        if (p.child->poll()) return;  // wait_for_nodes says why
+        drain_all();
+        waiter.wait(50ms);
+      }
+      if (heard_pids.count(p.child->pid()) || tries == 2 || node::shutdown_requested()) return;
+      std::fprintf(stderr, "orchestrator: %s not heard 10 s after it started under DDS-Security: starting it again\n",
+                   p.spec.name.c_str());
+      p.child->signal(SIGKILL);
+      p.child->wait_for(5s);
+      spawn(p);
+    }
   }
 
   // Every node process of the run: the graph's, and the recorder when there is one.
@@ -423,6 +449,7 @@ struct Run::Impl {
   std::vector<reward::EpisodeMetrics> done;
   std::vector<Proc> procs;
   std::optional<Proc> recorder;  // bag_recorder, with --record: not supervised, never restarted
+  std::set<pid_t> heard_pids;    // processes that have sent a heartbeat
   std::optional<Supervisor> supervisor;
   // Destroyed in reverse: the waiter lets go of the readers' conditions, then the readers
   // and writers go, then their participant.
@@ -461,8 +488,10 @@ int Run::execute() {
   impl_ = std::make_unique<Impl>(scenarios_, settings_);
   Impl& r = *impl_;
   r.name = config.scenario;
-  if (r.recorder) r.spawn(*r.recorder);  // first: its readers are there when the writers come
-  for (auto& p : r.procs) r.spawn(p);
+  const char* secured = std::getenv("ROS_SECURITY_ENABLE");
+  const bool settle = secured != nullptr && std::string(secured) == "true";
+  if (r.recorder) r.spawn_settled(*r.recorder, settle);  // first: its readers are there when the writers come
+  for (auto& p : r.procs) r.spawn_settled(p, settle);
   r.wait_for_nodes();
 
   r.t0 = Clock::now();

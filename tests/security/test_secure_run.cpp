@@ -1,5 +1,6 @@
-// A whole run under DDS-Security, from a keystore `orchestrator keystore create` made:
-// every node of it secured (ROS_SECURITY_* in its environment), the run completes, and a
+// A whole run of two environments under DDS-Security, from a keystore `orchestrator
+// keystore create` made: every node of it secured (ROS_SECURITY_* in its environment), the
+// run completes, and a
 // participant without credentials that publishes on the robot's cmd_vel throughout is
 // never matched. A missing enclave under Enforce stops the run at once, naming it.
 #include <gtest/gtest.h>
@@ -62,8 +63,9 @@ TEST_F(SecureRun, ARunCompletesAndAStrangerOnCmdVelIsNeverMatched) {
   follow::dds::Participant stranger(po);
   auto rogue = stranger.make_writer<geometry_msgs::msg::TwistPubSubType>("/env0/cmd_vel", follow::dds::QosPreset::kDefault);
   auto spy = stranger.make_reader<nav_msgs::msg::OdometryPubSubType>("/env0/odom", follow::dds::QosPreset::kDefault);
-  auto run = orchestrator({"eval", "test_base_square", "--policy", "oracle", "--episodes", "2", "--realtime", "20",
-                           "--out", (dir_ / "run").string()},
+  // Two environments: nine secured participants, which connect only when started one by one.
+  auto run = orchestrator({"eval", "test_base_square", "--policy", "oracle", "--episodes", "2", "--envs", "2",
+                           "--realtime", "20", "--out", (dir_ / "run").string()},
                           "run.log");
   geometry_msgs::msg::Twist reverse;
   reverse.linear().x(-1.0);
