@@ -166,12 +166,7 @@ class Parser {
     } else if (kw == "typedef") {
       const std::string element = type_spec();
       const std::string name = next();
-      std::string dims;
-      while (peek() == "[") {
-        next();
-        dims += "[" + next() + "]";
-        expect("]");
-      }
+      const std::string dims = array_dims();
       expect(";");
       typedefs_[scoped(name)] = {element, dims};
     } else if (kw == "const") {
@@ -180,6 +175,28 @@ class Parser {
       --pos_;
       fail("'" + kw + "' is not in the IDL subset read here (module, struct, typedef, const)");
     }
+  }
+
+  // "[36]" for `name[36]`, "" for a plain name.
+  std::string array_dims() {
+    std::string dims;
+    while (peek() == "[") {
+      next();
+      dims += "[" + next() + "]";
+      expect("]");
+    }
+    return dims;
+  }
+
+  // The scopes a name can be meant in, innermost first: "a::msg::", "a::", "".
+  std::vector<std::string> scopes() const {
+    std::vector<std::string> out;
+    for (std::size_t n = modules_.size() + 1; n-- > 0;) {
+      std::string s;
+      for (std::size_t k = 0; k < n; ++k) s += modules_[k] + "::";
+      out.push_back(s);
+    }
+    return out;
   }
 
   // A type as written: a primitive, a scoped name, string<N>, sequence<T[, N]>.
@@ -202,13 +219,8 @@ class Parser {
 
   // The ROS name of a scoped IDL struct name, resolved against the current modules.
   std::string resolve_struct(const std::string& name) const {
-    std::vector<std::string> candidates;
-    for (std::size_t n = modules_.size() + 1; n-- > 0;) {
-      std::string s;
-      for (std::size_t k = 0; k < n; ++k) s += modules_[k] + "::";
-      candidates.push_back(s + name);
-    }
-    for (const auto& c : candidates) {
+    for (const auto& scope : scopes()) {
+      const std::string c = scope + name;
       const std::size_t a = c.find("::"), b = c.rfind("::");
       if (a == std::string::npos || a == b) continue;
       const std::string ros = c.substr(0, a) + "/" + c.substr(a + 2, b - a - 2) + "/" + c.substr(b + 2);
@@ -230,10 +242,8 @@ class Parser {
 
   MsgField field(std::string idl, const std::string& name, std::string dims) {
     // A typedef of an array: its element with its dimensions.
-    for (std::size_t n = modules_.size() + 1; n-- > 0;) {
-      std::string s;
-      for (std::size_t k = 0; k < n; ++k) s += modules_[k] + "::";
-      if (auto it = typedefs_.find(s + idl); it != typedefs_.end()) {
+    for (const auto& scope : scopes()) {
+      if (auto it = typedefs_.find(scope + idl); it != typedefs_.end()) {
         idl = it->second.element;
         dims = it->second.dims + dims;
         break;
@@ -280,12 +290,7 @@ class Parser {
       }
       const std::string idl = type_spec();
       const std::string member = next();
-      std::string dims;
-      while (peek() == "[") {
-        next();
-        dims += "[" + next() + "]";
-        expect("]");
-      }
+      const std::string dims = array_dims();
       type.fields.push_back(field(idl, member, dims));  // before the ';': errors name this line
       expect(";");
     }
