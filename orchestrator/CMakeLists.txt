@@ -27,7 +27,7 @@ follow_add_library(orchestrator_core
 follow_add_library(orchestrator_bag
   SOURCES src/bag_episodes.cpp
   PUBLIC_DEPS follow_episode::follow_episode
-  PRIVATE_DEPS follow_bag::follow_bag follow_interfaces::follow_interfaces)
+  PRIVATE_DEPS follow_bag::follow_bag follow_node::follow_node follow_interfaces::follow_interfaces)
 
 # Plots of a run, drawn with OpenCV.
 follow_add_library(orchestrator_plots

@@ -8,6 +8,7 @@
 
 #include "follow_bag/mcap_reader.hpp"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
+#include "follow_node/convert.hpp"
 #include "follow_msgs/msg/StepRewardPubSubTypes.h"
 #include "geometry_msgs/msg/TwistPubSubTypes.h"
 #include "sensor_msgs/msg/ImagePubSubTypes.h"
@@ -30,10 +31,6 @@ typename PubSubType::type decode(const bag::McapMessage& m, const fs::path& file
   return out;
 }
 
-std::int64_t ns_of(const builtin_interfaces::msg::Time& t) {
-  return static_cast<std::int64_t>(t.sec()) * 1000000000LL + t.nanosec();
-}
-
 using Key = std::tuple<std::string, std::uint32_t, std::uint32_t>;  // namespace, episode, attempt
 
 struct Episode {
@@ -44,6 +41,8 @@ struct Episode {
 };
 
 }  // namespace
+
+bool is_bag(const fs::path& path) { return bag::is_bag_dir(path); }
 
 BagEpisodes bag_episodes(const fs::path& bag) {
   const fs::path file = fs::is_directory(bag) ? bag::bag_file(bag) : bag;
@@ -67,7 +66,7 @@ BagEpisodes bag_episodes(const fs::path& bag) {
     episode::fnv1a(e.record.observation_hash, frame.data(), frame.size());
     const double reward = r.reward();
     episode::fnv1a(e.record.observation_hash, &reward, sizeof reward);
-    const std::int64_t t = ns_of(r.header().stamp());
+    const std::int64_t t = node::to_ns(r.header().stamp());
     if (e.first < 0) e.first = t;
     e.last = t;
     e.finished = r.status() != follow_msgs::msg::StepReward_Constants::RUNNING;
@@ -80,7 +79,7 @@ BagEpisodes bag_episodes(const fs::path& bag) {
     const std::string ns = topic.substr(0, slash), name = topic.substr(slash + 1);
     if (name == "camera/image_raw") {
       auto img = decode<sensor_msgs::msg::ImagePubSubType>(m, file);
-      const std::int64_t t = ns_of(img.header().stamp());
+      const std::int64_t t = node::to_ns(img.header().stamp());
       auto& waiting = rewards[ns];
       if (auto it = waiting.find(t); it != waiting.end()) {
         fold(ns, it->second, img.data());
@@ -90,7 +89,7 @@ BagEpisodes bag_episodes(const fs::path& bag) {
       }
     } else if (name == "reward") {
       const auto r = decode<follow_msgs::msg::StepRewardPubSubType>(m, file);
-      const std::int64_t t = ns_of(r.header().stamp());
+      const std::int64_t t = node::to_ns(r.header().stamp());
       auto& waiting = frames[ns];
       if (auto it = waiting.find(t); it != waiting.end()) {
         fold(ns, r, it->second);

@@ -157,6 +157,18 @@ const std::string& drawn_scenario(const ScenarioDraw& draw, int env, std::uint64
   return shard[static_cast<std::size_t>(rng() % shard.size())];  // the same with any standard library
 }
 
+std::string namespace_list(int envs) {
+  std::string list;
+  for (int k = 0; k < envs; ++k) list += (k ? ",/env" : "/env") + std::to_string(k);
+  return list;
+}
+
+NodeSpec plan_recorder(int envs, const fs::path& dir, const fs::path& bag, int domain) {
+  return {"bag_recorder", (dir / "logs" / "bag_recorder.log").string(),
+          {find_executable("follow_bag", "bag_recorder"), "--out", bag.string(), "--namespace", namespace_list(envs),
+           "--domain", std::to_string(domain)}};
+}
+
 std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs, const fs::path& dir,
                                  int domain, double realtime, const PolicyPlan& policy,
                                  const std::vector<std::string>& pool_files) {
@@ -170,11 +182,10 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     argv.insert(argv.end(), {"--domain", std::to_string(domain)});
     nodes.push_back({name, (dir / "logs" / (log + ".log")).string(), std::move(argv)});
   };
-  std::string all_namespaces;
+  const std::string all_namespaces = namespace_list(envs);
   for (int k = 0; k < envs; ++k) {
     const std::string ns = "/env" + std::to_string(k);
     const std::string tag = envs == 1 ? "" : "_env" + std::to_string(k);
-    all_namespaces += (k ? "," : "") + ns;
     const std::string& file = scenario_of_env(mix, k)->file;
     std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
     if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});

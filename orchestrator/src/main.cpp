@@ -312,7 +312,7 @@ int main(int argc, char** argv) {
     }
     if (*bench) return o::run_bench(episodes > 0 ? episodes : 16, bench_envs, bench_train_steps, out.empty() ? "runs/bench" : out);
     fs::path replay_log;  // the episode log the replay plays and is compared with
-    if (*replay && (fs::exists(fs::path(replay_dir) / "metadata.yaml") || fs::exists(fs::path(replay_dir) / "bag_0.mcap"))) {
+    if (*replay && o::is_bag(replay_dir)) {
       // A bag: its episodes as the run's log would have them, then the scenario they name.
       const fs::path from(replay_dir);
       const auto bag = o::bag_episodes(from);

@@ -17,6 +17,7 @@
 
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
+#include "follow_dds/security.hpp"
 #include "follow_dds/topics.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
@@ -92,16 +93,7 @@ struct Run::Impl {
       names.push_back(spec.name);
       procs.push_back({std::move(spec), nullptr});
     }
-    if (!s.record.empty()) {
-      std::string namespaces;
-      for (int k = 0; k < s.envs; ++k) namespaces += (k ? ",/env" : "/env") + std::to_string(k);
-      NodeSpec spec;
-      spec.name = "bag_recorder";
-      spec.log = (s.dir / "logs" / "bag_recorder.log").string();
-      spec.argv = {find_executable("follow_bag", "bag_recorder"), "--out", s.record.string(), "--namespace", namespaces,
-                   "--domain", std::to_string(s.domain)};
-      recorder = Proc{std::move(spec), nullptr};
-    }
+    if (!s.record.empty()) recorder = Proc{plan_recorder(s.envs, s.dir, s.record, s.domain), nullptr};
     const int policy = static_cast<int>(procs.size()) - 1;
     std::vector<std::vector<int>> env_nodes;
     for (int k = 0; k < s.envs; ++k) {
@@ -488,8 +480,7 @@ int Run::execute() {
   impl_ = std::make_unique<Impl>(scenarios_, settings_);
   Impl& r = *impl_;
   r.name = config.scenario;
-  const char* secured = std::getenv("ROS_SECURITY_ENABLE");
-  const bool settle = secured != nullptr && std::string(secured) == "true";
+  const bool settle = dds::security_enabled();
   if (r.recorder) r.spawn_settled(*r.recorder, settle);  // first: its readers are there when the writers come
   for (auto& p : r.procs) r.spawn_settled(p, settle);
   r.wait_for_nodes();

@@ -23,6 +23,9 @@ struct BagEpisodes {
   bool complete = true;  ///< false: the file stops inside a record (its recorder was killed)
 };
 
+/// True when `path` is a bag directory (what replay takes in place of a run directory).
+bool is_bag(const std::filesystem::path& path);
+
 /// Reads the bag directory (or MCAP file) `bag`; throws std::runtime_error naming the
 /// file and what is wrong.
 BagEpisodes bag_episodes(const std::filesystem::path& bag);

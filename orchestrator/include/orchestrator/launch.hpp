@@ -91,6 +91,12 @@ struct NodeSpec {
   std::vector<std::string> argv;
 };
 
+/// "/env0,/env1,..." for `envs` environments: the --namespace of a node serving them all.
+std::string namespace_list(int envs);
+
+/// bag_recorder recording every environment of a run into the bag directory `bag`.
+NodeSpec plan_recorder(int envs, const std::filesystem::path& dir, const std::filesystem::path& bag, int domain);
+
 /// Every node of a run into `dir`: per environment k (namespace /envK) its sim_bridge,
 /// actor_driver and reward_monitor, in that order, then the one policy that serves them
 /// all. Environment k's nodes are 3k..3k+2; the policy is last.

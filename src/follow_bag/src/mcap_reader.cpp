@@ -123,6 +123,21 @@ bool read_mcap(const fs::path& file, const std::function<void(const McapMessage&
   }
 }
 
+namespace {
+std::vector<fs::path> mcap_files(const fs::path& dir) {
+  std::vector<fs::path> found;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.path().extension() == ".mcap") found.push_back(e.path());
+  return found;
+}
+}  // namespace
+
+bool is_bag_dir(const fs::path& dir) {
+  std::error_code ec;
+  return fs::is_directory(dir, ec) && (fs::exists(dir / "metadata.yaml", ec) || !mcap_files(dir).empty());
+}
+
 fs::path bag_file(const fs::path& dir) {
   std::ifstream meta(dir / "metadata.yaml");
   std::string line;
@@ -139,10 +154,7 @@ fs::path bag_file(const fs::path& dir) {
       throw std::runtime_error((dir / "metadata.yaml").string() + ": names " + f.string() + ", which is not there");
     }
   }
-  std::vector<fs::path> found;
-  std::error_code ec;
-  for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.path().extension() == ".mcap") found.push_back(e.path());
+  const std::vector<fs::path> found = mcap_files(dir);
   if (found.size() == 1) return found.front();
   throw std::runtime_error(dir.string() + ": not a bag (no metadata.yaml naming its file, and " +
                            std::to_string(found.size()) + " .mcap files)");

@@ -135,9 +135,13 @@ SecurityFiles check_enclave(const fs::path& keystore, const std::string& enclave
   return f;
 }
 
-std::optional<SecurityFiles> security_from_environment(const std::string& node) {
+bool security_enabled() {
   const char* enable = std::getenv("ROS_SECURITY_ENABLE");
-  if (enable == nullptr || std::string(enable) != "true") return std::nullopt;
+  return enable != nullptr && std::string(enable) == "true";
+}
+
+std::optional<SecurityFiles> security_from_environment(const std::string& node) {
+  if (!security_enabled()) return std::nullopt;
   const char* strategy_env = std::getenv("ROS_SECURITY_STRATEGY");
   const std::string strategy = strategy_env ? strategy_env : "Permissive";
   if (strategy != "Enforce" && strategy != "Permissive")

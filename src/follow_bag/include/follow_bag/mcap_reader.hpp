@@ -31,6 +31,9 @@ struct McapMessage {
 /// a file that is not MCAP or holds what this reader does not read.
 bool read_mcap(const std::filesystem::path& file, const std::function<void(const McapMessage&)>& on_message);
 
+/// True when `dir` is a bag directory: it has a metadata.yaml or an .mcap file.
+bool is_bag_dir(const std::filesystem::path& dir);
+
 /// The MCAP file of a bag directory (from its metadata.yaml, else its only .mcap file);
 /// throws std::runtime_error naming the directory when there is none.
 std::filesystem::path bag_file(const std::filesystem::path& bag_dir);

@@ -38,6 +38,9 @@ struct SecurityFiles {
 /// Throws ConfigError "FILE: what is wrong".
 SecurityFiles check_enclave(const std::filesystem::path& keystore, const std::string& enclave);
 
+/// True when ROS_SECURITY_ENABLE=true (as ROS 2 reads it: that text alone turns it on).
+bool security_enabled();
+
 /// What the environment asks for (the ROS_SECURITY_* variables above): nothing when
 /// security is off, or off by Permissive for lack of the enclave's files; the checked
 /// files otherwise. Throws ConfigError naming the variable or file.
