@@ -108,6 +108,12 @@ if(BUILD_TESTING)
     DEPS follow_policies::follow_vision sim_bridge::sim_bridge_core
     DEFINITIONS FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
 
+  # The colour tracker (the vision baseline that follows) on rendered frames.
+  follow_add_gtest(test_tracker
+    SOURCES policies/test_tracker.cpp
+    DEPS follow_policies::follow_vision sim_bridge::sim_bridge_core
+    DEFINITIONS FOLLOW_SCENARIOS_WORLDS="${FOLLOW_SCENARIOS_DIR}/worlds")
+
   # The shipped policy file, pinned on a fixed subset of the held-out suite.
   follow_add_gtest(test_shipped_policy
     SOURCES policies/test_shipped_policy.cpp

@@ -173,8 +173,10 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
                                  int domain, double realtime, const PolicyPlan& policy,
                                  const std::vector<std::string>& pool_files) {
   const scenario::Scenario& first = *mix.front();
-  // The field of view the URDF gives the camera, for the judge and the vision follower.
-  const std::string hfov_deg = exact(sim::load_robot_model(FOLLOW_DEFAULT_URDF).camera.horizontal_fov * 180.0 / M_PI);
+  // The field of view the URDF gives the camera, for the judge and the vision followers;
+  // its height above the floor, for the tracker's distance.
+  const sim::RobotModel robot = sim::load_robot_model(FOLLOW_DEFAULT_URDF);
+  const std::string hfov_deg = exact(robot.camera.horizontal_fov * 180.0 / M_PI);
   const auto& r = first.reward;
   const auto& t = first.termination;
   std::vector<NodeSpec> nodes;
@@ -233,6 +235,9 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     if (policy.sample) argv.push_back("--sample");
   } else {
     argv = {find_executable("follow_policies", "baseline_policy"), "--kind", policy.kind, "--hfov-deg", hfov_deg};
+    if (policy.kind == "tracker")
+      argv.insert(argv.end(), {"--camera-height", exact(robot.camera.X_BC.translation().z()), "--start-distance",
+                               exact(first.robot_start.behind)});
     if (policy.kind == "safe-oracle") {
       std::string worlds;
       for (const auto& w : world_files(mix, envs)) worlds += (worlds.empty() ? "" : ",") + w;

@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   double realtime = 0.0;
   for (CLI::App* sub : {eval, demo}) {
     sub->add_option("--policy", policy,
-                    "oracle | safe-oracle | vision | random | a policy file written by train (default: the shipped policy, " +
+                    "oracle | safe-oracle | vision | tracker | random | a policy file written by train (default: the shipped policy, " +
                         std::string(o::kShippedPolicyName) + ")");
     sub->add_flag("--sample", sample, "a learned policy draws its actions from its distribution (default: greedy)");
     sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
@@ -440,11 +440,12 @@ int main(int argc, char** argv) {
     } else if (*replay) {
       policy = "replay";
       settings.plan.replay_actions = replay_log.string();
-    } else if (policy != "oracle" && policy != "safe-oracle" && policy != "vision" && policy != "random") {
+    } else if (policy != "oracle" && policy != "safe-oracle" && policy != "vision" && policy != "tracker" &&
+               policy != "random") {
       if (policy.empty()) policy = o::shipped_policy();
       if (!fs::is_regular_file(policy))
         throw std::runtime_error("--policy " + policy +
-                                 ": no such policy file (oracle, safe-oracle, vision, random, or a file written by train)");
+                                 ": no such policy file (oracle, safe-oracle, vision, tracker, random, or a file written by train)");
       settings.plan.policy_file = fs::absolute(policy).string();
       o::check_policy_file(settings.plan.policy_file);
       settings.plan.sample = sample;

@@ -15,9 +15,10 @@ follow_add_library(follow_policies
   SOURCES src/oracle.cpp src/clearance.cpp
   PUBLIC_DEPS follow_episode::follow_episode follow_scenario::follow_scenario)
 
-# The classical vision follower: OpenCV's HOG person detector and the oracle's controller.
+# The classical vision followers: OpenCV's HOG person detector, and the colour tracker
+# that re-detects with it, each driving with the oracle's controller.
 follow_add_library(follow_vision
-  SOURCES src/vision.cpp
+  SOURCES src/vision.cpp src/tracker.cpp
   PUBLIC_DEPS follow_policies
   PRIVATE_DEPS opencv_core opencv_imgproc opencv_objdetect)
 target_include_directories(follow_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

@@ -196,6 +196,21 @@ TEST_F(Orchestrator, ReplayingARunsActionsReproducesItsObservationsAndATamperedL
   EXPECT_EQ(st->code, 3) << "a replay of other actions passed the check";
 }
 
+TEST_F(Orchestrator, TheColourTrackerFollowsFromFramesAlone) {
+  // The vision baseline that follows: its episodes run far longer than the random floor's
+  // (about 17 steps; the tracker reached the 150-step limit in most of these when this was
+  // written).
+  auto a = start({"eval", "test_base_square", "--policy", "tracker", "--episodes", "4", "--envs", "2", "--out", dir_.string()});
+  const auto sa = a.wait_for(180s);
+  ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish");
+  const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
+  ASSERT_EQ(csv.episodes.size(), 4u);
+  double steps = 0;
+  for (const auto& e : csv.episodes) steps += e.length;
+  EXPECT_GE(steps / 4, 60.0) << slurp(dir_ / "episodes.csv");
+  EXPECT_NE(slurp(dir_ / "config.json").find("tracker"), std::string::npos);
+}
+
 // Fast DDS's shared-memory segments of participants (its per-port segments are shared and
 // stay by design).
 std::set<std::string> participant_segments() {

@@ -9,7 +9,10 @@
 //   safe-oracle: the same, keeping clear of the walls and obstacles of each environment's
 //           world (--world FILE[,FILE...]): the teacher of `orchestrator train --safe-teacher`;
 //   vision: OpenCV's HOG person detector on the camera frame and the oracle's rule on its
-//           estimate of bearing and distance (what a user without learning would run);
+//           estimate of bearing and distance;
+//   tracker: a colour tracker of the person, learnt from the first frame of each episode
+//           (where the protocol puts them), re-detecting with HOG when lost, and the
+//           oracle's rule on its estimate (what a user without learning would run);
 //   random: a uniformly random action each step, seeded per episode (the floor);
 //   replay: the actions another run logged (--actions RUN/actions.jsonl), episode by
 //           episode, to check that the same seed and actions give the same observations.
@@ -34,6 +37,7 @@
 #include "follow_episode/random.hpp"
 #include "follow_policies/clearance.hpp"
 #include "follow_policies/oracle.hpp"
+#include "follow_policies/tracker.hpp"
 #include "follow_policies/vision.hpp"
 
 namespace {
@@ -44,6 +48,7 @@ using namespace std::chrono_literals;
 struct Env {
   std::unique_ptr<follow::node::EnvLink> link;
   std::unique_ptr<follow::policies::VisionFollower> vision;
+  std::unique_ptr<follow::policies::ColourTracker> tracker;
   std::optional<follow::policies::ClearanceMap> map;  // safe-oracle: its world's walls and obstacles
   std::mt19937_64 rng;
 };
@@ -51,7 +56,7 @@ struct Env {
 class BaselinePolicy {
  public:
   BaselinePolicy(dds::Participant& p, std::string kind, const std::vector<std::string>& namespaces,
-                 double hfov, const std::string& episode_log, const std::string& actions,
+                 const follow::policies::TrackerOptions& camera, const std::string& episode_log, const std::string& actions,
                  const std::vector<std::string>& worlds)
       : kind_(std::move(kind)) {
     if (!episode_log.empty()) log_ = std::make_unique<follow::node::EpisodeLog>(episode_log);
@@ -65,7 +70,8 @@ class BaselinePolicy {
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", truth});
       if (!maps.empty()) e.map.emplace(std::move(maps[envs_.size()]));
       if (kind_ == "vision")
-        e.vision = std::make_unique<follow::policies::VisionFollower>(follow::policies::VisionOptions{hfov});
+        e.vision = std::make_unique<follow::policies::VisionFollower>(follow::policies::VisionOptions{camera.horizontal_fov});
+      if (kind_ == "tracker") e.tracker = std::make_unique<follow::policies::ColourTracker>(camera);
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
     }
@@ -93,6 +99,7 @@ class BaselinePolicy {
     if (s.step == 0) {  // a new episode: its own random stream
       e.rng = follow::episode::component_rng(s.seed, s.episode * 1000u + s.attempt, "policy.random");
       if (e.vision) e.vision->reset();
+      if (e.tracker) e.tracker->reset();
     }
     int a = 0;
     if (kind_ == "oracle") {
@@ -107,6 +114,15 @@ class BaselinePolicy {
         std::fprintf(stderr, "%s t=%lld step=%u person %s bearing=%.2f distance=%.2f score=%.2f action=%d\n",
                      e.link->ros_namespace().c_str(), static_cast<long long>(s.time_ns), s.step,
                      d ? "seen" : "not seen", d ? d->bearing : 0.0, d ? d->distance : 0.0, d ? d->score : 0.0, a);
+    } else if (e.tracker) {
+      const auto t = e.tracker->observe(s.image.rgb.data(), static_cast<int>(s.image.width),
+                                        static_cast<int>(s.image.height));
+      a = e.tracker->action(t);
+      if (std::getenv("FOLLOW_POLICY_TRACE"))
+        std::fprintf(stderr, "%s t=%lld step=%u person %s bearing=%.2f distance=%.2f%s area=%d action=%d\n",
+                     e.link->ros_namespace().c_str(), static_cast<long long>(s.time_ns), s.step,
+                     t ? (t->reacquired ? "found again" : "tracked") : "lost", t ? t->bearing : 0.0,
+                     t ? t->distance : 0.0, t && t->feet_visible ? " (feet)" : "", t ? t->area : 0, a);
     } else if (kind_ == "replay") {
       const auto it = replay_.find(s.episode);
       const std::size_t i = s.step;  // the action taken at step k is the episode's k-th
@@ -139,30 +155,39 @@ class BaselinePolicy {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"baseline_policy: the oracle, vision and random followers over DDS"};
+  CLI::App app{"baseline_policy: the oracle, vision, tracker and random followers over DDS"};
   std::string kind = "oracle";
   follow::node::NodeFlags flags{"baseline_policy", {}, {}, "default", {}};
   double hfov_deg = 58.0;
+  follow::policies::TrackerOptions tracker;
   std::string episode_log, actions;
   std::vector<std::string> worlds;
   app.add_option("--world", worlds, "safe-oracle: the world file of each environment (one for all, or one per namespace)")
       ->delimiter(',')
       ->check(CLI::ExistingFile);
-  app.add_option("--kind", kind, "oracle | safe-oracle | vision | random | replay")
+  app.add_option("--kind", kind, "oracle | safe-oracle | vision | tracker | random | replay")
       ->capture_default_str()
-      ->check(CLI::IsMember({"oracle", "safe-oracle", "vision", "random", "replay"}));
+      ->check(CLI::IsMember({"oracle", "safe-oracle", "vision", "tracker", "random", "replay"}));
   app.add_option("--episode-log", episode_log, "append each finished episode's record (hash, actions) here");
   app.add_option("--actions", actions, "replay: the episode log whose actions to play")->check(CLI::ExistingFile);
   app.add_option("--hfov-deg", hfov_deg, "vision: the camera's horizontal field of view")
       ->capture_default_str()
       ->check(CLI::Range(1.0, 179.0));
+  app.add_option("--camera-height", tracker.camera_height, "tracker: the camera's optical centre above the floor, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 5.0));
+  app.add_option("--start-distance", tracker.start_distance, "tracker: how far ahead the person stands in an episode's first frame, m")
+      ->capture_default_str()
+      ->check(CLI::Range(0.5, 10.0));
+  app.add_flag("!--no-hog", tracker.hog_redetect, "tracker: do not propose boxes with HOG while the person is lost");
   follow::node::add_node_flags(app, flags, true);
   CLI11_PARSE(app, argc, argv);
   if (flags.namespaces.empty()) flags.namespaces.push_back("/");
   return follow::node::run_node(flags, true, [&](follow::dds::Participant& p) {
     if (kind == "replay" && actions.empty()) throw std::runtime_error("--kind replay needs --actions FILE");
     if (kind == "safe-oracle" && worlds.empty()) throw std::runtime_error("--kind safe-oracle needs --world FILE");
-    BaselinePolicy node(p, kind, flags.namespaces, hfov_deg * M_PI / 180.0, episode_log, actions, worlds);
+    tracker.horizontal_fov = hfov_deg * M_PI / 180.0;
+    BaselinePolicy node(p, kind, flags.namespaces, tracker, episode_log, actions, worlds);
     return node.spin();
   });
 }
