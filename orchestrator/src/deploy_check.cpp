@@ -50,7 +50,7 @@ int run_deploy_check(const scenario::Scenario& scenario, const DeployCheckSettin
   live.policy = "follow_deploy:" + label;
   live.dir = d.out / "deploy";
   RunSettings lock = base;
-  lock.policy = "a2c:" + label;
+  lock.policy = policy_method(d.policy_file) + ":" + label;
   lock.dir = d.out / "lockstep";
   for (const auto* r : {&live, &lock})
     if (fs::exists(r->dir / "episodes.csv"))

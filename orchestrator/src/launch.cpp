@@ -12,6 +12,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "a2c_agent/config.hpp"
 #include "follow_dds/domain.hpp"
 #include "follow_episode/random.hpp"
 #include "follow_scenario/pool.hpp"
@@ -43,6 +44,32 @@ std::string shipped_policy() {
                              " is not installed (build a2c_agent), or name one with --policy");
   return fs::weakly_canonical(p).string();
 }
+
+namespace {
+std::string policy_method(const std::string& file, int depth) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(file, ec);
+  try {
+    if (!ec && canonical.string() == shipped_policy()) return "imitation";  // the default recipe made it
+  } catch (const std::runtime_error&) {
+    // no shipped policy installed: it is not that one
+  }
+  const fs::path config = canonical.parent_path().parent_path() / "agent_config.json";
+  if (ec || !fs::is_regular_file(config)) return "policy";
+  try {
+    const a2c::TrainingOptions o = a2c::read_training_options(config.string());
+    const std::string own = o.a2c.teacher_coef <= 0.0f ? "A2C" : o.a2c.pg_coef > 0.0f ? "imitation+A2C" : "imitation";
+    // Resumed from another run (RUN/agent/latest.pt): what that one was, then this.
+    // A run resumed in its own directory names itself: the depth bounds the chain.
+    const std::string before = o.resume.empty() || depth >= 8 ? "policy" : policy_method(o.resume, depth + 1);
+    return before == "policy" || before == own ? own : before + " then " + own;
+  } catch (const std::exception&) {
+    return "policy";  // a config this build cannot read says nothing of the method
+  }
+}
+}  // namespace
+
+std::string policy_method(const std::string& file) { return policy_method(file, 0); }
 
 int claim_domain() {
   if (const char* env = std::getenv("ROS_DOMAIN_ID"); env != nullptr && *env != '\0')

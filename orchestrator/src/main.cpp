@@ -449,7 +449,7 @@ int main(int argc, char** argv) {
       settings.plan.policy_file = fs::absolute(policy).string();
       o::check_policy_file(settings.plan.policy_file);
       settings.plan.sample = sample;
-      policy = "a2c:" + fs::path(policy).filename().string() + (sample ? " (sampled)" : "");
+      policy = o::policy_method(policy) + ":" + fs::path(policy).filename().string() + (sample ? " (sampled)" : "");
     } else {
       settings.plan.kind = policy;
     }

@@ -59,10 +59,14 @@ TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   const auto se = e.wait_for(120s);
   ASSERT_TRUE(se && se->ok()) << (se ? se->describe() : "did not finish");
   EXPECT_EQ(follow::reward::read_episode_csv((eval / "episodes.csv").string()).episodes.size(), 2u);
+  // Reports name the method that trained it, read from its run's agent_config.json.
+  EXPECT_NE(slurp(eval / "config.json").find("\"policy\":\"A2C:policy.pt\""), std::string::npos)
+      << slurp(eval / "config.json");
 
   // Resuming goes on counting: episodes, steps and updates continue from the checkpoint.
+  // With a teacher's term this time: imitation beside A2C, after plain A2C.
   const auto before = counter(run / "agent" / "latest.json", "env_steps");
-  auto r = start({"train", "--episodes", "4", "--envs", "2", "--rollout", "5", "--resume",
+  auto r = start({"train", "--episodes", "4", "--envs", "2", "--rollout", "5", "--teacher-coef", "1", "--resume",
                   (run / "agent" / "latest.pt").string(), "--out", again.string()});
   const auto sr = r.wait_for(240s);
   ASSERT_TRUE(sr && sr->ok()) << (sr ? sr->describe() : "did not finish");
@@ -72,6 +76,13 @@ TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
   ASSERT_FALSE(resumed.episodes.empty());
   for (const auto& ep : resumed.episodes)
     EXPECT_GE(ep.id.episode, counter(run / "agent" / "latest.json", "episodes")) << "episode numbers start again";
+  auto e2 = start({"eval", "test_base_square", "--policy", (again / "agent" / "policy.pt").string(), "--episodes", "1",
+                   "--out", (dir_ / "eval2").string()});
+  const auto se2 = e2.wait_for(120s);
+  ASSERT_TRUE(se2 && se2->ok()) << (se2 ? se2->describe() : "did not finish");
+  EXPECT_NE(slurp(dir_ / "eval2" / "config.json").find("\"policy\":\"A2C then imitation+A2C:policy.pt\""),
+            std::string::npos)
+      << slurp(dir_ / "eval2" / "config.json");
 }
 
 // The auxiliary and teacher losses learn from the ground truth the learner reads beside

@@ -18,6 +18,12 @@ std::string find_executable(const std::string& package, const std::string& name)
 std::string shipped_policy();
 inline constexpr const char* kShippedPolicyName = "follow_a2c.pt";
 
+/// How a policy file was trained, for reports: "imitation" (the teacher's action the only
+/// target), "imitation+A2C" (the teacher's term beside Eq. 1's policy gradient) or "A2C"
+/// (Eq. 1 alone), read from the run's agent_config.json beside RUN/agent/FILE; the shipped
+/// file's is its recipe's (imitation). "policy" when nothing says.
+std::string policy_method(const std::string& file);
+
 /// A DDS domain of our own: ROS_DOMAIN_ID when the user set it, else the first id in
 /// 100..199 whose lock file no other run holds (held until this process exits).
 int claim_domain();
