@@ -8,46 +8,25 @@
 #include <cmath>
 
 #include "follow_episode/actions.hpp"
-#include "follow_scenario/world.hpp"
-#include "sim_bridge/renderer.hpp"
-#include "sim_bridge/robot_model.hpp"
+#include "person_frames.hpp"
 
 namespace follow::policies {
 namespace {
 
 class Tracker : public ::testing::Test {
  protected:
-  Tracker()
-      : robot_(sim::load_robot_model(FOLLOW_DEFAULT_URDF)),
-        world_(scenario::load_world(FOLLOW_SCENARIOS_WORLDS "/training_room.world")),
-        renderer_(sim::make_osmesa_renderer(world_, sim::render_options(robot_.camera))) {}
-
   TrackerOptions options() const {
     TrackerOptions o;
-    o.horizontal_fov = robot_.camera.horizontal_fov;
-    o.camera_height = robot_.camera.X_BC.translation().z();
+    o.horizontal_fov = frames_.robot().camera.horizontal_fov;
+    o.camera_height = frames_.robot().camera.X_BC.translation().z();
     o.hog_redetect = false;  // the colour model alone
     return o;
   }
-
-  // The robot at the origin facing +x; the person `distance` m away at `bearing`, walking
-  // away from the robot.
-  const std::vector<std::uint8_t>& frame(double distance, double bearing, bool visible = true, double phase = 0.3) {
-    sim::FrameState s;
-    s.X_WC = robot_.camera.X_BC;
-    s.X_WH.translation() = Eigen::Vector3d(distance * std::cos(bearing), distance * std::sin(bearing), 0);
-    s.X_WH.linear() = Eigen::AngleAxisd(bearing, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    s.walk_phase = phase;
-    s.person_visible = visible;
-    s.appearance = sim::default_appearance(world_);
-    renderer_->render(s, rgb_);
-    return rgb_;
+  const std::vector<std::uint8_t>& frame(double distance, double bearing, bool visible = true) {
+    return frames_.render(distance, bearing, visible);
   }
 
-  sim::RobotModel robot_;
-  scenario::World world_;
-  std::unique_ptr<sim::Renderer> renderer_;
-  std::vector<std::uint8_t> rgb_;
+  PersonFrames frames_;
 };
 
 TEST_F(Tracker, TheFirstFrameTeachesThePersonWhereTheProtocolPutsThem) {

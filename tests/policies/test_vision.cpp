@@ -7,39 +7,21 @@
 #include <cmath>
 #include <cstdio>
 
-#include "follow_scenario/world.hpp"
-#include "sim_bridge/renderer.hpp"
-#include "sim_bridge/robot_model.hpp"
+#include "person_frames.hpp"
 
 namespace follow::policies {
 namespace {
 
 class Vision : public ::testing::Test {
  protected:
-  Vision()
-      : robot_(sim::load_robot_model(FOLLOW_DEFAULT_URDF)),
-        world_(scenario::load_world(FOLLOW_SCENARIOS_WORLDS "/training_room.world")),
-        renderer_(sim::make_osmesa_renderer(world_, sim::render_options(robot_.camera))),
-        follower_(VisionOptions{robot_.camera.horizontal_fov}) {}
+  Vision() : follower_(VisionOptions{frames_.robot().camera.horizontal_fov}) {}
 
-  // The robot at the origin facing +x; the person `distance` m away at `bearing`, walking
-  // away from the robot at walk phase `phase`.
   std::optional<Detection> look(double distance, double bearing, double phase = 0.3) {
-    sim::FrameState s;
-    s.X_WC = robot_.camera.X_BC;
-    s.X_WH.translation() = Eigen::Vector3d(distance * std::cos(bearing), distance * std::sin(bearing), 0);
-    s.X_WH.linear() = Eigen::AngleAxisd(bearing, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    s.walk_phase = phase;
-    s.appearance = sim::default_appearance(world_);
-    renderer_->render(s, rgb_);
-    return follower_.detect(rgb_.data(), 128, 128);
+    return follower_.detect(frames_.render(distance, bearing, true, phase).data(), 128, 128);
   }
 
-  sim::RobotModel robot_;
-  scenario::World world_;
-  std::unique_ptr<sim::Renderer> renderer_;
+  PersonFrames frames_;
   VisionFollower follower_;
-  std::vector<std::uint8_t> rgb_;
 };
 
 TEST_F(Vision, BearingAndDistanceOfARenderedPersonAreEstimated) {
@@ -62,12 +44,7 @@ TEST_F(Vision, BearingAndDistanceOfARenderedPersonAreEstimated) {
 }
 
 TEST_F(Vision, AnEmptyRoomHasNoPerson) {
-  sim::FrameState s;
-  s.X_WC = robot_.camera.X_BC;
-  s.person_visible = false;
-  s.appearance = sim::default_appearance(world_);
-  renderer_->render(s, rgb_);
-  EXPECT_FALSE(follower_.detect(rgb_.data(), 128, 128).has_value());
+  EXPECT_FALSE(follower_.detect(frames_.render(2.0, 0.0, false).data(), 128, 128).has_value());
 }
 
 TEST_F(Vision, TheControllerTurnsTowardThePersonAndSearchesWhereTheyWereLastSeen) {
