@@ -29,7 +29,7 @@ suite() {  # suite NAME POLICY [--sample]: the paper's five tests, paper's episo
 }
 
 baselines() {
-  for p in oracle vision random; do suite "baseline-$p" "$p"; done
+  for p in oracle vision tracker random; do suite "baseline-$p" "$p"; done
 }
 
 # The paper's setup: train_base_square, Table 3's hyperparameters, its budgets of 1000
@@ -269,7 +269,7 @@ seventh() {
 # baseline, on the same episodes, and their table side by side.
 generalization() {
   local p dirs=()
-  for p in shipped oracle safe-oracle vision random; do
+  for p in shipped oracle safe-oracle vision tracker random; do
     local args=()
     [ "$p" != shipped ] && args=(--policy "$p")
     [ -e "$out/generalization-$p/report.md" ] ||
