@@ -14,6 +14,11 @@ namespace follow::a2c {
 
 namespace {
 constexpr std::int64_t kPolicyFormat = 1;
+// value_norm: how far the returns' statistics move toward each update's (about the last 50
+// updates count), and the least variance they keep (rewards scaled by 0.1 give returns of
+// tens).
+constexpr double kReturnStatsRate = 0.02;
+constexpr double kMinReturnVar = 1e-4;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
   throw std::runtime_error(path + ": " + what);
@@ -95,7 +100,9 @@ Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, cons
   const torch::Tensor chosen = log_probs.gather(1, actions.unsqueeze(1)).squeeze(1);
   const torch::Tensor advantage = returns - values;
   Losses l;
-  const torch::Tensor pg = advantage.detach() * chosen;
+  torch::Tensor a = advantage.detach();
+  if (config.advantage_norm && a.numel() > 1) a = (a - a.mean()) / (a.std() + 1e-8);
+  const torch::Tensor pg = a * chosen;
   l.policy = -(own.defined() ? masked_mean(pg, own) : pg.mean());
   l.value = advantage.pow(2).mean();
   l.entropy = -(probs * log_probs).sum(-1).mean();
@@ -173,21 +180,34 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
     values.push_back(out.value);
     hidden.push_back(out.state.h);
   }
+  // The critic's output stands for mean + sd * output with value_norm (PopArt), for itself
+  // without.
+  const bool norm = config_.value_norm;
+  double mean = norm && stats_.set ? stats_.mean : 0.0, sd = norm && stats_.set ? std::sqrt(stats_.var) : 1.0;
   std::vector<float> own_bootstrap;
   if (bootstrap.empty()) {
     torch::NoGradGuard no_grad;
     const LstmState after = mask_state({state.h.detach(), state.c.detach()}, r.last_starts);
     const torch::Tensor v = net_->step(frames_to_input(r.last_frames), after).value.contiguous();
     own_bootstrap.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+    for (float& b : own_bootstrap) b = static_cast<float>(mean + sd * b);
   }
   const std::vector<float> returns = n_step_returns(r.rewards, r.dones, bootstrap.empty() ? own_bootstrap : bootstrap,
                                                     config_.gamma, static_cast<std::size_t>(T), static_cast<std::size_t>(N));
   const torch::Tensor R = torch::from_blob(const_cast<float*>(returns.data()), {T * N}, torch::kFloat32).clone();
+  if (norm && !stats_.set) {
+    // The first update sets the statistics from its own returns and leaves the head: the
+    // critic, untrained, then stands for their mean.
+    stats_ = {R.mean().item<double>(), std::max(kMinReturnVar, R.var(false).item<double>()), true};
+    mean = stats_.mean;
+    sd = std::sqrt(stats_.var);
+  }
+  const torch::Tensor targets = norm ? (R - mean) / sd : R;
   const torch::Tensor all_logits = torch::stack(logits).reshape({T * N, -1});
   // Only a run where the teacher may drive masks the policy gradient (the paper's is a plain mean).
   const torch::Tensor own = config_.teacher_drive > 0.0 ? r.own.reshape({T * N}) : torch::Tensor();
   const Losses l =
-      a2c_losses(all_logits, torch::stack(values).reshape({T * N}), r.actions.reshape({T * N}), R, config_, own);
+      a2c_losses(all_logits, torch::stack(values).reshape({T * N}), r.actions.reshape({T * N}), targets, config_, own);
   optimizer_.zero_grad();
   const torch::Tensor known = r.aux_known.reshape({T * N});
   const torch::Tensor teacher = r.teacher_actions.reshape({T * N});
@@ -222,6 +242,19 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   UpdateStats s;
   s.grad_norm = torch::nn::utils::clip_grad_norm_(net_->parameters(), config_.max_grad_norm);
   optimizer_.step();
+  if (norm) {
+    // The statistics move toward this update's returns; the head is rescaled so that the
+    // values it stands for stay what they were (PopArt's "preserving outputs").
+    const double next_mean = (1 - kReturnStatsRate) * mean + kReturnStatsRate * R.mean().item<double>();
+    const double second = (1 - kReturnStatsRate) * (stats_.var + mean * mean) +
+                          kReturnStatsRate * R.pow(2).mean().item<double>();
+    stats_ = {next_mean, std::max(kMinReturnVar, second - next_mean * next_mean), true};
+    const double next_sd = std::sqrt(stats_.var);
+    torch::NoGradGuard no_grad;
+    auto head = net_->critic_parameters();  // weight [1, hidden], bias [1]
+    head[0].mul_(sd / next_sd);
+    head[1].mul_(sd).add_(mean - next_mean).div_(next_sd);
+  }
   if (aux_) {
     if (updates_ > config_.critic_warmup) {
       torch::nn::utils::clip_grad_norm_(aux_->parameters(), config_.max_grad_norm);
@@ -324,6 +357,8 @@ void save_checkpoint(Learner& learner, const TrainingState& st, const std::strin
                                            static_cast<std::int64_t>(st.updates)},
                                           torch::kInt64));
   archive.write("best_score", torch::tensor(st.best_score, torch::kFloat64));
+  const auto& v = learner.value_stats();
+  if (v.set) archive.write("value_stats", torch::tensor({v.mean, v.var}, torch::kFloat64));
   write_atomically(archive, path);
 }
 
@@ -358,6 +393,11 @@ TrainingState load_checkpoint(Learner& learner, const std::string& path) {
   st.env_steps = static_cast<std::uint64_t>(counters[1].item<std::int64_t>());
   st.updates = static_cast<std::uint64_t>(counters[2].item<std::int64_t>());
   st.best_score = read_tensor(archive, "best_score", path).item<double>();
+  torch::Tensor v;
+  if (archive.try_read("value_stats", v)) {  // a run with value_norm; older files have none
+    if (v.numel() != 2 || !(v[1].item<double>() > 0)) fail(path, "value_stats are not a mean and a positive variance");
+    learner.set_value_stats({v[0].item<double>(), v[1].item<double>(), true});
+  }
   return st;
 }
 

@@ -78,6 +78,12 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
          "learning only: P END, the probability that the teacher's action is taken in place of the learner's, "
          "falling linearly from P to 0 at END environment steps (default: never)")
       ->expected(2);
+  app.add_flag("--value-norm", c.value_norm,
+               "learning only: the critic learns returns normalised by running statistics (PopArt; default: off, the "
+               "paper's)");
+  app.add_flag("--advantage-norm", c.advantage_norm,
+               "learning only: advantages normalised over each update to mean 0, deviation 1 (default: off, the "
+               "paper's)");
   app.add_option("--teacher-clearance", o.teacher_clearance,
                  "m from the robot's centre a teacher that keeps clear keeps from walls and obstacles")
       ->capture_default_str();
@@ -137,6 +143,8 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["teacher_decay"] = {c.teacher_decay_start, c.teacher_decay_end};
   j["pg_coef"] = c.pg_coef;
   j["teacher_drive"] = {c.teacher_drive, c.teacher_drive_end};
+  j["value_norm"] = c.value_norm;
+  j["advantage_norm"] = c.advantage_norm;
   j["teacher_clearance"] = o.teacher_clearance;
   j["teacher_worlds"] = o.teacher_worlds;
   if (!o.teacher_pool.empty()) j["teacher_pool"] = o.teacher_pool;
@@ -197,6 +205,10 @@ TrainingOptions read_training_options(const std::string& file) {
   c.teacher_drive = drive[0];
   c.teacher_drive_end = static_cast<std::uint64_t>(drive[1]);
   take("pg_coef", c.pg_coef);
+  for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm}, {"advantage_norm", &c.advantage_norm}}) {
+    seen.insert(key);  // absent in the files of runs before they existed: off
+    if (j.contains(key)) take(key, *flag);
+  }
   take("teacher_clearance", o.teacher_clearance);
   take("teacher_worlds", o.teacher_worlds);
   seen.insert("teacher_pool");  // only where the environments play a pool of worlds

@@ -203,6 +203,80 @@ TEST_F(A2C, ACriticWarmupMovesTheCriticHeadAloneThenEverything) {
   EXPECT_EQ(learner.updates(), 3);
 }
 
+TEST_F(A2C, NormalisedAdvantagesHaveMeanZeroAndUnitDeviationInThePolicyGradient) {
+  // Advantages 2 and -1 normalise to 1/sqrt(2) and -1/sqrt(2) (sample deviation); the
+  // critic's loss keeps the raw ones.
+  const auto logits = torch::zeros({2, 3});
+  const auto values = torch::tensor({1.0f, 2.0f});
+  const auto actions = torch::tensor({0, 2}, torch::kInt64);
+  const auto returns = torch::tensor({3.0f, 1.0f});
+  A2CConfig cfg;
+  cfg.advantage_norm = true;
+  const Losses l = a2c_losses(logits, values, actions, returns, cfg);
+  const double ln3 = std::log(3.0), a = 1.0 / std::sqrt(2.0);
+  EXPECT_NEAR(l.policy.item<double>(), -(a * -ln3 + -a * -ln3) / 2, 1e-6);  // the mean advantage is 0
+  EXPECT_NEAR(l.value.item<double>(), 2.5, 1e-6);
+}
+
+TEST_F(A2C, WithValueNormTheCriticLearnsReturnsOfAnyScaleAndStandsForThem) {
+  // Returns of about a hundred: the critic head, normalised, starts at their mean and its
+  // loss is of the order of 1; without it, the loss is of the returns' square, and Adam's
+  // steps of about the learning rate take thousands of updates to reach them (when this
+  // was written: 5,831 -> 5,733 over these 60). Its values, denormalised, still
+  // bootstrap the returns.
+  auto run = [](bool norm, float reward) {
+    torch::manual_seed(3);
+    A2CConfig cfg;
+    cfg.value_norm = norm;
+    cfg.learning_rate = 1e-3;
+    Learner learner(A2CNet(tiny()), cfg);
+    Rollout r = fixed_rollout(tiny(), 6, 2);
+    for (auto& x : r.rewards) x = reward;
+    std::vector<double> losses;
+    for (int i = 0; i < 60; ++i) losses.push_back(learner.update(r, {}).value_loss);
+    return std::make_pair(losses, learner.value_stats());
+  };
+  const auto [plain, plain_stats] = run(false, 20.0f);
+  const auto [normed, stats] = run(true, 20.0f);
+  std::printf("value loss over 60 updates: plain %.1f -> %.1f, normalised %.3f -> %.3f\n", plain.front(),
+              plain.back(), normed.front(), normed.back());
+  EXPECT_FALSE(plain_stats.set);
+  ASSERT_TRUE(stats.set);
+  EXPECT_GT(stats.mean, 50.0) << "returns of 20 a step over up to 6 steps, bootstrapped";
+  EXPECT_GT(plain.front(), 1000.0);
+  EXPECT_LT(normed.front(), 3.0) << "the first update sets the statistics from its returns";
+  EXPECT_LT(normed.back(), 0.8 * normed[10]) << "and the critic then learns them";
+  // The head is rescaled as the statistics move: what it stands for changes only by what
+  // the update taught it. Scaling every reward scales the statistics alike and leaves the
+  // normalised losses alone.
+  const auto [scaled, scaled_stats] = run(true, 200.0f);
+  EXPECT_NEAR(scaled_stats.mean / stats.mean, 10.0, 0.5);
+  EXPECT_NEAR(scaled.back(), normed.back(), 0.05 + 0.2 * normed.back());
+}
+
+TEST_F(A2C, CheckpointsKeepTheReturnStatistics) {
+  torch::manual_seed(4);
+  A2CConfig cfg;
+  cfg.value_norm = true;
+  Learner a(A2CNet(tiny()), cfg);
+  a.update(fixed_rollout(tiny(), 4, 2), {});
+  ASSERT_TRUE(a.value_stats().set);
+  const std::string path = (dir_ / "latest.pt").string();
+  save_checkpoint(a, TrainingState{1, 8, 1, 0.0}, path);
+  Learner b(A2CNet(tiny()), cfg);
+  load_checkpoint(b, path);
+  EXPECT_TRUE(b.value_stats().set);
+  EXPECT_DOUBLE_EQ(b.value_stats().mean, a.value_stats().mean);
+  EXPECT_DOUBLE_EQ(b.value_stats().var, a.value_stats().var);
+  // A run without it writes none, and a learner that loads such a file sets its own later.
+  Learner c(A2CNet(tiny()), A2CConfig{});
+  c.update(fixed_rollout(tiny(), 4, 2), {0, 0});
+  save_checkpoint(c, TrainingState{1, 8, 1, 0.0}, path);
+  Learner d(A2CNet(tiny()), cfg);
+  load_checkpoint(d, path);
+  EXPECT_FALSE(d.value_stats().set);
+}
+
 TEST_F(A2C, TheAuxiliaryTargetIsThePersonInTheRobotFrame) {
   // Robot at (1, 1) facing +y; the person 2 m ahead of it, walking toward it.
   const auto t = aux_target(1.0, 1.0, M_PI / 2, 1.0, 3.0, -M_PI / 2);

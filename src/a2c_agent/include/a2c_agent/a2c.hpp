@@ -84,7 +84,8 @@ class Learner {
   /// One A2C update from `rollout` and the critic's values of the states after its last
   /// step (`bootstrap`, [N]), `env_steps` into the training (for the teacher's schedule).
   /// With `bootstrap` empty, the learner's own critic gives them, from the rollout's
-  /// last_frames on the LSTM state its forward pass through the rollout reached.
+  /// last_frames on the LSTM state its forward pass through the rollout reached. Either
+  /// way they are in the returns' units (with value_norm, the critic's output denormalised).
   UpdateStats update(const Rollout& rollout, const std::vector<float>& bootstrap, std::uint64_t env_steps = 0);
   A2CNet& net() { return net_; }
   torch::optim::Adam& optimizer() { return optimizer_; }
@@ -95,6 +96,14 @@ class Learner {
   /// load); null unless config().aux_coef > 0.
   torch::nn::Linear& aux_head() { return aux_; }
   torch::optim::Adam* aux_optimizer() { return aux_optimizer_.get(); }
+  /// The running statistics of the returns that config().value_norm normalises the
+  /// critic's targets by (kept in checkpoints); unset until the first update sets them.
+  struct ValueStats {
+    double mean = 0.0, var = 1.0;
+    bool set = false;
+  };
+  const ValueStats& value_stats() const { return stats_; }
+  void set_value_stats(const ValueStats& s) { stats_ = s; }
 
  private:
   A2CNet net_;
@@ -103,6 +112,7 @@ class Learner {
   torch::nn::Linear aux_{nullptr};
   std::unique_ptr<torch::optim::Adam> aux_optimizer_;
   std::int64_t updates_ = 0;
+  ValueStats stats_;
 };
 
 /// An action from logits [A]: the arg max when greedy, else a draw from the softmax with

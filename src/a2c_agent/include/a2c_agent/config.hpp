@@ -62,6 +62,15 @@ struct A2CConfig {
   /// paper's: none (0).
   double teacher_drive = 0.0;
   std::uint64_t teacher_drive_end = 0;
+  /// Learning only: the critic learns returns normalised by running statistics of the
+  /// returns (PopArt, van Hasselt et al. 2016): its head is rescaled as the statistics
+  /// move so that the values it stands for are kept, the first update setting them from
+  /// its own returns. The critic then starts at the returns' mean, not at 0, and its loss
+  /// and gradient are of the order of 1 whatever the reward's scale. The paper's: off.
+  bool value_norm = false;
+  /// Learning only: the policy gradient's advantages normalised over each update to mean 0
+  /// and standard deviation 1. The paper's: off.
+  bool advantage_norm = false;
 };
 
 /// What a training run takes beyond its scenarios.
