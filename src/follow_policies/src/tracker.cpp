@@ -19,7 +19,7 @@ constexpr double kFloorShare = 1e-3;  // every bin's least share: no colour is i
 constexpr double kTorsoTop = 1.2;     // m: every person's torso reaches this high
 constexpr double kCoreHalfWidth = 0.12;  // m: the middle of a torso and its legs
 constexpr double kPersonWidth = 0.5;  // m: shoulders and arms
-constexpr double kRowShare = 0.25;    // a row or column with this share of person pixels is the person's
+constexpr double kRowShare = 0.25;    // a row with this share of person pixels is the person's
 
 // OpenCV's 8-bit HSV: hue 0-179, saturation and value 0-255. Hue means little where the
 // colour is near grey or dark; those pixels are binned by brightness alone.
@@ -60,7 +60,6 @@ ColourTracker::~ColourTracker() = default;
 void ColourTracker::reset() {
   initialised_ = false;
   last_.reset();
-  last_bearing_.reset();
   last_turn_ = 0.0;
   drift_ = 0.0;
   search_turn_ = 1;
@@ -78,8 +77,8 @@ std::optional<Track> ColourTracker::observe(const std::uint8_t* rgb, int width, 
   }
   geometry_ = {width, height, (width / 2.0) / std::tan(options_.horizontal_fov / 2.0)};
   const bool first = !initialised_;
-  if (first) initialise();
-  back_project();
+  if (first) initialise();  // which back-projects the frame with the model it learns
+  else back_project();
 
   std::optional<Track> t;
   if (first) {
@@ -300,14 +299,13 @@ void ColourTracker::adapt(const Track& t, double person_rate, double background_
 int ColourTracker::action(const std::optional<Track>& t) {
   int a = 1;
   if (t) {
-    last_bearing_ = t->bearing;
     lost_steps_ = 0;
     const Eigen::Vector3d person(t->distance * std::cos(t->bearing), t->distance * std::sin(t->bearing), 0.0);
     a = oracle_action(episode::Pose2{0.0, 0.0, 0.0}, person);
   } else {
     ++lost_steps_;
     // Toward where they were last seen, as the robot's own turn since has moved it; and on.
-    if (lost_steps_ == 1 && last_bearing_) search_turn_ = *last_bearing_ - last_turn_ > 0 ? 1 : 2;
+    if (lost_steps_ == 1 && last_) search_turn_ = last_->bearing - last_turn_ > 0 ? 1 : 2;
     a = search_turn_;
   }
   last_turn_ = episode::kPaperActions[a].angular * options_.step_duration;

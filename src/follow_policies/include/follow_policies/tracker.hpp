@@ -100,8 +100,7 @@ class ColourTracker {
     int top = 0, bottom = 0;
     double width = 1.0;
   } start_;
-  std::optional<Track> last_;
-  std::optional<double> last_bearing_;
+  std::optional<Track> last_;  ///< the person as last found, where the search turns toward once lost
   double last_turn_ = 0.0;  ///< rad the last action turns the robot by
   double drift_ = 0.0;      ///< rad the person moved across the view by themselves in the last step
   int search_turn_ = 1;     ///< the action that searches while the person is lost
