@@ -45,6 +45,12 @@ std::string shipped_policy() {
   return fs::weakly_canonical(p).string();
 }
 
+std::string baseline_policy_list(const std::string& separator) {
+  std::string list;
+  for (const auto& name : kBaselinePolicies) list += (list.empty() ? "" : separator) + name;
+  return list;
+}
+
 namespace {
 std::string policy_method(const std::string& file, int depth) {
   std::error_code ec;

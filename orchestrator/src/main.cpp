@@ -15,6 +15,7 @@
 // supervisor.hpp, summaries.hpp and run_dir.hpp write and read what a run leaves behind.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -43,46 +44,6 @@ namespace {
 namespace fs = std::filesystem;
 namespace o = follow::orchestrator;
 namespace sc = follow::scenario;
-
-// orchestrator report DIR...: a run directory, a suite's folder of them, or generalization
-// suites' folders (several side by side).
-int report_dirs_command(const std::vector<std::string>& dirs, const std::string& compare_out) {
-  const fs::path first(dirs.front());
-  if (dirs.size() > 1 || o::is_generalization_folder(first)) {
-    std::vector<std::vector<o::LabelledRun>> suites;
-    for (const auto& d : dirs) {
-      if (!o::is_generalization_folder(d))
-        throw std::runtime_error(d + ": not a generalization suite's folder (no worlds/ or variants/); only those "
-                                 "compare side by side");
-      suites.push_back(o::read_generalization(d));
-      if (suites.back().size() != suites.front().size())
-        throw std::runtime_error(d + ": holds " + std::to_string(suites.back().size()) + " runs, " + dirs.front() + " " +
-                                 std::to_string(suites.front().size()) + ": compare suites of the same episodes");
-    }
-    if (suites.size() == 1) {
-      o::write_generalization_report(first, suites.front());
-      return 0;
-    }
-    std::string names;
-    for (const auto& d : dirs) names += (names.empty() ? "" : ", ") + d;
-    const std::string md = o::generalization_markdown(suites, "Suites: " + names + ".");
-    if (compare_out.empty()) std::printf("%s", md.c_str());
-    else std::ofstream(compare_out) << md;
-    return 0;
-  }
-  if (!fs::exists(first / "config.json")) {  // a suite: one run directory a test
-    o::report_suite_folder(first);
-    return 0;
-  }
-  o::summarise_dir(first);
-  return 0;
-}
-
-std::string recipe_list() {
-  std::string n;
-  for (const auto& r : o::recipes()) n += (n.empty() ? "" : ", ") + r.name;
-  return n;
-}
 
 // The scenarios of a training run as one mix: none from a test split, no look-alike
 // unless allowed, all with one reward, termination and control period.
@@ -126,8 +87,8 @@ int main(int argc, char** argv) {
   double realtime = 0.0;
   for (CLI::App* sub : {eval, demo}) {
     sub->add_option("--policy", policy,
-                    "oracle | safe-oracle | vision | tracker | random | a policy file written by train (default: the shipped policy, " +
-                        std::string(o::kShippedPolicyName) + ")");
+                    o::baseline_policy_list(" | ") + " | a policy file written by train (default: the shipped policy, " +
+                        o::kShippedPolicyName + ")");
     sub->add_flag("--sample", sample, "a learned policy draws its actions from its distribution (default: greedy)");
     sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
         ->check(CLI::Range(0.0, 1000.0));
@@ -244,7 +205,7 @@ int main(int argc, char** argv) {
   std::string compare_out;
   report->add_option("--out", compare_out, "with several generalization suites: the Markdown file to write (default: print)");
   train->add_option("--recipe", recipe_name,
-                    "a named training command (" + recipe_list() + "); the flags given beside it override its own, and "
+                    "a named training command (" + o::recipe_names() + "); the flags given beside it override its own, and "
                     "scenarios named join its own (default, with no scenario, --train-worlds or --resume named: " +
                     o::default_recipe().name + ")");
   // A recipe is its flags in front of the user's: expand it before parsing.
@@ -282,7 +243,7 @@ int main(int argc, char** argv) {
         }
       return 0;
     }
-    if (*report) return report_dirs_command(report_dirs, compare_out);
+    if (*report) return o::report_dirs(report_dirs, compare_out);
     if (*keystore) {
       follow::dds::create_keystore(keystore_dir, keystore_options);
       for (const auto& e : keystore_options.enclaves) follow::dds::check_enclave(keystore_dir, e);
@@ -440,12 +401,12 @@ int main(int argc, char** argv) {
     } else if (*replay) {
       policy = "replay";
       settings.plan.replay_actions = replay_log.string();
-    } else if (policy != "oracle" && policy != "safe-oracle" && policy != "vision" && policy != "tracker" &&
-               policy != "random") {
+    } else if (std::find(o::kBaselinePolicies.begin(), o::kBaselinePolicies.end(), policy) ==
+               o::kBaselinePolicies.end()) {
       if (policy.empty()) policy = o::shipped_policy();
       if (!fs::is_regular_file(policy))
         throw std::runtime_error("--policy " + policy +
-                                 ": no such policy file (oracle, safe-oracle, vision, tracker, random, or a file written by train)");
+                                 ": no such policy file (" + o::baseline_policy_list(", ") + ", or a file written by train)");
       settings.plan.policy_file = fs::absolute(policy).string();
       o::check_policy_file(settings.plan.policy_file);
       settings.plan.sample = sample;

@@ -52,12 +52,15 @@ const std::vector<Recipe>& recipes() {
 const Recipe& default_recipe() { return find_recipe("imitation"); }
 
 const Recipe& find_recipe(const std::string& name) {
-  std::string known;
-  for (const auto& r : recipes()) {
+  for (const auto& r : recipes())
     if (r.name == name) return r;
-    known += (known.empty() ? "" : ", ") + r.name;
-  }
-  throw std::runtime_error("--recipe " + name + ": no such recipe (" + known + ")");
+  throw std::runtime_error("--recipe " + name + ": no such recipe (" + recipe_names() + ")");
+}
+
+std::string recipe_names() {
+  std::string n;
+  for (const auto& r : recipes()) n += (n.empty() ? "" : ", ") + r.name;
+  return n;
 }
 
 std::vector<std::string> expand_recipe(const std::vector<std::string>& args, const FlagArity& arity,

@@ -319,4 +319,36 @@ int compare_replay(const fs::path& original, const fs::path& replayed) {
   return differ.empty() ? 0 : 3;
 }
 
+int report_dirs(const std::vector<std::string>& dirs, const std::string& compare_out) {
+  const fs::path first(dirs.front());
+  if (dirs.size() > 1 || is_generalization_folder(first)) {
+    std::vector<std::vector<LabelledRun>> suites;
+    for (const auto& d : dirs) {
+      if (!is_generalization_folder(d))
+        throw std::runtime_error(d + ": not a generalization suite's folder (no worlds/ or variants/); only those "
+                                 "compare side by side");
+      suites.push_back(read_generalization(d));
+      if (suites.back().size() != suites.front().size())
+        throw std::runtime_error(d + ": holds " + std::to_string(suites.back().size()) + " runs, " + dirs.front() + " " +
+                                 std::to_string(suites.front().size()) + ": compare suites of the same episodes");
+    }
+    if (suites.size() == 1) {
+      write_generalization_report(first, suites.front());
+      return 0;
+    }
+    std::string names;
+    for (const auto& d : dirs) names += (names.empty() ? "" : ", ") + d;
+    const std::string md = generalization_markdown(suites, "Suites: " + names + ".");
+    if (compare_out.empty()) std::printf("%s", md.c_str());
+    else std::ofstream(compare_out) << md;
+    return 0;
+  }
+  if (!fs::exists(first / "config.json")) {  // a suite: one run directory a test
+    report_suite_folder(first);
+    return 0;
+  }
+  summarise_dir(first);
+  return 0;
+}
+
 }  // namespace follow::orchestrator

@@ -18,6 +18,11 @@ std::string find_executable(const std::string& package, const std::string& name)
 std::string shipped_policy();
 inline constexpr const char* kShippedPolicyName = "follow_a2c.pt";
 
+/// The policies `--policy` names, run by baseline_policy; any other name is a policy file.
+inline const std::vector<std::string> kBaselinePolicies = {"oracle", "safe-oracle", "vision", "tracker", "random"};
+/// Those names with `separator` between them, for help texts and errors.
+std::string baseline_policy_list(const std::string& separator);
+
 /// How a policy file was trained, for reports: "imitation" (the teacher's action the only
 /// target), "imitation+A2C" (the teacher's term beside Eq. 1's policy gradient) or "A2C"
 /// (Eq. 1 alone), read from the run's agent_config.json beside RUN/agent/FILE; the shipped

@@ -25,6 +25,8 @@ const std::vector<Recipe>& recipes();
 const Recipe& default_recipe();
 /// The recipe of that name; throws std::runtime_error naming the known ones.
 const Recipe& find_recipe(const std::string& name);
+/// The recipes' names, ", " between them.
+std::string recipe_names();
 
 /// How many values follow flag `name` on the command line (0 for a switch); -1 for a
 /// name the command does not know.

@@ -54,6 +54,11 @@ void write_generalization_report(const std::filesystem::path& dir, const std::ve
 /// A folder holds a generalization suite (worlds/ or variants/).
 bool is_generalization_folder(const std::filesystem::path& dir);
 
+/// `orchestrator report DIR...`: rebuilds the report of a run directory or of a suite's
+/// folder of them, or of a generalization suite's folder; several generalization suites
+/// side by side go to `compare_out` (stdout when empty). Returns the exit status.
+int report_dirs(const std::vector<std::string>& dirs, const std::string& compare_out);
+
 /// Every episode of the original log against its replay: same steps, same hash. 0 when
 /// all reproduced, else 3.
 int compare_replay(const std::filesystem::path& original, const std::filesystem::path& replayed);
