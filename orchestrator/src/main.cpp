@@ -35,6 +35,7 @@
 #include "orchestrator/launch.hpp"
 #include "orchestrator/procedural.hpp"
 #include "orchestrator/recipes.hpp"
+#include "orchestrator/staged.hpp"
 #include "orchestrator/run.hpp"
 #include "orchestrator/run_dir.hpp"
 #include "orchestrator/summaries.hpp"
@@ -213,13 +214,15 @@ int main(int argc, char** argv) {
   if (argc > 1 && cli_words[1] == "train") {
     try {
       const std::vector<std::string> rest(cli_words.begin() + 2, cli_words.end());
-      const auto expanded = o::expand_recipe(
-          rest,
-          [&](const std::string& flag) {
-            const CLI::Option* opt = train->get_option_no_throw(flag);
-            return opt ? opt->get_items_expected_min() : -1;
-          },
-          recipe_name);
+      const o::FlagArity arity = [&](const std::string& flag) {
+        const CLI::Option* opt = train->get_option_no_throw(flag);
+        return opt ? opt->get_items_expected_min() : -1;
+      };
+      const auto expanded = o::expand_recipe(rest, arity, recipe_name);
+      // A staged recipe runs each stage as a train command of its own (help is CLI11's).
+      const bool help = std::any_of(rest.begin(), rest.end(), [](const std::string& w) { return w == "-h" || w == "--help"; });
+      if (!recipe_name.empty() && !help && o::find_recipe(recipe_name).staged())
+        return o::run_staged_recipe(o::find_recipe(recipe_name), expanded, arity);
       cli_words.resize(2);
       cli_words.insert(cli_words.end(), expanded.begin(), expanded.end());
       for (const auto& w : cli_words) expanded_command += (expanded_command.empty() ? "" : " ") + w;

@@ -1,6 +1,8 @@
 #include "orchestrator/recipes.hpp"
 
+#include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -16,6 +18,16 @@ const std::vector<std::vector<std::string>> kImitation = {
     {"--teacher-coef", "1"}, {"--safe-teacher"},     {"--pg-coef", "0"},        {"--value-coef", "0"},
     {"--lr", "3e-4"},       {"--max-grad-norm", "5"}, {"--seed", "1"}};
 
+// The learner's flags of the fine-tune after imitation: the paper's A2C from Eq. 1 with the
+// critic's targets normalised by running statistics (PopArt) and the advantages normalised,
+// the safe teacher's term kept while the critic, which imitation never trained, catches up
+// alone for its first 150 updates (24,000 steps), then decayed (the driver's --teacher-decay).
+const std::vector<std::vector<std::string>> kFineTune = {
+    {"--envs", "8"},          {"--episodes", "1000000"}, {"--safe-teacher"},       {"--teacher-coef", "1"},
+    {"--pg-coef", "1"},       {"--value-coef", "0.5"},   {"--aux-coef", "0.5"},    {"--critic-warmup", "150"},
+    {"--lr", "1e-4"},         {"--max-grad-norm", "5"},  {"--value-norm"},         {"--advantage-norm"},
+    {"--seed", "1"}};
+
 std::vector<std::vector<std::string>> with(std::vector<std::vector<std::string>> front,
                                            const std::vector<std::vector<std::string>>& rest) {
   front.insert(front.end(), rest.begin(), rest.end());
@@ -28,28 +40,90 @@ std::string canonical(const std::string& flag) {
   return flag;
 }
 
+// The user's words, a flag with its values one group, a scenario a group of its own.
+struct UserWords {
+  std::vector<std::vector<std::string>> groups;
+  std::set<std::string> given;  // flags, canonical
+  bool named_scenario = false;
+  std::vector<std::string> flat() const {
+    std::vector<std::string> w;
+    for (const auto& g : groups) w.insert(w.end(), g.begin(), g.end());
+    return w;
+  }
+};
+
+UserWords group_words(const std::vector<std::string>& args, const FlagArity& arity) {
+  UserWords u;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    std::vector<std::string> g{a};
+    if (a.size() > 1 && a[0] == '-') {
+      const std::string name = a.substr(0, a.find('='));
+      u.given.insert(canonical(name));
+      const int n = a.find('=') == std::string::npos ? arity(name) : 0;
+      for (int k = 0; k < n && i + 1 < args.size() && (args[i + 1].empty() || args[i + 1][0] != '-' ||
+                                                       std::isdigit(static_cast<unsigned char>(args[i + 1][1])));
+           ++k)
+        g.push_back(args[++i]);
+    } else {
+      u.named_scenario = true;
+    }
+    u.groups.push_back(std::move(g));
+  }
+  return u;
+}
+
+// The recipe's groups the user does not override, then the user's words.
+std::vector<std::string> expand_groups(const std::vector<std::vector<std::string>>& groups, const UserWords& user) {
+  std::vector<std::string> out;
+  for (const auto& g : groups) {
+    if (g.front()[0] == '-' && user.given.count(canonical(g.front()))) continue;  // the user's own value wins
+    out.insert(out.end(), g.begin(), g.end());
+  }
+  const auto w = user.flat();
+  out.insert(out.end(), w.begin(), w.end());
+  return out;
+}
+
+// The value of a flag given as "--flag V" or "--flag=V" in one group; "" when absent.
+std::string group_value(const std::vector<std::string>& g) {
+  const auto eq = g.front().find('=');
+  if (eq != std::string::npos) return g.front().substr(eq + 1);
+  return g.size() > 1 ? g[1] : "";
+}
+
+std::string flag_name(const std::vector<std::string>& g) { return g.front().substr(0, g.front().find('=')); }
+
 }  // namespace
 
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
+      {"imitation-a2c", "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic",
+       "the shipped policy's recipe: 300,000 steps of imitation, then 120,000 of A2C resumed from its last "
+       "checkpoint, both on 200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
+       {},
+       95,
+       420000,
+       {{"imitation", with({{"--train-worlds", "200"}}, kImitation), 300000, 0, 0, 96},
+        {"a2c", with({{"--train-worlds", "200"}}, kFineTune), 120000, 0.2, 1.0, 95}}},
       {"imitation", "imitation of the safe teacher (DAgger, the learner driving)",
-       "the shipped policy's recipe: 300,000 steps on 200 worlds of rooms-v1's train split, a world drawn each "
-       "episode, 8 environments",
-       with({{"--train-worlds", "200"}}, kImitation), 100, 300000},
+       "the first stage of imitation-a2c, on its own (the policy shipped before, P-IM): 300,000 steps on 200 "
+       "worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
+       with({{"--train-worlds", "200"}}, kImitation), 100, 300000, {}},
       {"imitation-lookalikes", "imitation of the safe teacher (DAgger, the learner driving)",
        "the recipe of the policy shipped before (IM-mix3): 300,000 steps on three look-alikes of tests 3 and 5 "
        "and an L-shaped room, 8 environments",
        with({{"train_obstacle_colours"}, {"train_randomized_turns"}, {"train_l_room_both_ways"}, {"--allow-lookalikes"}},
             kImitation),
-       230, 300000},
+       230, 300000, {}},
       {"paper", "A2C from Eq. 1 (the paper's method, no teacher)",
        "the paper's setup: train_base_square, its 1000 episodes, 8 environments", {{"train_base_square"}}, 210,
-       25000},
+       25000, {}},
   };
   return all;
 }
 
-const Recipe& default_recipe() { return find_recipe("imitation"); }
+const Recipe& default_recipe() { return find_recipe("imitation-a2c"); }
 
 const Recipe& find_recipe(const std::string& name) {
   for (const auto& r : recipes())
@@ -65,9 +139,8 @@ std::string recipe_names() {
 
 std::vector<std::string> expand_recipe(const std::vector<std::string>& args, const FlagArity& arity,
                                        std::string& recipe) {
-  std::vector<std::string> user;
-  std::set<std::string> given;
-  bool named_scenario = false, chosen = false;
+  std::vector<std::string> rest;
+  bool chosen = false;
   recipe.clear();
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
@@ -77,35 +150,100 @@ std::vector<std::string> expand_recipe(const std::vector<std::string>& args, con
       chosen = true;
       continue;
     }
-    user.push_back(a);
-    if (a.size() > 1 && a[0] == '-') {
-      const std::string name = a.substr(0, a.find('='));
-      given.insert(canonical(name));
-      const int n = a.find('=') == std::string::npos ? arity(name) : 0;
-      for (int k = 0; k < n && i + 1 < args.size() && (args[i + 1].empty() || args[i + 1][0] != '-' ||
-                                                       std::isdigit(static_cast<unsigned char>(args[i + 1][1])));
-           ++k)
-        user.push_back(args[++i]);
-    } else {
-      named_scenario = true;
-    }
+    rest.push_back(a);
   }
+  const UserWords user = group_words(rest, arity);
   if (!chosen) {
-    if (named_scenario || given.count("--train-worlds") || given.count("--resume")) return user;
+    if (user.named_scenario || user.given.count("--train-worlds") || user.given.count("--resume")) return rest;
     recipe = default_recipe().name;
   }
   const Recipe& r = find_recipe(recipe);
-  std::vector<std::string> out;
-  for (const auto& g : r.groups) {
-    if (g.front()[0] == '-' && given.count(canonical(g.front()))) continue;  // the user's own value wins
-    out.insert(out.end(), g.begin(), g.end());
+  if (r.staged()) return rest;  // its stages are planned by plan_stages
+  return expand_groups(r.groups, user);
+}
+
+std::vector<StagePlan> plan_stages(const Recipe& r, const std::vector<std::string>& user_args, const FlagArity& arity) {
+  if (!r.staged()) throw std::runtime_error("recipe " + r.name + " has no stages");
+  UserWords user = group_words(user_args, arity);
+  std::string out, seed;
+  long budget = 0;
+  UserWords passed;
+  for (const auto& g : user.groups) {
+    const std::string name = flag_name(g);
+    if (name == "--resume" || name == "--teacher-decay")
+      throw std::runtime_error(name + ": recipe " + r.name + " sets it itself (each stage resumes the one before); "
+                               "train a stage on its own to choose it");
+    const std::string v = group_value(g);
+    if (name == "--out" || name == "--steps") {
+      if (v.empty()) throw std::runtime_error(name + ": give it a value");
+      if (name == "--out") out = v;
+      if (name == "--steps") {
+        char* end = nullptr;
+        budget = std::strtol(v.c_str(), &end, 10);
+        if (*end != '\0' || budget < static_cast<long>(r.stages.size()))
+          throw std::runtime_error("--steps " + v + ": recipe " + r.name + " needs a whole number of at least " +
+                                   std::to_string(r.stages.size()) + " (one a stage)");
+      }
+      continue;
+    }
+    if (name == "--seed") seed = v;
+    passed.groups.push_back(g);
+    if (g.front()[0] == '-') passed.given.insert(canonical(name));
   }
-  out.insert(out.end(), user.begin(), user.end());
-  return out;
+  passed.given.insert({"--steps", "--out"});  // the driver's: the stages' own are dropped
+  if (seed.empty())
+    for (const auto& g : r.stages.front().groups)
+      if (g.front() == "--seed") seed = group_value(g);
+  if (out.empty()) out = "runs/train-" + r.name + "-seed" + (seed.empty() ? "1" : seed);
+  long total = 0;
+  for (const auto& st : r.stages) total += st.steps;
+  if (budget == 0) budget = total;
+  std::vector<StagePlan> plans;
+  long left = budget;
+  for (std::size_t k = 0; k < r.stages.size(); ++k) {
+    const RecipeStage& st = r.stages[k];
+    StagePlan p;
+    p.name = st.name;
+    p.out = out + "/" + st.name;
+    const long stages_after = static_cast<long>(r.stages.size() - k - 1);
+    p.steps = k + 1 == r.stages.size()
+                  ? left
+                  : std::clamp(std::lround(static_cast<double>(budget) * static_cast<double>(st.steps) /
+                                           static_cast<double>(total)),
+                               1L, left - stages_after);
+    left -= p.steps;
+    p.teacher_decay_from = st.teacher_decay_from;
+    p.teacher_decay_to = st.teacher_decay_to;
+    p.args = expand_groups(st.groups, passed);
+    p.args.insert(p.args.end(), {"--steps", std::to_string(p.steps), "--out", p.out});
+    plans.push_back(std::move(p));
+  }
+  return plans;
+}
+
+std::vector<std::string> stage_command(const StagePlan& plan, const std::string& checkpoint, long checkpoint_steps) {
+  std::vector<std::string> w = plan.args;
+  if (!checkpoint.empty()) w.insert(w.end(), {"--resume", checkpoint});
+  if (plan.teacher_decay_to > plan.teacher_decay_from) {
+    const auto at = [&](double f) {
+      return std::to_string(checkpoint_steps + std::lround(f * static_cast<double>(plan.steps)));
+    };
+    w.insert(w.end(), {"--teacher-decay", at(plan.teacher_decay_from), at(plan.teacher_decay_to)});
+  }
+  return w;
 }
 
 std::string duration_estimate(const Recipe& r, long steps, int worlds) {
-  const double s = static_cast<double>(steps) / r.steps_per_s + 1.3 * worlds;
+  double s = 0;
+  if (r.staged()) {
+    long total = 0;
+    for (const auto& st : r.stages) total += st.steps;
+    for (const auto& st : r.stages)  // the later stages reuse the first one's worlds
+      s += static_cast<double>(steps) * static_cast<double>(st.steps) / static_cast<double>(total) / st.steps_per_s;
+    s += 1.3 * worlds;
+  } else {
+    s = static_cast<double>(steps) / r.steps_per_s + 1.3 * worlds;
+  }
   if (s < 90) return "about " + std::to_string(static_cast<int>(std::lround(s))) + " s";
   return "about " + std::to_string(static_cast<int>(std::lround(s / 60))) + " min";
 }

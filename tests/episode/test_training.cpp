@@ -197,6 +197,65 @@ TEST_F(Training, EachEpisodePlaysAWorldDrawnFromTheFamilysTrainSplit) {
   EXPECT_EQ(sims.find("rejected"), std::string::npos) << sims;
 }
 
+// A staged recipe (the default, imitation then A2C): each stage a train run of its own
+// under the recipe's directory, the second resumed from the first's last checkpoint on the
+// same worlds, the teacher decayed over its own steps; run again, it trains nothing twice.
+TEST_F(Training, AStagedRecipeResumesEachStageFromTheOneBefore) {
+  const auto run = dir_ / "recipe";
+  const auto train = [&](const fs::path& log) {
+    follow::proc::SpawnOptions o;
+    o.env = {"ROS_LOCALHOST_ONLY=1"};
+    o.log_file = log.string();
+    return follow::proc::Child({ORCHESTRATOR, "train", "--recipe", "imitation-a2c", "--steps", "300", "--train-worlds", "2",
+                                "--envs", "2", "--rollout", "5", "--out", run.string()},
+                               o);
+  };
+  fs::create_directories(dir_);
+  auto t = train(dir_ / "first.log");
+  const auto st = t.wait_for(280s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(dir_ / "first.log");
+  const std::string out = slurp(dir_ / "first.log");
+  EXPECT_NE(out.find("stage 1 of 2, imitation: 214 steps"), std::string::npos) << out;
+  EXPECT_NE(out.find("stage 2 of 2, a2c: 86 steps"), std::string::npos) << out;
+  EXPECT_NE(out.find("(imitation then imitation+A2C)"), std::string::npos) << out;
+  const auto first = follow::a2c::read_training_options((run / "imitation" / "agent_config.json").string());
+  const auto second = follow::a2c::read_training_options((run / "a2c" / "agent_config.json").string());
+  EXPECT_EQ(first.a2c.pg_coef, 0.0f);
+  EXPECT_TRUE(first.resume.empty());
+  EXPECT_GT(second.a2c.pg_coef, 0.0f);
+  EXPECT_TRUE(second.a2c.value_norm);
+  EXPECT_EQ(fs::weakly_canonical(second.resume), fs::weakly_canonical(run / "imitation" / "agent" / "latest.pt"));
+  const auto before = counter(run / "imitation" / "agent" / "latest.json", "env_steps");
+  const auto after = counter(run / "a2c" / "agent" / "latest.json", "env_steps");
+  EXPECT_GE(before, 214u);
+  EXPECT_GE(after, before + 86) << "the second stage counts on from the first";
+  EXPECT_EQ(slurp(run / "a2c" / "worlds" / "index.csv"), slurp(run / "imitation" / "worlds" / "index.csv"));
+  const std::string record = slurp(run / "stages.json");
+  EXPECT_NE(record.find("--teacher-decay " + std::to_string(before + 17) + " " + std::to_string(before + 86)),
+            std::string::npos)
+      << record;
+  EXPECT_TRUE(fs::exists(run / "a2c" / "agent" / "policy.pt"));
+
+  // Again: both stages are done, nothing is trained, nothing is lost.
+  auto again = train(dir_ / "again.log");
+  const auto sa = again.wait_for(60s);
+  ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish") << slurp(dir_ / "again.log");
+  EXPECT_NE(slurp(dir_ / "again.log").find("stage 2 of 2, a2c: finished by an earlier run"), std::string::npos)
+      << slurp(dir_ / "again.log");
+  EXPECT_EQ(counter(run / "a2c" / "agent" / "latest.json", "env_steps"), after);
+
+  // A stage an earlier run left unfinished is named, and nothing starts.
+  fs::remove(run / "stages.json");
+  auto unfinished = train(dir_ / "unfinished.log");
+  const auto su = unfinished.wait_for(60s);
+  ASSERT_TRUE(su.has_value());
+  EXPECT_EQ(su->code, 2);
+  EXPECT_NE(slurp(dir_ / "unfinished.log").find((run / "imitation").string() + ": a stage an earlier run left unfinished"),
+            std::string::npos)
+      << slurp(dir_ / "unfinished.log");
+  EXPECT_EQ(counter(run / "a2c" / "agent" / "latest.json", "env_steps"), after);
+}
+
 // A validation world is for choosing between runs: it is refused as training data.
 TEST_F(Training, AValidationWorldIsNotTrainedOn) {
   follow::proc::Child gen({FOLLOW_SCENARIOS, "generate", "rooms-v1", "--split", "validation", "--count", "1", "--out",

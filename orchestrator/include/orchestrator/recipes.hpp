@@ -1,13 +1,27 @@
 #pragma once
 // Training recipes: named command lines for `orchestrator train`. A recipe is the flags
 // that made a policy; the user's own flags override its flags, and scenarios the user
-// names join its own. `orchestrator train` with no scenario and no recipe trains the
-// default recipe, the one that made the shipped policy; the paper's setup is `--recipe paper`.
+// names join its own. A staged recipe is several such command lines, each stage resumed
+// from the last checkpoint of the one before, each in its own run directory under the
+// recipe's. `orchestrator train` with no scenario and no recipe trains the default recipe,
+// the one that made the shipped policy; the paper's setup is `--recipe paper`.
 #include <functional>
 #include <string>
 #include <vector>
 
 namespace follow::orchestrator {
+
+/// One stage of a staged recipe.
+struct RecipeStage {
+  std::string name;  ///< its run directory under the recipe's --out, and what the progress calls it
+  /// Its flags, as Recipe::groups; --steps, --out and (after the first) --resume are the driver's.
+  std::vector<std::vector<std::string>> groups;
+  long steps = 0;  ///< its share of the recipe's budget
+  /// After the first stage: the teacher's weight falls linearly to 0 between these fractions
+  /// of the stage's own steps (--teacher-decay from the checkpoint it resumes). {0, 0}: none.
+  double teacher_decay_from = 0, teacher_decay_to = 0;
+  double steps_per_s = 0;  ///< measured on a 2-core machine
+};
 
 struct Recipe {
   std::string name;
@@ -18,6 +32,9 @@ struct Recipe {
   std::vector<std::vector<std::string>> groups;
   double steps_per_s = 0;  ///< training steps a second measured on a 2-core machine
   long typical_steps = 0;  ///< steps it runs when not told otherwise (an episode budget: an estimate)
+  /// A staged recipe's stages, run one after the other (then `groups` is empty).
+  std::vector<RecipeStage> stages;
+  bool staged() const { return !stages.empty(); }
 };
 
 const std::vector<Recipe>& recipes();
@@ -39,7 +56,28 @@ using FlagArity = std::function<int(const std::string& name)>;
 std::vector<std::string> expand_recipe(const std::vector<std::string>& args, const FlagArity& arity,
                                        std::string& recipe);
 
-/// "about 25 min" for `steps` at the recipe's rate, plus `worlds` generated at about 1.3 s each.
+/// "about 25 min" for `steps` at the recipe's rate, plus `worlds` generated at about 1.3 s each
+/// (by each stage of a staged recipe, its steps shared out as its stages' are).
 std::string duration_estimate(const Recipe& r, long steps, int worlds);
+
+/// One stage of a staged recipe as it will run.
+struct StagePlan {
+  std::string name;
+  std::string out;                ///< its run directory: the recipe's --out / the stage's name
+  std::vector<std::string> args;  ///< the words after `train`, but --resume and --teacher-decay
+  long steps = 0;
+  double teacher_decay_from = 0, teacher_decay_to = 0;
+};
+
+/// The stages of staged recipe `r` for the user's words `user` (the words after `train`, with
+/// --recipe taken out): each stage's flags with the user's in front of them winning, except
+/// --out (the recipe's directory, default `runs/train-NAME-seedS`) and --steps (the
+/// whole recipe's budget, shared out in the stages' proportions). Throws
+/// std::runtime_error for a flag the driver sets itself (--resume, --teacher-decay).
+std::vector<StagePlan> plan_stages(const Recipe& r, const std::vector<std::string>& user, const FlagArity& arity);
+
+/// The words after `train` of stage `plan`, resuming from `checkpoint` (a later stage; ""
+/// for the first) whose counters say `checkpoint_steps` environment steps.
+std::vector<std::string> stage_command(const StagePlan& plan, const std::string& checkpoint, long checkpoint_steps);
 
 }  // namespace follow::orchestrator
