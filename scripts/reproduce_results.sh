@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|procedural|paper-vn|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -279,6 +279,40 @@ generalization() {
   orchestrator report "${dirs[@]}" --out "$out/generalization.md"
 }
 
+# The shipped policy's recipe (imitation-a2c, the default: imitation on 200 worlds of
+# rooms-v1's train split, then A2C resumed from its checkpoint), seed 1; its 16-bit file
+# on the validation split, then once on the held-out suite and the five tests, greedy and
+# sampled.
+procedural() {
+  local run="$out/train-imitation-a2c-seed1"
+  [ -e "$run/a2c/agent/policy.pt" ] || timed train-imitation-a2c orchestrator train --synchronous --out "$run"
+  [ -e "$out/im-a2c.pt" ] || a2c_agent --mode eval --policy "$run/a2c/agent/policy.pt" --export-half "$out/im-a2c.pt"
+  local sample
+  for sample in "" --sample; do
+    local tag=${sample:+-sampled}
+    [ -e "$out/validation-im-a2c$tag/report.md" ] ||
+      timed "validation-im-a2c$tag" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$out/im-a2c.pt" $sample --out "$out/validation-im-a2c$tag"
+    [ -e "$out/generalization-im-a2c$tag/report.md" ] ||
+      timed "generalization-im-a2c$tag" orchestrator eval generalization --envs 2 --policy "$out/im-a2c.pt" $sample --out "$out/generalization-im-a2c$tag"
+    suite "suite-im-a2c$tag" "$out/im-a2c.pt" $sample
+  done
+}
+
+# The paper's A2C from Eq. 1 alone with the critic's targets and the advantages
+# normalised: train_base_square, 150,000 steps, each seed; the validation split, then the
+# five tests greedy and sampled.
+paper-vn() {
+  for seed in $seeds; do
+    local run="paper-vn-s$seed"
+    [ -e "$out/$run/agent/policy.pt" ] ||
+      timed "$run" orchestrator train --synchronous --recipe paper --steps 150000 --episodes 1000000 --value-norm --advantage-norm --seed "$seed" --out "$out/$run"
+    [ -e "$out/validation-$run/report.md" ] ||
+      timed "validation-$run" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$out/$run/agent/policy.pt" --out "$out/validation-$run"
+    suite "suite-$run" "$out/$run/agent/policy.pt"
+    suite "suite-$run-sampled" "$out/$run/agent/policy.pt" --sample
+  done
+}
+
 case "$part" in
   baselines) baselines ;;
   paper) paper ;;
@@ -292,6 +326,8 @@ case "$part" in
   sixth) sixth ;;
   seventh) seventh ;;
   generalization) generalization ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh; generalization ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh, generalization or all)" >&2; exit 2 ;;
+  procedural) procedural ;;
+  paper-vn) paper-vn ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh; generalization; procedural; paper-vn ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh, generalization, procedural, paper-vn or all)" >&2; exit 2 ;;
 esac

@@ -56,7 +56,7 @@ std::string policy_method(const std::string& file, int depth) {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(file, ec);
   try {
-    if (!ec && canonical.string() == shipped_policy()) return "imitation";  // the default recipe made it
+    if (!ec && canonical.string() == shipped_policy()) return "imitation then imitation+A2C";  // the default recipe's
   } catch (const std::runtime_error&) {
     // no shipped policy installed: it is not that one
   }

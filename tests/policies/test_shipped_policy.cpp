@@ -14,10 +14,11 @@ using namespace follow::testing;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-// Measured with the shipped file (P-IM) on this subset, the first 4 episodes of each run of
-// its full suite (docs/results.md), and the bound each count may reach: three episodes more.
-constexpr int kWorldEpisodes = 40, kWorldFailuresMeasured = 30, kWorldFailuresBound = 33;
-constexpr int kTestEpisodes = 40, kTestFailuresMeasured = 9, kTestFailuresBound = 12;
+// Measured with the shipped file (imitation-a2c's, seed 1) on this subset, the same counts
+// as the first 4 episodes of each run of its full suite (docs/results.md), and the bound
+// each count may reach: three episodes more. (P-IM, shipped before it: 30 and 9.)
+constexpr int kWorldEpisodes = 40, kWorldFailuresMeasured = 26, kWorldFailuresBound = 29;
+constexpr int kTestEpisodes = 40, kTestFailuresMeasured = 6, kTestFailuresBound = 9;
 
 class ShippedPolicy : public Orchestrator {};
 
