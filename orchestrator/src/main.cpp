@@ -221,8 +221,10 @@ int main(int argc, char** argv) {
       const auto expanded = o::expand_recipe(rest, arity, recipe_name);
       // A staged recipe runs each stage as a train command of its own (help is CLI11's).
       const bool help = std::any_of(rest.begin(), rest.end(), [](const std::string& w) { return w == "-h" || w == "--help"; });
-      if (!recipe_name.empty() && !help && o::find_recipe(recipe_name).staged())
-        return o::run_staged_recipe(o::find_recipe(recipe_name), expanded, arity);
+      if (!recipe_name.empty() && !help) {
+        const o::Recipe& r = o::find_recipe(recipe_name);
+        if (r.staged()) return o::run_staged_recipe(r, expanded, arity);
+      }
       cli_words.resize(2);
       cli_words.insert(cli_words.end(), expanded.begin(), expanded.end());
       for (const auto& w : cli_words) expanded_command += (expanded_command.empty() ? "" : " ") + w;

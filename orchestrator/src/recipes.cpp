@@ -94,6 +94,13 @@ std::string group_value(const std::vector<std::string>& g) {
 
 std::string flag_name(const std::vector<std::string>& g) { return g.front().substr(0, g.front().find('=')); }
 
+// A staged recipe's budget: its stages' steps together.
+long stages_steps(const Recipe& r) {
+  long total = 0;
+  for (const auto& st : r.stages) total += st.steps;
+  return total;
+}
+
 }  // namespace
 
 const std::vector<Recipe>& recipes() {
@@ -195,8 +202,7 @@ std::vector<StagePlan> plan_stages(const Recipe& r, const std::vector<std::strin
     for (const auto& g : r.stages.front().groups)
       if (g.front() == "--seed") seed = group_value(g);
   if (out.empty()) out = "runs/train-" + r.name + "-seed" + (seed.empty() ? "1" : seed);
-  long total = 0;
-  for (const auto& st : r.stages) total += st.steps;
+  const long total = stages_steps(r);
   if (budget == 0) budget = total;
   std::vector<StagePlan> plans;
   long left = budget;
@@ -221,12 +227,13 @@ std::vector<StagePlan> plan_stages(const Recipe& r, const std::vector<std::strin
   return plans;
 }
 
-std::vector<std::string> stage_command(const StagePlan& plan, const std::string& checkpoint, long checkpoint_steps) {
+std::vector<std::string> stage_command(const StagePlan& plan, const std::string& checkpoint,
+                                       std::uint64_t checkpoint_steps) {
   std::vector<std::string> w = plan.args;
   if (!checkpoint.empty()) w.insert(w.end(), {"--resume", checkpoint});
   if (plan.teacher_decay_to > plan.teacher_decay_from) {
     const auto at = [&](double f) {
-      return std::to_string(checkpoint_steps + std::lround(f * static_cast<double>(plan.steps)));
+      return std::to_string(checkpoint_steps + static_cast<std::uint64_t>(std::lround(f * static_cast<double>(plan.steps))));
     };
     w.insert(w.end(), {"--teacher-decay", at(plan.teacher_decay_from), at(plan.teacher_decay_to)});
   }
@@ -236,8 +243,7 @@ std::vector<std::string> stage_command(const StagePlan& plan, const std::string&
 std::string duration_estimate(const Recipe& r, long steps, int worlds) {
   double s = 0;
   if (r.staged()) {
-    long total = 0;
-    for (const auto& st : r.stages) total += st.steps;
+    const long total = stages_steps(r);
     for (const auto& st : r.stages)  // the later stages reuse the first one's worlds
       s += static_cast<double>(steps) * static_cast<double>(st.steps) / static_cast<double>(total) / st.steps_per_s;
     s += 1.3 * worlds;

@@ -195,4 +195,33 @@ std::uint32_t checkpoint_episodes(const std::string& checkpoint) {
   return get<std::uint32_t>(parse_file(side), "episodes", side);
 }
 
+std::uint64_t checkpoint_steps(const std::string& checkpoint) {
+  const fs::path side = fs::path(checkpoint).replace_extension(".json");
+  return get<std::uint64_t>(parse_file(side), "env_steps", side);
+}
+
+std::vector<FinishedStage> read_stages(const fs::path& file, const std::string& recipe) {
+  std::vector<FinishedStage> stages;
+  if (!fs::exists(file)) return stages;
+  const Json j = parse_file(file);
+  if (get<std::string>(j, "recipe", file) != recipe)
+    throw std::runtime_error(file.string() + ": not a record of recipe " + recipe + ": choose a new --out");
+  for (const Json& s : get<Json>(j, "stages", file)) {
+    FinishedStage f;
+    f.name = get<std::string>(s, "name", file);
+    f.out = get<std::string>(s, "out", file);
+    f.command = get<std::string>(s, "command", file);
+    f.env_steps = get<std::uint64_t>(s, "env_steps", file);
+    stages.push_back(std::move(f));
+  }
+  return stages;
+}
+
+void write_stages(const fs::path& file, const std::string& recipe, const std::vector<FinishedStage>& stages) {
+  Json list = Json::array();
+  for (const auto& f : stages)
+    list.push_back({{"name", f.name}, {"out", f.out}, {"env_steps", f.env_steps}, {"command", f.command}});
+  write_atomically(file, Json{{"recipe", recipe}, {"stages", list}}.dump(2));
+}
+
 }  // namespace follow::orchestrator

@@ -109,8 +109,33 @@ TEST_F(RunDir, ThroughputAndCheckpointCounters) {
   EXPECT_DOUBLE_EQ(cpu.at("all"), 3.0);
   std::ofstream(dir_ / "latest.json") << "{\"episodes\":57,\"env_steps\":9000,\"updates\":56}\n";
   EXPECT_EQ(checkpoint_episodes((dir_ / "latest.pt").string()), 57u);
+  EXPECT_EQ(checkpoint_steps((dir_ / "latest.pt").string()), 9000u);
   std::ofstream(dir_ / "latest.json") << "{\"env_steps\":9000}\n";
   EXPECT_THROW(checkpoint_episodes((dir_ / "latest.pt").string()), std::runtime_error);
+  std::ofstream(dir_ / "latest.json") << "{\"episodes\":57}\n";
+  EXPECT_THROW(checkpoint_steps((dir_ / "latest.pt").string()), std::runtime_error);
+}
+
+TEST_F(RunDir, AStagedRecipesRecordRoundTripsAndNamesItsRecipe) {
+  const fs::path file = dir_ / "stages.json";
+  EXPECT_TRUE(read_stages(file, "imitation-a2c").empty()) << "no file, no stage finished";
+  write_stages(file, "imitation-a2c", {{"imitation", "runs/r/imitation", "orchestrator train --steps 10", 234}});
+  const auto back = read_stages(file, "imitation-a2c");
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0].name, "imitation");
+  EXPECT_EQ(back[0].out, "runs/r/imitation");
+  EXPECT_EQ(back[0].command, "orchestrator train --steps 10");
+  EXPECT_EQ(back[0].env_steps, 234u);
+  try {
+    read_stages(file, "paper");
+    ADD_FAILURE() << "another recipe's record was taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+  }
+  std::ofstream(file) << "{\"recipe\":\"imitation-a2c\",\"stages\":[{\"name\":\"imitation\"}]}\n";
+  EXPECT_THROW(read_stages(file, "imitation-a2c"), std::runtime_error);
+  std::ofstream(file) << "not json\n";
+  EXPECT_THROW(read_stages(file, "imitation-a2c"), std::runtime_error);
 }
 
 }  // namespace

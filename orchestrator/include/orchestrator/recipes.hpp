@@ -5,6 +5,7 @@
 // from the last checkpoint of the one before, each in its own run directory under the
 // recipe's. `orchestrator train` with no scenario and no recipe trains the default recipe,
 // the one that made the shipped policy; the paper's setup is `--recipe paper`.
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -78,6 +79,7 @@ std::vector<StagePlan> plan_stages(const Recipe& r, const std::vector<std::strin
 
 /// The words after `train` of stage `plan`, resuming from `checkpoint` (a later stage; ""
 /// for the first) whose counters say `checkpoint_steps` environment steps.
-std::vector<std::string> stage_command(const StagePlan& plan, const std::string& checkpoint, long checkpoint_steps);
+std::vector<std::string> stage_command(const StagePlan& plan, const std::string& checkpoint,
+                                       std::uint64_t checkpoint_steps);
 
 }  // namespace follow::orchestrator

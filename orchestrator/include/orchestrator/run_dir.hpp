@@ -1,7 +1,7 @@
 #pragma once
 // The run directory's files, one reader and one writer each (nlohmann-json): config.json
-// (what was run), throughput.json, run_log.jsonl (retries, restarts, episodes), and the
-// agent's counters beside its checkpoint. A file that is missing, not JSON, or lacks a
+// (what was run), throughput.json, run_log.jsonl (retries, restarts, episodes), the
+// agent's counters beside its checkpoint, and a staged recipe's stages.json. A file that is missing, not JSON, or lacks a
 // key fails with one line naming the file (and the line of a JSON-lines file).
 #include <cstdint>
 #include <filesystem>
@@ -74,6 +74,19 @@ int count_retries(const std::string& run_log);
 /// The episodes a training checkpoint has seen, from the counters the agent writes beside
 /// it (CHECKPOINT with .json for .pt).
 std::uint32_t checkpoint_episodes(const std::string& checkpoint);
+/// The environment steps a training checkpoint has seen, from the same counters.
+std::uint64_t checkpoint_steps(const std::string& checkpoint);
+
+/// A stage of a staged recipe that finished, as RECIPE_DIR/stages.json records it.
+struct FinishedStage {
+  std::string name, out, command;
+  std::uint64_t env_steps = 0;
+};
+/// The stages `file` records for recipe `recipe`; none when there is no file. Throws
+/// naming the file when it is not JSON, lacks a key, or records another recipe.
+std::vector<FinishedStage> read_stages(const std::filesystem::path& file, const std::string& recipe);
+/// Writes `stages` of recipe `recipe` to `file` (a temporary file, then a rename).
+void write_stages(const std::filesystem::path& file, const std::string& recipe, const std::vector<FinishedStage>& stages);
 
 /// The whole of a text file; throws naming it when it cannot be read.
 std::string read_text(const std::filesystem::path& file);
