@@ -48,9 +48,9 @@ follow_add_executable(follow_scenarios
 
 # The command: main.cpp is its command line; launch plans the nodes, run runs them (DDS
 # and processes only), summaries and bench write what runs leave behind, staged runs a
-# staged recipe's stages one after the other.
+# staged recipe's stages one after the other, cpu_time reads what node processes use.
 follow_add_executable(orchestrator
-  SOURCES src/main.cpp src/launch.cpp src/run.cpp src/summaries.cpp src/bench.cpp src/deploy_check.cpp src/staged.cpp
+  SOURCES src/main.cpp src/launch.cpp src/run.cpp src/summaries.cpp src/bench.cpp src/deploy_check.cpp src/staged.cpp src/cpu_time.cpp
   DEPS orchestrator_core orchestrator_plots orchestrator_procedural orchestrator_bag follow_node::follow_node sim_bridge::sim_bridge_core
        a2c_agent::a2c_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

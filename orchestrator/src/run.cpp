@@ -1,6 +1,5 @@
 #include "orchestrator/run.hpp"
 
-#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -8,11 +7,9 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <set>
-#include <sstream>
 #include <thread>
 
 #include "follow_dds/participant.hpp"
@@ -24,6 +21,7 @@
 #include "follow_msgs/msg/EpisodeMetricsPubSubTypes.h"
 #include "follow_msgs/msg/NodeStatusPubSubTypes.h"
 #include "follow_node/shutdown.hpp"
+#include "orchestrator/cpu_time.hpp"
 #include "orchestrator/graph.hpp"
 #include "orchestrator/run_dir.hpp"
 #include "orchestrator/summaries.hpp"
@@ -34,35 +32,6 @@ namespace follow::orchestrator {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 namespace C = follow_msgs::msg::EpisodeControl_Constants;
-
-namespace {
-
-// CPU seconds (user and system) process `pid` has used so far; nothing when it has gone.
-std::optional<double> cpu_seconds_of(pid_t pid) {
-  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
-  std::string stat;
-  if (!std::getline(in, stat)) return std::nullopt;
-  const auto name_end = stat.rfind(')');  // the command name may hold spaces
-  if (name_end == std::string::npos) return std::nullopt;
-  std::istringstream fields(stat.substr(name_end + 2));
-  std::string field;
-  double utime = 0, stime = 0;
-  for (int i = 3; i <= 15 && fields >> field; ++i) {  // utime and stime are fields 14 and 15
-    if (i == 14) utime = std::stod(field);
-    if (i == 15) stime = std::stod(field);
-  }
-  if (!fields) return std::nullopt;
-  return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
-}
-
-double own_cpu_seconds() {
-  struct rusage u {};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) / 1e6;
-}
-
-}  // namespace
 
 struct Run::Impl {
   struct Proc {
@@ -188,27 +157,12 @@ struct Run::Impl {
     if (recorder) all.push_back(&*recorder);
     return all;
   }
-  // CPU seconds each running node process has used so far, by pid.
-  std::map<pid_t, double> cpu_by_pid() const {
-    std::map<pid_t, double> m;
+  // The node processes running now, by their kind of node.
+  std::vector<NamedPid> running() const {
+    std::vector<NamedPid> r;
     for (const Proc* p : all_procs())
-      if (p->child)
-        if (auto s = cpu_seconds_of(p->child->pid())) m[p->child->pid()] = *s;
-    return m;
-  }
-  // What each kind of node used since `before` was taken (a process started since then
-  // counts whole), with the orchestrator's own.
-  std::map<std::string, double> cpu_since(const std::map<pid_t, double>& before, double own_before) const {
-    std::map<std::string, double> by_node;
-    for (const Proc* p : all_procs()) {
-      if (!p->child) continue;
-      const auto now = cpu_seconds_of(p->child->pid());
-      if (!now) continue;
-      const auto it = before.find(p->child->pid());
-      by_node[p->spec.name] += *now - (it == before.end() ? 0.0 : it->second);
-    }
-    by_node["orchestrator"] = own_cpu_seconds() - own_before;
-    return by_node;
+      if (p->child) r.emplace_back(p->spec.name, p->child->pid());
+    return r;
   }
 
   std::vector<NodeEndpoints> graph() const {
@@ -486,7 +440,7 @@ int Run::execute() {
   r.wait_for_nodes();
 
   r.t0 = Clock::now();
-  const auto cpu_before = r.cpu_by_pid();
+  const auto cpu_before = cpu_by_pid(r.running());
   const double own_cpu_before = own_cpu_seconds();
   int next = 0;
   // Evaluation runs exactly its episodes. Training keeps every environment busy (the
@@ -523,7 +477,7 @@ int Run::execute() {
   t.episodes = r.done.size();
   t.steps = r.steps;
   t.seconds = seconds;
-  t.cpu_seconds = r.cpu_since(cpu_before, own_cpu_before);
+  t.cpu_seconds = cpu_since(r.running(), cpu_before, own_cpu_before);
   t.cores = static_cast<int>(std::thread::hardware_concurrency());
   write_throughput(settings_.dir, t);
   r.stop_all();
