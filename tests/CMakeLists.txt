@@ -100,6 +100,13 @@ if(BUILD_TESTING)
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" FOLLOW_SCENARIOS="${FOLLOW_SCENARIOS_EXE}"
     TIMEOUT 300)
 
+  # orchestrator bench at its smallest: every part runs and bench.json holds every figure.
+  follow_add_gtest(test_bench
+    SOURCES episode/test_bench.cpp
+    DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
+    DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}"
+    TIMEOUT 300)
+
   # The vision follower on frames the simulator renders (follow_policies itself stays off
   # the simulator, so its test of real frames lives here).
   find_package(follow_scenarios REQUIRED)

@@ -162,13 +162,16 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
     std::fprintf(stderr, "bench: the shipped policy through DDS, 4 env(s), %d episodes...\n", episodes);
     const GraphRun policy = graph_run(out / "policy", {"eval", "test_base_square", "--policy", shipped_policy(),
                                                        "--episodes", std::to_string(episodes), "--envs", "4"});
-    std::fprintf(stderr, "bench: training through DDS, 8 env(s), the update beside the acting, %ld steps...\n",
+    std::fprintf(stderr, "bench: training through DDS, the paper's A2C (--recipe paper), 8 env(s), the update beside the acting, %ld steps...\n",
                  train_steps);
-    const GraphRun train = graph_run(out / "train", {"train", "--overlap-update", "--steps",
+    // The paper's A2C on train_base_square, named: the default recipe is staged and
+    // generates worlds first, which would time the generation, not the training.
+    const GraphRun train = graph_run(out / "train", {"train", "--recipe", "paper", "--overlap-update", "--steps",
                                                      std::to_string(train_steps), "--episodes", "1000000", "--envs", "8"});
-    std::fprintf(stderr, "bench: synchronous training (the default) through DDS, 8 env(s), %ld steps...\n", train_steps);
-    const GraphRun train_sync = graph_run(out / "train-synchronous", {"train", "--steps", std::to_string(train_steps),
-                                                                      "--episodes", "1000000", "--envs", "8"});
+    std::fprintf(stderr, "bench: the same, synchronous (the default), 8 env(s), %ld steps...\n", train_steps);
+    const GraphRun train_sync = graph_run(out / "train-synchronous", {"train", "--recipe", "paper", "--steps",
+                                                                      std::to_string(train_steps), "--episodes", "1000000",
+                                                                      "--envs", "8"});
     struct rusage children {};
     getrusage(RUSAGE_CHILDREN, &children);
     const double in_process = 1000.0 / sim.at("env_step_ms").at("median").get<double>();
@@ -195,7 +198,7 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
         {"evaluation through DDS, the shipped policy, over the oracle graph, 4 envs", policy.steps_per_s / oracle4, 0.80,
          eval_ceiling, false},
         {"the A2C update's FLOP rate over the machine's GEMM peak", learner.at("update_share_of_gemm_peak").get<double>(),
-         0.70, 1.0, false},
+         0.70, 0.0, false},
         {"peak RSS of the largest process, GiB", peak_rss / 1024.0, 1.0, 0.0, true},
     };
     std::printf("| ratio, measured in this run | value | target | with every core busy |\n|---|---|---|---|\n");
