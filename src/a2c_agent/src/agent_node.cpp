@@ -9,8 +9,9 @@
 //          counters) go to --out atomically every K episodes and at exit, with the policy
 //          file beside them.
 //   eval:  loads a policy file and acts greedily (unless --sample) in one forward pass for
-//          every environment of a group that is waiting, under InferenceMode: the groups
-//          take turns, one group's environments simulating while the other's are inferred.
+//          every environment of a group that is waiting, under InferenceMode. All of them
+//          are one group unless --act-groups splits them into groups that take turns, one
+//          group's environments simulating while another's are inferred.
 // The LSTM state of an environment is reset at the first step of each of its episodes.
 // Every draw (a sampled action, the teacher taking over) comes from a stream of that
 // episode's own, seeded from the RESET's seed and the episode's index: an episode draws
@@ -99,8 +100,9 @@ class Agent {
     torch::manual_seed(options_.training.seed);
     if (options_.mode == "eval") {
       net_ = a2c::load_policy(options_.policy);
-      const std::size_t groups = options_.act_groups > 0 ? static_cast<std::size_t>(options_.act_groups)
-                                                         : (envs_.size() >= 4 ? 2 : 1);
+      // One group by default: LibTorch's two threads already take both cores while a batch is
+      // inferred, and one batch of every environment costs less a frame than two halves.
+      const std::size_t groups = options_.act_groups > 0 ? static_cast<std::size_t>(options_.act_groups) : 1;
       groups_ = std::min(groups, envs_.size());
       for (std::size_t k = 0; k < envs_.size(); ++k) envs_[k].group = k % groups_;
       c10::InferenceMode inference;  // the state is an inference tensor, used under the guard only

@@ -51,7 +51,7 @@ int main(int argc, char** argv) {
       ->excludes("--teacher-world");
   app.add_option("--act-groups", o.act_groups,
                  "eval: groups of environments that take turns, one simulating while another is inferred in one "
-                 "forward pass (default: 2 from 4 environments, else 1)")
+                 "forward pass (default: 1, all of them in one forward pass)")
       ->check(CLI::Range(0, 64));
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   CLI11_PARSE(app, argc, argv);
