@@ -166,12 +166,13 @@ int run_bench(int episodes, const std::string& env_list, long train_steps, const
                  train_steps);
     // The paper's A2C on train_base_square, named: the default recipe is staged and
     // generates worlds first, which would time the generation, not the training.
-    const GraphRun train = graph_run(out / "train", {"train", "--recipe", "paper", "--overlap-update", "--steps",
-                                                     std::to_string(train_steps), "--episodes", "1000000", "--envs", "8"});
+    const std::vector<std::string> paper_training = {"train", "--recipe", "paper", "--steps", std::to_string(train_steps),
+                                                     "--episodes", "1000000", "--envs", "8"};
+    std::vector<std::string> overlapped = paper_training;
+    overlapped.push_back("--overlap-update");
+    const GraphRun train = graph_run(out / "train", overlapped);
     std::fprintf(stderr, "bench: the same, synchronous (the default), 8 env(s), %ld steps...\n", train_steps);
-    const GraphRun train_sync = graph_run(out / "train-synchronous", {"train", "--recipe", "paper", "--steps",
-                                                                      std::to_string(train_steps), "--episodes", "1000000",
-                                                                      "--envs", "8"});
+    const GraphRun train_sync = graph_run(out / "train-synchronous", paper_training);
     struct rusage children {};
     getrusage(RUSAGE_CHILDREN, &children);
     const double in_process = 1000.0 / sim.at("env_step_ms").at("median").get<double>();
