@@ -63,8 +63,9 @@ int run_staged_recipe(const Recipe& r, const std::vector<std::string>& user, con
   for (std::size_t k = 0; k < plans.size(); ++k) {
     const StagePlan& p = plans[k];
     const fs::path dir(p.out);
+    const bool earlier = finished(p.name);
     std::string command;
-    if (finished(p.name)) {
+    if (earlier) {
       std::fprintf(stderr, "orchestrator: stage %zu of %zu, %s: finished by an earlier run (%s), not run again\n", k + 1,
                    plans.size(), p.name.c_str(), record_file.c_str());
     } else {
@@ -100,7 +101,7 @@ int run_staged_recipe(const Recipe& r, const std::vector<std::string>& user, con
     }
     checkpoint = (dir / "agent" / "latest.pt").string();
     steps_before = checkpoint_steps(checkpoint);
-    if (!finished(p.name)) {
+    if (!earlier) {
       record.push_back({p.name, p.out, command, steps_before});
       write_stages(record_file, r.name, record);
     }
