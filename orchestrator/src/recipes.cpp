@@ -106,15 +106,15 @@ long stages_steps(const Recipe& r) {
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
       {"imitation-a2c", "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic",
-       "the shipped policy's recipe: 300,000 steps of imitation, then 120,000 of A2C resumed from its last "
+       "the shipped policy's recipe: 700,000 steps of imitation, then 120,000 of A2C resumed from its last "
        "checkpoint, both on 200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
        {},
-       95,
-       420000,
-       {{"imitation", with({{"--train-worlds", "200"}}, kImitation), 300000, 0, 0, 96},
-        {"a2c", with({{"--train-worlds", "200"}}, kFineTune), 120000, 0.2, 1.0, 95}}},
+       145,
+       820000,
+       {{"imitation", with({{"--train-worlds", "200"}}, kImitation), 700000, 0, 0, 140},
+        {"a2c", with({{"--train-worlds", "200"}}, kFineTune), 120000, 0.2, 1.0, 170}}},
       {"imitation", "imitation of the safe teacher (DAgger, the learner driving)",
-       "the first stage of imitation-a2c, on its own (the policy shipped before, P-IM): 300,000 steps on 200 "
+       "imitation as P-IM (shipped before IM-A2C) was trained: 300,000 steps (imitation-a2c's first stage runs 700,000) on 200 "
        "worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
        with({{"--train-worlds", "200"}}, kImitation), 100, 300000, {}},
       {"imitation-lookalikes", "imitation of the safe teacher (DAgger, the learner driving)",

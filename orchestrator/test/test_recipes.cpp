@@ -49,7 +49,7 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   EXPECT_EQ(value(plans[1].args, "--pg-coef"), "1") << "then A2C";
   EXPECT_TRUE(has(plans[1].args, "--value-norm"));
   EXPECT_EQ(value(plans[0].args, "--train-worlds"), value(plans[1].args, "--train-worlds"));
-  EXPECT_EQ(plans[0].steps, 300000);
+  EXPECT_EQ(plans[0].steps, 700000);
   EXPECT_EQ(plans[1].steps, 120000);
   EXPECT_EQ(plans[0].out, "runs/train-" + default_recipe().name + "-seed1/imitation");
   EXPECT_EQ(value(plans[0].args, "--out"), plans[0].out);
@@ -57,10 +57,10 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
 
 TEST(Recipes, AStagedRecipeSharesTheUsersBudgetAndPassesTheirFlagsToEveryStage) {
   const Recipe& r = find_recipe("imitation-a2c");
-  const auto plans = plan_stages(r, {"--steps", "700", "--seed", "3", "--lr", "1e-3", "--envs", "2", "--out", "runs/z"}, arity);
+  const auto plans = plan_stages(r, {"--steps", "820", "--seed", "3", "--lr", "1e-3", "--envs", "2", "--out", "runs/z"}, arity);
   ASSERT_EQ(plans.size(), 2u);
-  EXPECT_EQ(plans[0].steps, 500);
-  EXPECT_EQ(plans[1].steps, 200);
+  EXPECT_EQ(plans[0].steps, 700);
+  EXPECT_EQ(plans[1].steps, 120);
   for (const auto& p : plans) {
     EXPECT_EQ(value(p.args, "--steps"), std::to_string(p.steps));
     EXPECT_EQ(value(p.args, "--seed"), "3");
@@ -76,8 +76,8 @@ TEST(Recipes, AStagedRecipeSharesTheUsersBudgetAndPassesTheirFlagsToEveryStage) 
   const auto decay = std::find(second.begin(), second.end(), "--teacher-decay");
   ASSERT_NE(decay, second.end());
   ASSERT_GE(second.end() - decay, 3);
-  EXPECT_EQ(*(decay + 1), "560");  // 520 + 0.2 x 200
-  EXPECT_EQ(*(decay + 2), "720");  // 520 + 200
+  EXPECT_EQ(*(decay + 1), "544");  // 520 + 0.2 x 120
+  EXPECT_EQ(*(decay + 2), "640");  // 520 + 120
   // Every stage gets at least a step.
   const auto tiny = plan_stages(r, {"--steps", "2"}, arity);
   EXPECT_EQ(tiny[0].steps, 1);
@@ -154,8 +154,8 @@ TEST(Recipes, EstimatesCountStepsAndWorlds) {
   EXPECT_EQ(duration_estimate(r, 300000, 200), "about 28 min");
   EXPECT_EQ(duration_estimate(r, 2100, 0), "about 10 s");
   // A staged recipe: each stage's share at its own rate, the worlds made once.
-  const Recipe& staged = find_recipe("imitation-a2c");  // 300,000 at 96 and 120,000 at 95 steps/s
-  EXPECT_EQ(duration_estimate(staged, 420000, 200), "about 77 min");
+  const Recipe& staged = find_recipe("imitation-a2c");  // 700,000 at 140 and 120,000 at 170 steps/s
+  EXPECT_EQ(duration_estimate(staged, 820000, 200), "about 99 min");
 }
 
 }  // namespace

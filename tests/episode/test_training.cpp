@@ -215,8 +215,8 @@ TEST_F(Training, AStagedRecipeResumesEachStageFromTheOneBefore) {
   const auto st = t.wait_for(280s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(dir_ / "first.log");
   const std::string out = slurp(dir_ / "first.log");
-  EXPECT_NE(out.find("stage 1 of 2, imitation: 214 steps"), std::string::npos) << out;
-  EXPECT_NE(out.find("stage 2 of 2, a2c: 86 steps"), std::string::npos) << out;
+  EXPECT_NE(out.find("stage 1 of 2, imitation: 256 steps"), std::string::npos) << out;
+  EXPECT_NE(out.find("stage 2 of 2, a2c: 44 steps"), std::string::npos) << out;
   EXPECT_NE(out.find("(imitation then imitation+A2C)"), std::string::npos) << out;
   const auto first = follow::a2c::read_training_options((run / "imitation" / "agent_config.json").string());
   const auto second = follow::a2c::read_training_options((run / "a2c" / "agent_config.json").string());
@@ -227,11 +227,11 @@ TEST_F(Training, AStagedRecipeResumesEachStageFromTheOneBefore) {
   EXPECT_EQ(fs::weakly_canonical(second.resume), fs::weakly_canonical(run / "imitation" / "agent" / "latest.pt"));
   const auto before = counter(run / "imitation" / "agent" / "latest.json", "env_steps");
   const auto after = counter(run / "a2c" / "agent" / "latest.json", "env_steps");
-  EXPECT_GE(before, 214u);
-  EXPECT_GE(after, before + 86) << "the second stage counts on from the first";
+  EXPECT_GE(before, 256u);
+  EXPECT_GE(after, before + 44) << "the second stage counts on from the first";
   EXPECT_EQ(slurp(run / "a2c" / "worlds" / "index.csv"), slurp(run / "imitation" / "worlds" / "index.csv"));
   const std::string record = slurp(run / "stages.json");
-  EXPECT_NE(record.find("--teacher-decay " + std::to_string(before + 17) + " " + std::to_string(before + 86)),
+  EXPECT_NE(record.find("--teacher-decay " + std::to_string(before + 9) + " " + std::to_string(before + 44)),
             std::string::npos)
       << record;
   EXPECT_TRUE(fs::exists(run / "a2c" / "agent" / "policy.pt"));
