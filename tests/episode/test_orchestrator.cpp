@@ -4,6 +4,8 @@
 // counted twice; a stalled episode runs again; bad input fails at once, before anything is
 // spawned.
 #include "orchestrator_fixture.hpp"
+#include <fstream>
+#include <set>
 
 #include "follow_node/env_link.hpp"
 #include "rosgraph_msgs/msg/ClockPubSubTypes.h"
@@ -239,9 +241,19 @@ TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
   ASSERT_TRUE(st.has_value()) << "the run did not stop on SIGINT";
   EXPECT_EQ(st->code, 130) << st->describe();
   for (pid_t p : nodes) EXPECT_NE(::kill(p, 0), 0) << "node " << p << " outlived the orchestrator";
+  // A segment another DDS program on this machine opened meanwhile (a training run beside
+  // the tests) is mapped by its live processes; one this run's dead nodes left is not.
+  std::set<std::string> mapped;
+  for (const auto& proc : fs::directory_iterator("/proc")) {
+    std::ifstream maps(proc.path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find("/dev/shm/fastrtps_");
+      if (at != std::string::npos) mapped.insert(line.substr(at + 9));
+    }
+  }
   std::vector<std::string> left;
   for (const auto& s : participant_segments())
-    if (!before.count(s)) left.push_back(s);
+    if (!before.count(s) && !mapped.count(s)) left.push_back(s);
   EXPECT_TRUE(left.empty()) << left.size() << " shared-memory segments left, e.g. " << left.front();
   // The report covers exactly the episodes on disk.
   const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
