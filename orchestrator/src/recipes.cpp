@@ -109,8 +109,8 @@ const std::vector<Recipe>& recipes() {
        "the shipped policy's recipe: 700,000 steps of imitation, then 120,000 of A2C resumed from its last "
        "checkpoint, both on 200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
        {},
-       145,
-       820000,
+       0,
+       0,
        {{"imitation", with({{"--train-worlds", "200"}}, kImitation), 700000, 0, 0, 140},
         {"a2c", with({{"--train-worlds", "200"}}, kFineTune), 120000, 0.2, 1.0, 170}}},
       {"imitation", "imitation of the safe teacher (DAgger, the learner driving)",

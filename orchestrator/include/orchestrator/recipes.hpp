@@ -31,8 +31,11 @@ struct Recipe {
   /// Its flags, one group a flag with its values; a group without a leading "-" is a
   /// scenario (kept whatever the user names).
   std::vector<std::vector<std::string>> groups;
-  double steps_per_s = 0;  ///< training steps a second measured on a 2-core machine
-  long typical_steps = 0;  ///< steps it runs when not told otherwise (an episode budget: an estimate)
+  /// Training steps a second measured on a 2-core machine, and the steps it runs when not
+  /// told otherwise (an episode budget: an estimate). 0 for a staged recipe: its stages
+  /// carry their own steps and rates.
+  double steps_per_s = 0;
+  long typical_steps = 0;
   /// A staged recipe's stages, run one after the other (then `groups` is empty).
   std::vector<RecipeStage> stages;
   bool staged() const { return !stages.empty(); }
