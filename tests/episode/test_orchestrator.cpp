@@ -4,6 +4,7 @@
 // counted twice; a stalled episode runs again; bad input fails at once, before anything is
 // spawned.
 #include "orchestrator_fixture.hpp"
+
 #include <fstream>
 #include <set>
 
@@ -213,13 +214,31 @@ TEST_F(Orchestrator, TheColourTrackerFollowsFromFramesAlone) {
   EXPECT_NE(slurp(dir_ / "config.json").find("tracker"), std::string::npos);
 }
 
+const fs::path kShm = "/dev/shm";
+const std::string kSegmentPrefix = "fastrtps_";
+
 // Fast DDS's shared-memory segments of participants (its per-port segments are shared and
 // stay by design).
 std::set<std::string> participant_segments() {
   std::set<std::string> out;
-  for (const auto& e : fs::directory_iterator("/dev/shm")) {
+  for (const auto& e : fs::directory_iterator(kShm)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("fastrtps_", 0) == 0 && n.find("port") == std::string::npos) out.insert(n);
+    if (n.rfind(kSegmentPrefix, 0) == 0 && n.find("port") == std::string::npos) out.insert(n);
+  }
+  return out;
+}
+
+// The segments some live process maps: another DDS program on this machine (a training run
+// beside the tests) holds its own; those a dead node left are mapped by no one.
+std::set<std::string> mapped_segments() {
+  const std::string dir = (kShm / kSegmentPrefix).string();
+  std::set<std::string> out;
+  for (const auto& proc : fs::directory_iterator("/proc")) {
+    std::ifstream maps(proc.path() / "maps");
+    for (std::string line; std::getline(maps, line);) {
+      const auto at = line.find(dir);
+      if (at != std::string::npos) out.insert(line.substr(at + dir.size() - kSegmentPrefix.size()));
+    }
   }
   return out;
 }
@@ -241,16 +260,7 @@ TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
   ASSERT_TRUE(st.has_value()) << "the run did not stop on SIGINT";
   EXPECT_EQ(st->code, 130) << st->describe();
   for (pid_t p : nodes) EXPECT_NE(::kill(p, 0), 0) << "node " << p << " outlived the orchestrator";
-  // A segment another DDS program on this machine opened meanwhile (a training run beside
-  // the tests) is mapped by its live processes; one this run's dead nodes left is not.
-  std::set<std::string> mapped;
-  for (const auto& proc : fs::directory_iterator("/proc")) {
-    std::ifstream maps(proc.path() / "maps");
-    for (std::string line; std::getline(maps, line);) {
-      const auto at = line.find("/dev/shm/fastrtps_");
-      if (at != std::string::npos) mapped.insert(line.substr(at + 9));
-    }
-  }
+  const auto mapped = mapped_segments();
   std::vector<std::string> left;
   for (const auto& s : participant_segments())
     if (!before.count(s) && !mapped.count(s)) left.push_back(s);
