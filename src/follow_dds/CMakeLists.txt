@@ -7,7 +7,7 @@ find_package(follow_interfaces REQUIRED)
 include(CTest)
 
 follow_add_library(follow_dds
-  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp src/graph_info.cpp src/security.cpp
+  SOURCES src/names.cpp src/domain.cpp src/qos.cpp src/participant.cpp src/waiter.cpp src/process.cpp src/graph_info.cpp src/security.cpp src/shm.cpp
   PUBLIC_DEPS fastrtps
   PRIVATE_DEPS OpenSSL::Crypto)
 
@@ -23,6 +23,8 @@ follow_add_gtest(test_domain_qos SOURCES test/test_domain_qos.cpp DEPS follow_dd
 follow_add_gtest(test_security SOURCES test/test_security.cpp
   DEPS follow_dds follow_interfaces::follow_interfaces TIMEOUT 120)
 follow_add_gtest(test_graph_info SOURCES test/test_graph_info.cpp
+  DEPS follow_dds follow_interfaces::follow_interfaces)
+follow_add_gtest(test_shm SOURCES test/test_shm.cpp
   DEPS follow_dds follow_interfaces::follow_interfaces)
 follow_add_gtest(test_pubsub SOURCES test/test_pubsub.cpp
   DEPS follow_dds follow_interfaces::follow_interfaces TIMEOUT 120)

@@ -1,0 +1,127 @@
+// Stale shared-memory files: a participant killed by SIGKILL leaves its segment and port in
+// /dev/shm; remove_stale_shm takes those and leaves a live participant's alone.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <thread>
+
+#include "follow_dds/participant.hpp"
+#include "follow_dds/shm.hpp"
+
+namespace follow::dds {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+const fs::path kShm = "/dev/shm";
+
+std::set<std::string> fastdds_files() {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(kShm)) {
+    const std::string n = e.path().filename().string();
+    if (n.find("fastrtps_") != std::string::npos) out.insert(n);
+  }
+  return out;
+}
+
+std::set<std::string> added(const std::set<std::string>& before, const std::set<std::string>& after) {
+  std::set<std::string> out;
+  for (const auto& n : after)
+    if (!before.count(n)) out.insert(n);
+  return out;
+}
+
+ParticipantOptions options(const char* name) {
+  ParticipantOptions o;
+  o.name = name;
+  o.domain_id = 100 + static_cast<int>(getpid() % 100);
+  o.localhost_only = true;
+  o.ros_graph = false;
+  o.security_from_environment = false;
+  return o;
+}
+
+// A child process with a participant on the shared-memory transport, killed by SIGKILL
+// once it is up: what a node killed by the orchestrator's restart leaves.
+void participant_killed_by_sigkill() {
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t pid = ::fork();  // before this process has any DDS thread
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::close(ready[0]);
+    Participant p(options("killed"));
+    const char up = 1;
+    if (::write(ready[1], &up, 1) != 1) ::_exit(2);
+    for (;;) ::pause();
+  }
+  ::close(ready[1]);
+  char up = 0;
+  ASSERT_EQ(::read(ready[0], &up, 1), 1) << "the child's participant did not start";
+  ::close(ready[0]);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+}
+
+TEST(StaleShm, ASegmentAKilledParticipantLeftIsRemovedALiveOnesIsNot) {
+  const auto before = fastdds_files();
+  participant_killed_by_sigkill();
+  if (HasFatalFailure()) return;
+  const auto left = added(before, fastdds_files());
+  int segments = 0;
+  for (const auto& n : left)
+    if (n.find("port") == std::string::npos && n.size() > 3 && n.compare(n.size() - 3, 3, "_el") != 0) ++segments;
+  ASSERT_GE(segments, 1) << "the killed participant left no segment to remove (" << left.size() << " files)";
+
+  const auto live_before = fastdds_files();
+  Participant live(options("live"));
+  const auto live_files = added(live_before, fastdds_files());
+  ASSERT_FALSE(live_files.empty());
+
+  // Anything younger than a second is left alone: wait past that for the dead one's files.
+  std::this_thread::sleep_for(1500ms);
+  const StaleShm removed = remove_stale_shm(kShm, 1s);
+  EXPECT_GE(removed.segments, segments);
+  EXPECT_GE(removed.bytes, 8u * 1024u * 1024u);
+  const auto now = fastdds_files();
+  for (const auto& n : left) {
+    if (!live_files.count(n)) {
+      EXPECT_FALSE(now.count(n)) << n << " the killed participant left is still there";
+    }
+  }
+  for (const auto& n : live_files) EXPECT_TRUE(now.count(n)) << n << " of the live participant was removed";
+}
+
+TEST(StaleShm, YoungFilesAndOtherFilesAreLeftAlone) {
+  const fs::path dir = fs::temp_directory_path() / ("stale_shm_test_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  for (const char* n : {"fastrtps_0123456789abcdef", "fastrtps_0123456789abcdef_el", "other_el", "fastrtps_el"})
+    std::ofstream(dir / n) << "x";
+  // Just written: younger than the default 10 s, so nothing is stale yet.
+  EXPECT_EQ(remove_stale_shm(dir).segments, 0);
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_0123456789abcdef"));
+  // With no minimum age the unlocked pair goes, and the files that are not Fast DDS's stay.
+  const StaleShm removed = remove_stale_shm(dir, 0s);
+  EXPECT_EQ(removed.segments, 1);
+  EXPECT_EQ(removed.ports, 0);
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef_el"));
+  EXPECT_TRUE(fs::exists(dir / "other_el"));
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_el"));
+  // A directory that does not exist is nothing to clean.
+  EXPECT_EQ(remove_stale_shm(dir / "missing", 0s).segments, 0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace follow::dds
