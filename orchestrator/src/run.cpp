@@ -15,6 +15,7 @@
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
 #include "follow_dds/security.hpp"
+#include "follow_dds/shm.hpp"
 #include "follow_dds/topics.hpp"
 #include "follow_dds/waiter.hpp"
 #include "follow_msgs/msg/EpisodeControlPubSubTypes.h"
@@ -146,8 +147,18 @@ struct Run::Impl {
                    p.spec.name.c_str());
       p.child->signal(SIGKILL);
       p.child->wait_for(5s);
+      remove_stale_shm("killed nodes");
       spawn(p);
     }
+  }
+
+  // A node killed by SIGKILL (a restart, or one past its grace at the end) leaves its
+  // shared-memory segment, 8 MiB of RAM in /dev/shm, until someone removes it.
+  static void remove_stale_shm(const char* whose) {
+    const auto stale = dds::remove_stale_shm();
+    if (stale.segments + stale.ports > 0)
+      std::fprintf(stderr, "orchestrator: removed %d shared-memory segment(s) and %d port(s) (%.1f MB) that %s left in /dev/shm\n",
+                   stale.segments, stale.ports, static_cast<double>(stale.bytes) / 1e6, whose);
   }
 
   // Every node process of the run: the graph's, and the recorder when there is one.
@@ -253,6 +264,7 @@ struct Run::Impl {
         set_option(p.spec.argv, "--clock-start", std::to_string(100000000LL * supervisor->restarts(n)));
       }
     }
+    if (d.kill) remove_stale_shm("killed nodes");
     forget_dead(d.restart, names);
     for (int n : d.restart) spawn(procs[static_cast<std::size_t>(n)]);
     supervisor->spawned(d.restart, Clock::now());
@@ -374,8 +386,13 @@ struct Run::Impl {
     c.command(C::STOP);
     for (auto& env : envs) env.control->write(c);
     // The learner writes its last checkpoint as it stops: give it time.
-    for (auto& p : procs)
-      if (p.child) p.child->stop(p.spec.name == "policy" ? 60s : 3s);
+    for (auto& p : procs) {
+      if (!p.child || p.child->poll()) continue;
+      const auto grace = p.spec.name == "policy" ? 60s : 3s;
+      if (p.child->stop(grace).signal == SIGKILL)
+        std::fprintf(stderr, "orchestrator: %s did not stop within %lld s of SIGTERM: killed (see %s)\n", p.spec.name.c_str(),
+                     static_cast<long long>(grace.count()), p.spec.log.c_str());
+    }
     // The recorder last, once every writer is gone: it drains what is in flight and
     // finishes the bag.
     if (recorder && recorder->child && !recorder->child->poll()) {
@@ -384,6 +401,7 @@ struct Run::Impl {
         std::fprintf(stderr, "orchestrator: bag_recorder %s as it stopped: %s (see %s)\n", st.describe().c_str(),
                      last_line(recorder->spec.log).c_str(), recorder->spec.log.c_str());
     }
+    remove_stale_shm("stopped or killed nodes");
   }
 
   RunSettings settings;
