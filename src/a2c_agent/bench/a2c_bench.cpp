@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
     c10::InferenceMode g;
     const auto frames = torch::randint(0, 256, {batch, 128, 128, 3}, torch::kInt64).to(torch::kUInt8);
     auto state = net->initial_state(batch);
-    return time_it(repeats, [&] { state = net->step(follow::a2c::frames_to_input(frames), state).state; });
+    return time_it(repeats, [&] { state = net->step(follow::a2c::frames_to_input(frames, net->config()), state).state; });
   };
   const Figure one = infer(1), many = infer(n);
   // The machine's peaks: a 2048^3 GEMM, and the second convolution (32 -> 32 channels,

@@ -13,7 +13,11 @@
 namespace follow::a2c {
 
 namespace {
+// Format 1: the paper's input, frames in [0, 1]. Format 2 adds "frame_norm" (each frame
+// standardised); files without it stay format 1, so every file an older build wrote still
+// reads and an older build refuses a format 2 file rather than feeding it other inputs.
 constexpr std::int64_t kPolicyFormat = 1;
+constexpr std::int64_t kFrameNormFormat = 2;
 // value_norm: how far the returns' statistics move toward each update's (about the last 50
 // updates count), and the least variance they keep (rewards scaled by 0.1 give returns of
 // tens).
@@ -91,6 +95,29 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::st
   if (!archive.try_read(key, t)) fail(path, "no '" + key + "' in it (not a policy file of this version?)");
   return t;
 }
+
+void write_net_header(torch::serialize::OutputArchive& archive, const NetConfig& c) {
+  archive.write("follow_policy_format", torch::tensor(c.frame_norm ? kFrameNormFormat : kPolicyFormat));
+  archive.write("net_config", config_tensor(c));
+  if (c.frame_norm) archive.write("frame_norm", torch::tensor(std::int64_t{1}));
+}
+
+NetConfig read_net_header(torch::serialize::InputArchive& archive, const std::string& path) {
+  const torch::Tensor format = read_tensor(archive, "follow_policy_format", path);
+  const std::int64_t f = format.numel() == 1 ? format.item<std::int64_t>() : -1;
+  if (f != kPolicyFormat && f != kFrameNormFormat)
+    fail(path, "policy format " + std::to_string(f) + ", this build reads " + std::to_string(kPolicyFormat) + " and " +
+                   std::to_string(kFrameNormFormat));
+  NetConfig c = config_from(read_tensor(archive, "net_config", path), path);
+  if (f == kFrameNormFormat) {
+    const torch::Tensor n = read_tensor(archive, "frame_norm", path);
+    if (n.numel() != 1 || n.scalar_type() != torch::kInt64 || (n.item<std::int64_t>() != 0 && n.item<std::int64_t>() != 1))
+      fail(path, "frame_norm is not 0 or 1");
+    c.frame_norm = n.item<std::int64_t>() == 1;
+  }
+  return c;
+}
+
 }  // namespace
 
 Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, const torch::Tensor& actions,
@@ -168,7 +195,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const std::int64_t T = r.steps, N = r.envs;
   const auto& c = net_->config();
   net_->train();
-  const torch::Tensor obs = frames_to_input(r.frames.reshape({T * N, c.height, c.width, 3}));
+  const torch::Tensor obs = frames_to_input(r.frames.reshape({T * N, c.height, c.width, 3}), c);
   const torch::Tensor features = net_->encode(obs).reshape({T, N, -1});
   LstmState state = r.initial;
   std::vector<torch::Tensor> logits, values, hidden;
@@ -188,7 +215,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   if (bootstrap.empty()) {
     torch::NoGradGuard no_grad;
     const LstmState after = mask_state({state.h.detach(), state.c.detach()}, r.last_starts);
-    const torch::Tensor v = net_->step(frames_to_input(r.last_frames), after).value.contiguous();
+    const torch::Tensor v = net_->step(frames_to_input(r.last_frames, c), after).value.contiguous();
     own_bootstrap.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
     for (float& b : own_bootstrap) b = static_cast<float>(mean + sd * b);
   }
@@ -296,8 +323,7 @@ int choose_action(const torch::Tensor& logits, bool greedy, std::mt19937_64& rng
 
 void save_policy(A2CNet& net, const std::string& path, bool half) {
   torch::serialize::OutputArchive archive, weights;
-  archive.write("follow_policy_format", torch::tensor(kPolicyFormat));
-  archive.write("net_config", config_tensor(net->config()));
+  write_net_header(archive, net->config());
   if (half) {
     A2CNet copy(net->config());  // the live network keeps its 32-bit weights
     {
@@ -317,11 +343,7 @@ void save_policy(A2CNet& net, const std::string& path, bool half) {
 
 A2CNet load_policy(const std::string& path) {
   auto archive = open_archive(path);
-  const torch::Tensor format = read_tensor(archive, "follow_policy_format", path);
-  if (format.numel() != 1 || format.item<std::int64_t>() != kPolicyFormat)
-    fail(path, "policy format " + std::to_string(format.item<std::int64_t>()) + ", this build reads " +
-                   std::to_string(kPolicyFormat));
-  A2CNet net(config_from(read_tensor(archive, "net_config", path), path));
+  A2CNet net(read_net_header(archive, path));
   torch::serialize::InputArchive weights;
   if (!archive.try_read("net", weights)) fail(path, "no network weights in it");
   torch::Tensor half;
@@ -339,8 +361,7 @@ A2CNet load_policy(const std::string& path) {
 
 void save_checkpoint(Learner& learner, const TrainingState& st, const std::string& path) {
   torch::serialize::OutputArchive archive, weights, optim;
-  archive.write("follow_policy_format", torch::tensor(kPolicyFormat));
-  archive.write("net_config", config_tensor(learner.net()->config()));
+  write_net_header(archive, learner.net()->config());
   learner.net()->save(weights);
   archive.write("net", weights);
   learner.optimizer().save(optim);
@@ -364,7 +385,7 @@ void save_checkpoint(Learner& learner, const TrainingState& st, const std::strin
 
 TrainingState load_checkpoint(Learner& learner, const std::string& path) {
   auto archive = open_archive(path);
-  const NetConfig c = config_from(read_tensor(archive, "net_config", path), path);
+  const NetConfig c = read_net_header(archive, path);
   const NetConfig& mine = learner.net()->config();
   if (c.height != mine.height || c.width != mine.width || c.hidden != mine.hidden || c.actions != mine.actions ||
       c.conv_channels != mine.conv_channels || c.conv_layers != mine.conv_layers)
@@ -389,6 +410,7 @@ TrainingState load_checkpoint(Learner& learner, const std::string& path) {
   const torch::Tensor counters = read_tensor(archive, "counters", path);
   if (counters.numel() != 3) fail(path, "counters are not 3 integers");
   TrainingState st;
+  st.frame_norm = c.frame_norm;
   st.episodes = static_cast<std::uint64_t>(counters[0].item<std::int64_t>());
   st.env_steps = static_cast<std::uint64_t>(counters[1].item<std::int64_t>());
   st.updates = static_cast<std::uint64_t>(counters[2].item<std::int64_t>());

@@ -108,12 +108,18 @@ class Agent {
       c10::InferenceMode inference;  // the state is an inference tensor, used under the guard only
       lstm_ = net_->initial_state(n);
     } else {
-      learner_ = std::make_unique<a2c::Learner>(a2c::A2CNet(a2c::NetConfig{}), options_.training.a2c);
+      a2c::NetConfig net_config;
+      net_config.frame_norm = options_.training.frame_norm;
+      learner_ = std::make_unique<a2c::Learner>(a2c::A2CNet(net_config), options_.training.a2c);
       if (!options_.training.resume.empty()) {
         state_ = a2c::load_checkpoint(*learner_, options_.training.resume);
         std::fprintf(stderr, "a2c_agent: resumed %s: %llu episodes, %llu steps, %llu updates\n",
                      options_.training.resume.c_str(), static_cast<unsigned long long>(state_.episodes),
                      static_cast<unsigned long long>(state_.env_steps), static_cast<unsigned long long>(state_.updates));
+        if (state_.frame_norm != net_config.frame_norm)
+          std::fprintf(stderr, "a2c_agent: the checkpoint's network %s each frame; from here on it %s (--frame-norm)\n",
+                       state_.frame_norm ? "standardised" : "scaled to [0, 1]",
+                       net_config.frame_norm ? "standardises it" : "scales it to [0, 1]");
         steps_at_start_ = state_.env_steps;  // steps/s counts this process's steps
       }
       // Synchronous A2C acts with the learner's own network; otherwise with a copy that
@@ -288,7 +294,7 @@ class Agent {
       }
       c10::InferenceMode inference;
       auto [frames, starts] = gather(idx);
-      const a2c::StepOutput out = forward(idx, a2c::frames_to_input(frames), state_of(idx, starts));
+      const a2c::StepOutput out = forward(idx, a2c::frames_to_input(frames, net_->config()), state_of(idx, starts));
       for (std::size_t j = 0; j < idx.size(); ++j) {
         EnvSlot& e = envs_[static_cast<std::size_t>(idx[j])];
         send(e, a2c::choose_action(out.logits[static_cast<std::int64_t>(j)], !options_.sample, e.actions));
@@ -309,7 +315,7 @@ class Agent {
     a2c::StepOutput out;
     {
       torch::NoGradGuard no_grad;
-      out = forward(idx, a2c::frames_to_input(frames), s);
+      out = forward(idx, a2c::frames_to_input(frames, net_->config()), s);
     }
     const auto n = static_cast<std::int64_t>(envs_.size());
     const double drive = a2c::teacher_drive_probability(options_.training.a2c, state_.env_steps);

@@ -84,6 +84,10 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
   app.add_flag("--advantage-norm", c.advantage_norm,
                "learning only: advantages normalised over each update to mean 0, deviation 1 (default: off, the "
                "paper's)");
+  app.add_flag("--frame-norm", o.frame_norm,
+               "learning only: the network standardises each frame (mean 0, deviation 1) rather than scaling it to "
+               "[0, 1], so brightness and contrast do not change its input (default: off, the paper's; the policy "
+               "file records it)");
   app.add_option("--teacher-clearance", o.teacher_clearance,
                  "m from the robot's centre a teacher that keeps clear keeps from walls and obstacles")
       ->capture_default_str();
@@ -145,6 +149,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["teacher_drive"] = {c.teacher_drive, c.teacher_drive_end};
   j["value_norm"] = c.value_norm;
   j["advantage_norm"] = c.advantage_norm;
+  j["frame_norm"] = o.frame_norm;
   j["teacher_clearance"] = o.teacher_clearance;
   j["teacher_worlds"] = o.teacher_worlds;
   if (!o.teacher_pool.empty()) j["teacher_pool"] = o.teacher_pool;
@@ -209,6 +214,8 @@ TrainingOptions read_training_options(const std::string& file) {
     seen.insert(key);  // absent in the files of runs before they existed: off
     if (j.contains(key)) take(key, *flag);
   }
+  seen.insert("frame_norm");  // absent in the files of runs before it existed: off
+  if (j.contains("frame_norm")) take("frame_norm", o.frame_norm);
   take("teacher_clearance", o.teacher_clearance);
   take("teacher_worlds", o.teacher_worlds);
   seen.insert("teacher_pool");  // only where the environments play a pool of worlds

@@ -48,7 +48,7 @@ std::string A2CNetImpl::describe() {
   std::ostringstream s;
   s << "conv " << config_.conv_layers << " x 3x3/2 x " << config_.conv_channels << " on " << config_.height << "x"
     << config_.width << "x3, LSTM " << config_.hidden << ", " << config_.actions << " actions: " << n
-    << " parameters";
+    << " parameters" << (config_.frame_norm ? ", each frame standardised" : "");
   return s.str();
 }
 
@@ -72,8 +72,12 @@ double forward_flops(const NetConfig& c) {
   return flops;
 }
 
-torch::Tensor frames_to_input(const torch::Tensor& frames) {
-  return frames.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
+torch::Tensor frames_to_input(const torch::Tensor& frames, const NetConfig& config) {
+  torch::Tensor x = frames.permute({0, 3, 1, 2}).to(torch::kFloat32).div_(255.0f);
+  if (!config.frame_norm) return x;
+  const torch::Tensor mean = x.mean({1, 2, 3}, /*keepdim=*/true);
+  const torch::Tensor std = x.std({1, 2, 3}, /*unbiased=*/false, /*keepdim=*/true).clamp_min_(kFrameNormMinStd);
+  return x.sub_(mean).div_(std);
 }
 
 LstmState mask_state(const LstmState& s, const torch::Tensor& reset) {

@@ -84,8 +84,8 @@ TEST_F(A2C, WithoutABootstrapTheLearnersCriticGivesItFromTheLastFrames) {
     auto& net = explicit_one.net();
     LstmState s = r.initial;
     for (std::int64_t t = 0; t < r.steps; ++t)
-      s = net->step(frames_to_input(r.frames[t]), mask_state(s, r.starts[t])).state;
-    const torch::Tensor v = net->step(frames_to_input(r.last_frames), mask_state(s, r.last_starts)).value;
+      s = net->step(frames_to_input(r.frames[t], net->config()), mask_state(s, r.starts[t])).state;
+    const torch::Tensor v = net->step(frames_to_input(r.last_frames, net->config()), mask_state(s, r.last_starts)).value;
     values.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
   }
   const UpdateStats a = explicit_one.update(r, values), b = own.update(r, {});
@@ -366,7 +366,7 @@ TEST_F(A2C, ALearnerWithATeacherComesToActAsTheTeacherOnTheFramesItSees) {
   // On the unlabelled environment the policy did not learn the label "forward".
   {
     torch::NoGradGuard no_grad;
-    const torch::Tensor obs = frames_to_input(r.frames.select(1, 1));
+    const torch::Tensor obs = frames_to_input(r.frames.select(1, 1), learner.net()->config());
     const torch::Tensor features = learner.net()->encode(obs);
     LstmState s = learner.net()->initial_state(1);
     int forward = 0;
@@ -575,6 +575,52 @@ TEST_F(A2C, AHalfPrecisionPolicyFileIsSmallerAndActsAlike) {
   const auto x = net->step(obs, net->initial_state(4)), y = loaded->step(obs, loaded->initial_state(4));
   EXPECT_LT((x.logits - y.logits).abs().max().item<float>(), 1e-2);
   EXPECT_TRUE(torch::equal(x.logits.argmax(1), y.logits.argmax(1)));
+}
+
+TEST_F(A2C, AStandardisedFrameIsTheSameAtAnyBrightnessAndContrast) {
+  NetConfig c = tiny();
+  c.frame_norm = true;
+  torch::manual_seed(5);
+  const torch::Tensor bright = torch::randint(40, 240, {2, 16, 16, 3}, torch::kInt64);
+  const torch::Tensor dim = bright.div(4, "floor");  // a quarter of the light, quantised again
+  const torch::Tensor a = frames_to_input(bright.to(torch::kUInt8), c), b = frames_to_input(dim.to(torch::kUInt8), c);
+  ASSERT_EQ(a.sizes(), (std::vector<std::int64_t>{2, 3, 16, 16}));
+  EXPECT_LT(a.mean({1, 2, 3}).abs().max().item<float>(), 1e-5);
+  EXPECT_NEAR(a.std({1, 2, 3}, false).min().item<float>(), 1.0f, 1e-4);
+  EXPECT_LT((a - b).abs().mean().item<float>(), 0.05f) << "a dim frame standardises to the bright one";
+  // Scaled to [0, 1], the two differ by their light.
+  EXPECT_GT((frames_to_input(bright.to(torch::kUInt8), tiny()) - frames_to_input(dim.to(torch::kUInt8), tiny()))
+                .abs()
+                .mean()
+                .item<float>(),
+            0.2f);
+  // A flat black frame gives zeros, not the noise of a division by 0.
+  const torch::Tensor black = frames_to_input(torch::zeros({1, 16, 16, 3}, torch::kUInt8), c);
+  EXPECT_TRUE(torch::equal(black, torch::zeros_like(black)));
+}
+
+TEST_F(A2C, PolicyAndCheckpointFilesRecordTheFrameNormalisation) {
+  NetConfig c = tiny();
+  c.frame_norm = true;
+  torch::manual_seed(6);
+  A2CNet net(c);
+  const std::string path = (dir_ / "policy.pt").string();
+  save_policy(net, path, true);
+  A2CNet loaded = load_policy(path);
+  EXPECT_TRUE(loaded->config().frame_norm);
+  A2CNet unnormed(tiny());
+  const std::string plain_path = (dir_ / "plain.pt").string();
+  save_policy(unnormed, plain_path);
+  EXPECT_FALSE(load_policy(plain_path)->config().frame_norm);
+  // A run may switch it on for a network trained without: the checkpoint says what it was.
+  const std::string ckpt = (dir_ / "latest.pt").string();
+  Learner plain(A2CNet(tiny()), A2CConfig{});
+  save_checkpoint(plain, TrainingState{}, ckpt);
+  Learner normed(A2CNet(c), A2CConfig{});
+  EXPECT_FALSE(load_checkpoint(normed, ckpt).frame_norm);
+  EXPECT_TRUE(normed.net()->config().frame_norm);
+  save_checkpoint(normed, TrainingState{}, ckpt);
+  EXPECT_TRUE(load_checkpoint(plain, ckpt).frame_norm);
 }
 
 TEST_F(A2C, BadPolicyFilesGetOneLineNamingTheFile) {

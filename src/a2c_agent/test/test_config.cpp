@@ -41,7 +41,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   TrainingOptions o = parse({"--lr", "1e-07", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
                              "20000", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
-                             "--advantage-norm"});
+                             "--advantage-norm", "--frame-norm"});
   o.teacher_worlds = {"a.world", "b.world"};
   o.seed = 42;
   ASSERT_EQ(check_training_options(o), "");
@@ -61,6 +61,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_FALSE(r.synchronous);
   EXPECT_TRUE(r.a2c.value_norm);
   EXPECT_TRUE(r.a2c.advantage_norm);
+  EXPECT_TRUE(r.frame_norm);
   EXPECT_EQ(r.seed, 42u);
   EXPECT_EQ(r.teacher_worlds, o.teacher_worlds);
   // No floor stays no floor; the paper's synchronous A2C is the default.
@@ -80,8 +81,8 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   old.erase(at, old.find('\n', at) - at + 1);
   std::ofstream(file) << old;
   EXPECT_TRUE(read_training_options(file).synchronous);
-  // Nor did it normalise values or advantages.
-  for (const char* key : {"  \"value_norm\"", "  \"advantage_norm\""}) {
+  // Nor did it normalise values, advantages or frames.
+  for (const char* key : {"  \"value_norm\"", "  \"advantage_norm\"", "  \"frame_norm\""}) {
     const auto k = old.find(key);
     ASSERT_NE(k, std::string::npos) << key;
     old.erase(k, old.find('\n', k) - k + 1);
@@ -89,6 +90,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   std::ofstream(file) << old;
   EXPECT_FALSE(read_training_options(file).a2c.value_norm);
   EXPECT_FALSE(read_training_options(file).a2c.advantage_norm);
+  EXPECT_FALSE(read_training_options(file).frame_norm);
   fs::remove(file);
 }
 

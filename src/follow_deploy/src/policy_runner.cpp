@@ -40,7 +40,7 @@ int PolicyRunner::act(const episode::Frame& frame) {
   c10::InferenceMode guard;
   const auto pixels = torch::from_blob(const_cast<std::uint8_t*>(frame.rgb.data()),
                                        {1, height(), width(), 3}, torch::kUInt8);
-  const a2c::StepOutput out = impl_->net->step(a2c::frames_to_input(pixels), impl_->state);
+  const a2c::StepOutput out = impl_->net->step(a2c::frames_to_input(pixels, impl_->net->config()), impl_->state);
   impl_->state = out.state;
   const auto logits = out.logits[0].contiguous();
   const float* l = logits.data_ptr<float>();

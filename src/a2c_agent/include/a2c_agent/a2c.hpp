@@ -125,6 +125,9 @@ struct TrainingState {
   std::uint64_t env_steps = 0;  ///< actions taken, over all environments
   std::uint64_t updates = 0;
   double best_score = -1e300;   ///< best mean accumulated reward of recent episodes
+  /// Whether the checkpoint's network standardised each frame (load_checkpoint says; the
+  /// learner's own setting wins, so a run may switch it on for a network trained without).
+  bool frame_norm = false;
 };
 
 /// Policy file: the network's configuration and weights only (what `eval` loads). With
@@ -138,7 +141,8 @@ A2CNet load_policy(const std::string& path);
 /// optimizer, where the learner has one), written to a temporary file and renamed into
 /// place, so a killed writer never leaves half a checkpoint.
 void save_checkpoint(Learner& learner, const TrainingState& state, const std::string& path);
-/// Restores what save_checkpoint wrote into `learner` (same network shape); throws
+/// Restores what save_checkpoint wrote into `learner` (same network shape, its frame
+/// normalisation may differ: see TrainingState::frame_norm); throws
 /// std::runtime_error with one line naming the file on any mismatch. A learner with an
 /// auxiliary head resumed from a checkpoint without one starts that head afresh; one
 /// without ignores the head in the file.

@@ -92,6 +92,9 @@ struct TrainingOptions {
   /// rollout is collected with the weights before it: the acting policy lags the learner by
   /// one update. Faster, but not yet shown to learn as well (docs/benchmarks.md).
   bool synchronous = true;
+  /// A new network standardises each frame (NetConfig::frame_norm); on --resume this
+  /// run's setting wins over the checkpoint's.
+  bool frame_norm = false;
 };
 
 /// Binds every training flag (--lr ... --teacher-clearance, --checkpoint-every, --resume)

@@ -17,6 +17,10 @@ struct NetConfig {
   std::int64_t conv_layers = 4;
   std::int64_t hidden = 256;
   std::int64_t actions = 3;
+  /// Each frame standardised on its own (its mean subtracted, divided by its deviation)
+  /// rather than scaled to [0, 1]: a frame twice as bright, or with half the contrast,
+  /// gives the same input. Off in the paper's network and in files before it existed.
+  bool frame_norm = false;
 };
 
 struct LstmState {
@@ -33,7 +37,7 @@ struct StepOutput {
 class A2CNetImpl : public torch::nn::Module {
  public:
   explicit A2CNetImpl(const NetConfig& config = {});
-  /// obs: [N, 3, H, W] floats in [0, 1].
+  /// obs: [N, 3, H, W] floats, as frames_to_input gives them.
   StepOutput step(const torch::Tensor& obs, const LstmState& state);
   /// The observation encoder alone: [M, 3, H, W] -> [M, features] (batch a whole rollout).
   torch::Tensor encode(const torch::Tensor& obs);
@@ -63,8 +67,11 @@ double forward_flops(const NetConfig& config);
 double first_conv_flops(const NetConfig& config);
 
 /// rgb8 frames as received, [N, H, W, 3] uint8, into the network's input: [N, 3, H, W]
-/// floats in [0, 1].
-torch::Tensor frames_to_input(const torch::Tensor& frames);
+/// floats in [0, 1], or with `config.frame_norm` each frame at mean 0 and deviation 1
+/// over its pixels and channels (the deviation floored at kFrameNormMinStd, so a black
+/// frame's noise is not blown up).
+torch::Tensor frames_to_input(const torch::Tensor& frames, const NetConfig& config);
+inline constexpr float kFrameNormMinStd = 0.02f;
 
 /// Zeroes the LSTM state rows where `reset` ([N] bool) is true (an episode starts there).
 LstmState mask_state(const LstmState& s, const torch::Tensor& reset);
