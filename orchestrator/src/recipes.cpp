@@ -106,8 +106,10 @@ long stages_steps(const Recipe& r) {
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
       {"imitation-a2c", "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic",
-       "the shipped policy's recipe: 700,000 steps of imitation, then 120,000 of A2C resumed from its last "
-       "checkpoint, both on 200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
+       "L2-FT's recipe (the policy shipped before the present one, which went on from its 700,000 steps of "
+       "imitation with 200,000 more and this A2C stage, each frame standardised: docs/results.md): 700,000 steps "
+       "of imitation, then 120,000 of A2C resumed from its last checkpoint, both on 200 worlds of rooms-v1's train "
+       "split, a world drawn each episode, 8 environments",
        {},
        0,
        0,
