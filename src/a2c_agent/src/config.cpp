@@ -210,12 +210,12 @@ TrainingOptions read_training_options(const std::string& file) {
   c.teacher_drive = drive[0];
   c.teacher_drive_end = static_cast<std::uint64_t>(drive[1]);
   take("pg_coef", c.pg_coef);
-  for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm}, {"advantage_norm", &c.advantage_norm}}) {
+  for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm},
+                           {"advantage_norm", &c.advantage_norm},
+                           {"frame_norm", &o.frame_norm}}) {
     seen.insert(key);  // absent in the files of runs before they existed: off
     if (j.contains(key)) take(key, *flag);
   }
-  seen.insert("frame_norm");  // absent in the files of runs before it existed: off
-  if (j.contains("frame_norm")) take("frame_norm", o.frame_norm);
   take("teacher_clearance", o.teacher_clearance);
   take("teacher_worlds", o.teacher_worlds);
   seen.insert("teacher_pool");  // only where the environments play a pool of worlds
