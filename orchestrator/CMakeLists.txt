@@ -50,7 +50,7 @@ follow_add_executable(follow_scenarios
 # and processes only), summaries and bench write what runs leave behind, staged runs a
 # staged recipe's stages one after the other, cpu_time reads what node processes use.
 follow_add_executable(orchestrator
-  SOURCES src/main.cpp src/launch.cpp src/run.cpp src/summaries.cpp src/bench.cpp src/deploy_check.cpp src/staged.cpp src/cpu_time.cpp
+  SOURCES src/main.cpp src/launch.cpp src/run.cpp src/run_restart.cpp src/summaries.cpp src/bench.cpp src/deploy_check.cpp src/staged.cpp src/cpu_time.cpp
   DEPS orchestrator_core orchestrator_plots orchestrator_procedural orchestrator_bag follow_node::follow_node sim_bridge::sim_bridge_core
        a2c_agent::a2c_config CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
