@@ -280,7 +280,8 @@ generalization() {
 }
 
 # The shipped policy's recipe (imitation-a2c, the default: imitation on 200 worlds of
-# rooms-v1's train split, then A2C resumed from its checkpoint), seed 1; its 16-bit file
+# rooms-v1's train split, more imitation on standardised frames, then A2C, each stage
+# resumed from the one before's checkpoint), seed 1; its 16-bit file
 # on the validation split, then once on the held-out suite and the five tests, greedy and
 # sampled.
 procedural() {

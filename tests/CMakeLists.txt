@@ -98,7 +98,7 @@ if(BUILD_TESTING)
     DEPS follow_dds::follow_dds follow_node::follow_node follow_interfaces::follow_interfaces reward_monitor::reward_monitor_core
          a2c_agent::a2c_config
     DEFINITIONS ORCHESTRATOR="${ORCHESTRATOR_EXE}" FOLLOW_SCENARIOS="${FOLLOW_SCENARIOS_EXE}"
-    TIMEOUT 300)
+    TIMEOUT 420)
 
   # orchestrator bench at its smallest: every part runs and bench.json holds every figure.
   follow_add_gtest(test_bench

@@ -105,11 +105,23 @@ long stages_steps(const Recipe& r) {
 
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
-      {"imitation-a2c", "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic",
-       "L2-FT's recipe (the policy shipped before the present one, which went on from its 700,000 steps of "
-       "imitation with 200,000 more and this A2C stage, each frame standardised: docs/results.md): 700,000 steps "
-       "of imitation, then 120,000 of A2C resumed from its last checkpoint, both on 200 worlds of rooms-v1's train "
-       "split, a world drawn each episode, 8 environments",
+      {"imitation-a2c",
+       "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic, frames standardised "
+       "from step 700,000",
+       "the shipped policy's recipe (L3N-FT, docs/results.md; it was made by resumed runs with these flags): 700,000 "
+       "steps of imitation on frames scaled to [0, 1], 200,000 more with each frame standardised (--frame-norm), then "
+       "120,000 of A2C on standardised frames, each stage resumed from the last checkpoint of the one before, all on "
+       "200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
+       {},
+       0,
+       0,
+       {{"imitation", with({{"--train-worlds", "200"}}, kImitation), 700000, 0, 0, 140},
+        {"imitation-frame-norm", with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), 200000, 0, 0, 125},
+        {"a2c", with({{"--train-worlds", "200"}, {"--frame-norm"}}, kFineTune), 120000, 0.2, 1.0, 170}}},
+      {"imitation-a2c-unnormalised", "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic",
+       "L2-FT's recipe (the policy shipped before L3N-FT, docs/results.md): 700,000 steps of imitation, then 120,000 "
+       "of A2C resumed from its last checkpoint, frames scaled to [0, 1] throughout, on 200 worlds of rooms-v1's "
+       "train split, a world drawn each episode, 8 environments",
        {},
        0,
        0,

@@ -20,7 +20,7 @@ int arity(const std::string& flag) {
       {"--max-grad-norm", 1}, {"--safe-teacher", 0}, {"--allow-lookalikes", 0}, {"--train-worlds", 1},
       {"--resume", 1},      {"--out", 1},          {"--teacher-decay", 2}, {"--overlap-update", 0},
       {"--synchronous", 0}, {"--entropy", 1},     {"--seed", 1},          {"--critic-warmup", 1},
-      {"--value-norm", 0},  {"--advantage-norm", 0}};
+      {"--value-norm", 0},  {"--advantage-norm", 0}, {"--frame-norm", 0}};
   const auto it = known.find(flag);
   return it == known.end() ? -1 : it->second;
 }
@@ -42,21 +42,36 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   EXPECT_TRUE(w.empty()) << "a staged recipe's stages are planned by plan_stages";
   EXPECT_FALSE(default_recipe().method.empty());
   ASSERT_TRUE(default_recipe().staged());
+  // The shipped policy's path: imitation, imitation on standardised frames, then A2C on them.
   const auto plans = plan_stages(default_recipe(), w, arity);
-  ASSERT_EQ(plans.size(), 2u);
-  EXPECT_EQ(value(plans[0].args, "--pg-coef"), "0") << "imitation first";
-  EXPECT_TRUE(has(plans[0].args, "--safe-teacher"));
-  EXPECT_EQ(value(plans[1].args, "--pg-coef"), "1") << "then A2C";
-  EXPECT_TRUE(has(plans[1].args, "--value-norm"));
-  EXPECT_EQ(value(plans[0].args, "--train-worlds"), value(plans[1].args, "--train-worlds"));
+  ASSERT_EQ(plans.size(), 3u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(value(plans[k].args, "--pg-coef"), "0") << "imitation first";
+    EXPECT_TRUE(has(plans[k].args, "--safe-teacher"));
+    EXPECT_EQ(plans[k].teacher_decay_to, 0.0) << "the teacher stays whole while it is the only target";
+  }
+  EXPECT_FALSE(has(plans[0].args, "--frame-norm")) << "the first 700,000 steps saw frames in [0, 1]";
+  EXPECT_TRUE(has(plans[1].args, "--frame-norm"));
+  EXPECT_EQ(value(plans[2].args, "--pg-coef"), "1") << "then A2C";
+  EXPECT_TRUE(has(plans[2].args, "--value-norm"));
+  EXPECT_TRUE(has(plans[2].args, "--frame-norm"));
+  for (const auto& p : plans) EXPECT_EQ(value(p.args, "--train-worlds"), "200");
   EXPECT_EQ(plans[0].steps, 700000);
-  EXPECT_EQ(plans[1].steps, 120000);
+  EXPECT_EQ(plans[1].steps, 200000);
+  EXPECT_EQ(plans[2].steps, 120000);
   EXPECT_EQ(plans[0].out, "runs/train-" + default_recipe().name + "-seed1/imitation");
+  EXPECT_EQ(plans[2].out, "runs/train-" + default_recipe().name + "-seed1/a2c");
   EXPECT_EQ(value(plans[0].args, "--out"), plans[0].out);
+  // The file shipped before it, L2-FT, stays one flag away, frames in [0, 1] throughout.
+  const auto before = plan_stages(find_recipe("imitation-a2c-unnormalised"), w, arity);
+  ASSERT_EQ(before.size(), 2u);
+  EXPECT_EQ(before[0].steps, 700000);
+  EXPECT_EQ(before[1].steps, 120000);
+  for (const auto& p : before) EXPECT_FALSE(has(p.args, "--frame-norm"));
 }
 
 TEST(Recipes, AStagedRecipeSharesTheUsersBudgetAndPassesTheirFlagsToEveryStage) {
-  const Recipe& r = find_recipe("imitation-a2c");
+  const Recipe& r = find_recipe("imitation-a2c-unnormalised");
   const auto plans = plan_stages(r, {"--steps", "820", "--seed", "3", "--lr", "1e-3", "--envs", "2", "--out", "runs/z"}, arity);
   ASSERT_EQ(plans.size(), 2u);
   EXPECT_EQ(plans[0].steps, 700);
@@ -82,6 +97,14 @@ TEST(Recipes, AStagedRecipeSharesTheUsersBudgetAndPassesTheirFlagsToEveryStage) 
   const auto tiny = plan_stages(r, {"--steps", "2"}, arity);
   EXPECT_EQ(tiny[0].steps, 1);
   EXPECT_EQ(tiny[1].steps, 1);
+  // Three stages, the default's, share it the same way.
+  const auto three = plan_stages(default_recipe(), {"--steps", "1020"}, arity);
+  ASSERT_EQ(three.size(), 3u);
+  EXPECT_EQ(three[0].steps, 700);
+  EXPECT_EQ(three[1].steps, 200);
+  EXPECT_EQ(three[2].steps, 120);
+  for (const auto& p : plan_stages(default_recipe(), {"--steps", "3"}, arity)) EXPECT_EQ(p.steps, 1) << p.name;
+  EXPECT_THROW(plan_stages(default_recipe(), {"--steps", "2"}, arity), std::runtime_error);
 }
 
 TEST(Recipes, AStagedRecipeRefusesWhatItSetsItselfAndABadBudget) {
@@ -154,8 +177,10 @@ TEST(Recipes, EstimatesCountStepsAndWorlds) {
   EXPECT_EQ(duration_estimate(r, 300000, 200), "about 28 min");
   EXPECT_EQ(duration_estimate(r, 2100, 0), "about 10 s");
   // A staged recipe: each stage's share at its own rate, the worlds made once.
-  const Recipe& staged = find_recipe("imitation-a2c");  // 700,000 at 140 and 120,000 at 170 steps/s
+  const Recipe& staged = find_recipe("imitation-a2c-unnormalised");  // 700,000 at 140 and 120,000 at 170 steps/s
   EXPECT_EQ(duration_estimate(staged, 820000, 200), "about 99 min");
+  // 700,000 at 140, 200,000 at 125 and 120,000 at 170 steps/s: 5,000 + 1,600 + 706 s, and 260 s of worlds.
+  EXPECT_EQ(duration_estimate(default_recipe(), 1020000, 200), "about 126 min");
 }
 
 }  // namespace

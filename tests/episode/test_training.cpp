@@ -197,9 +197,10 @@ TEST_F(Training, EachEpisodePlaysAWorldDrawnFromTheFamilysTrainSplit) {
   EXPECT_EQ(sims.find("rejected"), std::string::npos) << sims;
 }
 
-// A staged recipe (the default, imitation then A2C): each stage a train run of its own
-// under the recipe's directory, the second resumed from the first's last checkpoint on the
-// same worlds, the teacher decayed over its own steps; run again, it trains nothing twice.
+// A staged recipe (the default: imitation, imitation on standardised frames, then A2C):
+// each stage a train run of its own under the recipe's directory, each resumed from the
+// last checkpoint of the one before on the same worlds, the teacher decayed over the last
+// stage's own steps; run again, it trains nothing twice.
 TEST_F(Training, AStagedRecipeResumesEachStageFromTheOneBefore) {
   const auto run = dir_ / "recipe";
   const auto train = [&](const fs::path& log) {
@@ -212,26 +213,37 @@ TEST_F(Training, AStagedRecipeResumesEachStageFromTheOneBefore) {
   };
   fs::create_directories(dir_);
   auto t = train(dir_ / "first.log");
-  const auto st = t.wait_for(280s);
+  const auto st = t.wait_for(360s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(dir_ / "first.log");
   const std::string out = slurp(dir_ / "first.log");
-  EXPECT_NE(out.find("stage 1 of 2, imitation: 256 steps"), std::string::npos) << out;
-  EXPECT_NE(out.find("stage 2 of 2, a2c: 44 steps"), std::string::npos) << out;
+  // 300 steps shared as 700,000 / 200,000 / 120,000.
+  EXPECT_NE(out.find("stage 1 of 3, imitation: 206 steps"), std::string::npos) << out;
+  EXPECT_NE(out.find("stage 2 of 3, imitation-frame-norm: 59 steps"), std::string::npos) << out;
+  EXPECT_NE(out.find("stage 3 of 3, a2c: 35 steps"), std::string::npos) << out;
   EXPECT_NE(out.find("(imitation then imitation+A2C)"), std::string::npos) << out;
   const auto first = follow::a2c::read_training_options((run / "imitation" / "agent_config.json").string());
-  const auto second = follow::a2c::read_training_options((run / "a2c" / "agent_config.json").string());
+  const auto middle = follow::a2c::read_training_options((run / "imitation-frame-norm" / "agent_config.json").string());
+  const auto last = follow::a2c::read_training_options((run / "a2c" / "agent_config.json").string());
   EXPECT_EQ(first.a2c.pg_coef, 0.0f);
+  EXPECT_FALSE(first.frame_norm);
   EXPECT_TRUE(first.resume.empty());
-  EXPECT_GT(second.a2c.pg_coef, 0.0f);
-  EXPECT_TRUE(second.a2c.value_norm);
-  EXPECT_EQ(fs::weakly_canonical(second.resume), fs::weakly_canonical(run / "imitation" / "agent" / "latest.pt"));
-  const auto before = counter(run / "imitation" / "agent" / "latest.json", "env_steps");
+  EXPECT_EQ(middle.a2c.pg_coef, 0.0f);
+  EXPECT_TRUE(middle.frame_norm);
+  EXPECT_EQ(fs::weakly_canonical(middle.resume), fs::weakly_canonical(run / "imitation" / "agent" / "latest.pt"));
+  EXPECT_GT(last.a2c.pg_coef, 0.0f);
+  EXPECT_TRUE(last.a2c.value_norm);
+  EXPECT_TRUE(last.frame_norm);
+  EXPECT_EQ(fs::weakly_canonical(last.resume),
+            fs::weakly_canonical(run / "imitation-frame-norm" / "agent" / "latest.pt"));
+  const auto after_first = counter(run / "imitation" / "agent" / "latest.json", "env_steps");
+  const auto before = counter(run / "imitation-frame-norm" / "agent" / "latest.json", "env_steps");
   const auto after = counter(run / "a2c" / "agent" / "latest.json", "env_steps");
-  EXPECT_GE(before, 256u);
-  EXPECT_GE(after, before + 44) << "the second stage counts on from the first";
+  EXPECT_GE(after_first, 206u);
+  EXPECT_GE(before, after_first + 59) << "each stage counts on from the one before";
+  EXPECT_GE(after, before + 35);
   EXPECT_EQ(slurp(run / "a2c" / "worlds" / "index.csv"), slurp(run / "imitation" / "worlds" / "index.csv"));
   const std::string record = slurp(run / "stages.json");
-  EXPECT_NE(record.find("--teacher-decay " + std::to_string(before + 9) + " " + std::to_string(before + 44)),
+  EXPECT_NE(record.find("--teacher-decay " + std::to_string(before + 7) + " " + std::to_string(before + 35)),
             std::string::npos)
       << record;
   EXPECT_TRUE(fs::exists(run / "a2c" / "agent" / "policy.pt"));
@@ -240,7 +252,7 @@ TEST_F(Training, AStagedRecipeResumesEachStageFromTheOneBefore) {
   auto again = train(dir_ / "again.log");
   const auto sa = again.wait_for(60s);
   ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish") << slurp(dir_ / "again.log");
-  EXPECT_NE(slurp(dir_ / "again.log").find("stage 2 of 2, a2c: finished by an earlier run"), std::string::npos)
+  EXPECT_NE(slurp(dir_ / "again.log").find("stage 3 of 3, a2c: finished by an earlier run"), std::string::npos)
       << slurp(dir_ / "again.log");
   EXPECT_EQ(counter(run / "a2c" / "agent" / "latest.json", "env_steps"), after);
 
