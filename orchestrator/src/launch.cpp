@@ -51,6 +51,10 @@ std::string baseline_policy_list(const std::string& separator) {
   return list;
 }
 
+std::string training_method(const a2c::TrainingOptions& o) {
+  return o.a2c.teacher_coef <= 0.0f ? "A2C" : o.a2c.pg_coef > 0.0f ? "imitation+A2C" : "imitation";
+}
+
 namespace {
 std::string policy_method(const std::string& file, int depth) {
   std::error_code ec;
@@ -64,7 +68,7 @@ std::string policy_method(const std::string& file, int depth) {
   if (ec || !fs::is_regular_file(config)) return "policy";
   try {
     const a2c::TrainingOptions o = a2c::read_training_options(config.string());
-    const std::string own = o.a2c.teacher_coef <= 0.0f ? "A2C" : o.a2c.pg_coef > 0.0f ? "imitation+A2C" : "imitation";
+    const std::string own = training_method(o);
     // Resumed from another run (RUN/agent/latest.pt): what that one was, then this.
     // A run resumed in its own directory names itself: the depth bounds the chain.
     const std::string before = o.resume.empty() || depth >= 8 ? "policy" : policy_method(o.resume, depth + 1);

@@ -394,7 +394,7 @@ int main(int argc, char** argv) {
     settings.train = training;
     settings.step_budget = steps;
     if (training) {
-      policy = "a2c";
+      policy = o::training_method(learner);  // what the run trains by, in its progress and reports
       if (mix.size() > static_cast<std::size_t>(envs))
         throw std::runtime_error("train: " + std::to_string(mix.size()) +
                                  " scenarios need at least as many environments (--envs " + std::to_string(envs) + ")");

@@ -247,6 +247,9 @@ TEST_F(Training, AStagedRecipeResumesEachStageFromTheOneBefore) {
             std::string::npos)
       << record;
   EXPECT_TRUE(fs::exists(run / "a2c" / "agent" / "policy.pt"));
+  // Each run's config names what it trains by.
+  EXPECT_NE(slurp(run / "imitation-frame-norm" / "config.json").find("\"policy\":\"imitation\""), std::string::npos);
+  EXPECT_NE(slurp(run / "a2c" / "config.json").find("\"policy\":\"imitation+A2C\""), std::string::npos);
 
   // Again: both stages are done, nothing is trained, nothing is lost.
   auto again = train(dir_ / "again.log");

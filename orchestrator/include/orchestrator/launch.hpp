@@ -8,6 +8,10 @@
 
 #include "follow_scenario/scenario.hpp"
 
+namespace follow::a2c {
+struct TrainingOptions;
+}  // namespace follow::a2c
+
 namespace follow::orchestrator {
 
 /// A node executable: beside ours in colcon's isolated install, else on PATH. Throws
@@ -23,10 +27,15 @@ inline const std::vector<std::string> kBaselinePolicies = {"oracle", "safe-oracl
 /// Those names with `separator` between them, for help texts and errors.
 std::string baseline_policy_list(const std::string& separator);
 
-/// How a policy file was trained, for reports: "imitation" (the teacher's action the only
-/// target), "imitation+A2C" (the teacher's term beside Eq. 1's policy gradient) or "A2C"
-/// (Eq. 1 alone), read from the run's agent_config.json beside RUN/agent/FILE; the shipped
-/// file's is its recipe's (imitation). "policy" when nothing says.
+/// What a training run with these options does, for reports and its progress line:
+/// "imitation" (the teacher's action the only target), "imitation+A2C" (the teacher's term
+/// beside Eq. 1's policy gradient) or "A2C" (Eq. 1 alone).
+std::string training_method(const a2c::TrainingOptions& o);
+
+/// How a policy file was trained, for reports: the training_method of the run whose
+/// agent_config.json lies beside RUN/agent/FILE, after those of the runs it resumed
+/// ("imitation then imitation+A2C"); the shipped file's is its recipe's. "policy" when
+/// nothing says.
 std::string policy_method(const std::string& file);
 
 /// A DDS domain of our own: ROS_DOMAIN_ID when the user set it, else the first id in
