@@ -32,17 +32,29 @@ std::set<std::string> fastdds_files() {
   return out;
 }
 
-std::set<std::string> added(const std::set<std::string>& before, const std::set<std::string>& after) {
+// The Fast DDS files process `pid` owns: a live owner keeps each file's "_el" lock open
+// (and locked), so its open descriptors name them, whatever other processes on the machine
+// (other tests, a training run) create in /dev/shm meanwhile.
+std::set<std::string> owned_files(pid_t pid) {
   std::set<std::string> out;
-  for (const auto& n : after)
-    if (!before.count(n)) out.insert(n);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc/" + std::to_string(pid) + "/fd", ec)) {
+    const fs::path target = fs::read_symlink(e.path(), ec);
+    if (ec || target.parent_path() != kShm) continue;
+    const std::string n = target.filename().string();
+    if (n.rfind("fastrtps_", 0) != 0 || n.size() < 4 || n.compare(n.size() - 3, 3, "_el") != 0) continue;
+    out.insert(n);
+    out.insert(n.substr(0, n.size() - 3));
+  }
   return out;
 }
 
 ParticipantOptions options(const char* name) {
   ParticipantOptions o;
   o.name = name;
-  o.domain_id = 100 + static_cast<int>(getpid() % 100);
+  // Not 100-199, where the orchestrator's runs and the other tests' participants are: a
+  // peer in the same domain could share a port file with ours.
+  o.domain_id = 201 + static_cast<int>(getpid() % 20);  // 232 is the highest, with no room for ports
   o.localhost_only = true;
   o.ros_graph = false;
   o.security_from_environment = false;
@@ -50,8 +62,9 @@ ParticipantOptions options(const char* name) {
 }
 
 // A child process with a participant on the shared-memory transport, killed by SIGKILL
-// once it is up: what a node killed by the orchestrator's restart leaves.
-void participant_killed_by_sigkill() {
+// once it is up: what a node killed by the orchestrator's restart leaves. `owned` gets the
+// files it held.
+void participant_killed_by_sigkill(std::set<std::string>& owned) {
   int ready[2];
   ASSERT_EQ(::pipe(ready), 0);
   const pid_t pid = ::fork();  // before this process has any DDS thread
@@ -67,6 +80,7 @@ void participant_killed_by_sigkill() {
   char up = 0;
   ASSERT_EQ(::read(ready[0], &up, 1), 1) << "the child's participant did not start";
   ::close(ready[0]);
+  owned = owned_files(pid);
   ::kill(pid, SIGKILL);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
@@ -74,18 +88,21 @@ void participant_killed_by_sigkill() {
 }
 
 TEST(StaleShm, ASegmentAKilledParticipantLeftIsRemovedALiveOnesIsNot) {
-  const auto before = fastdds_files();
-  participant_killed_by_sigkill();
+  std::set<std::string> owned;
+  participant_killed_by_sigkill(owned);
   if (HasFatalFailure()) return;
-  const auto left = added(before, fastdds_files());
+  // What it left: the files it held that are still there.
+  std::set<std::string> left;
+  for (const auto& n : fastdds_files())
+    if (owned.count(n)) left.insert(n);
   int segments = 0;
   for (const auto& n : left)
-    if (n.find("port") == std::string::npos && n.size() > 3 && n.compare(n.size() - 3, 3, "_el") != 0) ++segments;
-  ASSERT_GE(segments, 1) << "the killed participant left no segment to remove (" << left.size() << " files)";
+    if (n.find("port") == std::string::npos && n.compare(n.size() - 3, 3, "_el") != 0) ++segments;
+  ASSERT_GE(segments, 1) << "the killed participant left no segment to remove (" << left.size() << " of its "
+                         << owned.size() << " files)";
 
-  const auto live_before = fastdds_files();
   Participant live(options("live"));
-  const auto live_files = added(live_before, fastdds_files());
+  const auto live_files = owned_files(getpid());
   ASSERT_FALSE(live_files.empty());
 
   // Anything younger than a second is left alone: wait past that for the dead one's files.
