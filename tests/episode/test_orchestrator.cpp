@@ -261,9 +261,14 @@ TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
   EXPECT_EQ(st->code, 130) << st->describe();
   for (pid_t p : nodes) EXPECT_NE(::kill(p, 0), 0) << "node " << p << " outlived the orchestrator";
   const auto mapped = mapped_segments();
+  // A segment's "_el" lock file is mapped by no one: it goes with its segment.
+  const auto live = [&](const std::string& s) {
+    const bool lock = s.size() > 3 && s.compare(s.size() - 3, 3, "_el") == 0;
+    return mapped.count(lock ? s.substr(0, s.size() - 3) : s) > 0;
+  };
   std::vector<std::string> left;
   for (const auto& s : participant_segments())
-    if (!before.count(s) && !mapped.count(s)) left.push_back(s);
+    if (!before.count(s) && !live(s)) left.push_back(s);
   EXPECT_TRUE(left.empty()) << left.size() << " shared-memory segments left, e.g. " << left.front();
   // The report covers exactly the episodes on disk.
   const auto csv = follow::reward::read_episode_csv((dir_ / "episodes.csv").string());
