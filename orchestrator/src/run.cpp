@@ -266,6 +266,9 @@ int Run::execute() {
   config.git_revision = git_revision();
   write_config(settings_.dir, config);
 
+  // A run that was killed (SIGKILL, a crash) cleaned nothing up: what its participants left
+  // in /dev/shm goes now, before this run adds its own (live ones are never touched).
+  Impl::remove_stale_shm("earlier runs that were killed");
   impl_ = std::make_unique<Impl>(scenarios_, settings_);
   Impl& r = *impl_;
   r.name = config.scenario;

@@ -1,8 +1,8 @@
 // The orchestrator end to end: it spawns the four node processes, runs episodes of a
 // scenario with the oracle, and leaves a complete run directory; a sim_bridge killed with
 // SIGKILL mid-run has its environment restarted and its episode run again, none lost or
-// counted twice; a stalled episode runs again; bad input fails at once, before anything is
-// spawned.
+// counted twice; a stalled episode runs again; what a killed run left in shared memory goes
+// as the next run starts; bad input fails at once, before anything is spawned.
 #include "orchestrator_fixture.hpp"
 
 #include <fstream>
@@ -277,6 +277,64 @@ TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
   EXPECT_NE(slurp(dir_ / "report.md").find("| test_base_square | " + std::to_string(csv.episodes.size()) + " |"),
             std::string::npos)
       << slurp(dir_ / "report.md");
+}
+
+// The Fast DDS participant segments' files in /dev/shm that `pid` holds open: a participant
+// keeps its segment's "_el" lock open (and locked) while it lives. (Ports are shared: the
+// next run in the same domain opens them again.)
+std::set<std::string> segment_files_of(pid_t pid) {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (fs::directory_iterator it(fs::path("/proc") / std::to_string(pid) / "fd", ec), end; !ec && it != end;
+       it.increment(ec)) {
+    std::error_code link_ec;
+    const fs::path target = fs::read_symlink(it->path(), link_ec);
+    const std::string n = target.filename().string();
+    if (!link_ec && target.parent_path() == kShm && n.rfind(kSegmentPrefix, 0) == 0 && n.find("port") == std::string::npos)
+      out.insert(n);
+  }
+  return out;
+}
+
+// An episode of `dir`'s run is on disk within 60 s.
+bool first_episode_within_60s(const fs::path& dir) {
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(dir / "episodes.csv") &&
+        !follow::reward::read_episode_csv((dir / "episodes.csv").string()).episodes.empty())
+      return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
+}
+
+TEST_F(Orchestrator, WhatAKilledRunLeftInSharedMemoryIsGoneOnceTheNextRunStarts) {
+  // A run killed by SIGKILL cleans nothing: its nodes stop (their parent died) and unlink
+  // their own files, but the orchestrator's own participant leaves its files behind.
+  const auto started = std::chrono::steady_clock::now();
+  auto killed = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "50", "--out",
+                       (dir_ / "killed").string()});
+  ASSERT_TRUE(first_episode_within_60s(dir_ / "killed"));
+  const auto held = segment_files_of(killed.pid());
+  ASSERT_FALSE(held.empty()) << "the orchestrator holds no Fast DDS segment in " << kShm;
+  killed.signal(SIGKILL);
+  ASSERT_TRUE(killed.wait_for(10s).has_value());
+  // A lock file younger than 10 s may be a participant being made: the cleanup leaves it.
+  std::this_thread::sleep_until(started + 12s);
+  // The next run removes them as it starts, not only as it ends. (Another run beside the
+  // test may have removed them already: that can only make them gone sooner.)
+  auto next = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "50", "--out",
+                     (dir_ / "next").string()});
+  ASSERT_TRUE(first_episode_within_60s(dir_ / "next"));
+  std::vector<std::string> left;
+  for (const auto& f : held)
+    if (fs::exists(kShm / f)) left.push_back(f);
+  next.signal(SIGINT);
+  const auto st = next.wait_for(60s);
+  ASSERT_TRUE(st.has_value()) << "the run did not stop on SIGINT";
+  EXPECT_EQ(st->code, 130) << st->describe();
+  EXPECT_TRUE(left.empty()) << left.size() << " of the killed run's " << held.size()
+                            << " files still in /dev/shm while the next run ran, e.g. " << left.front();
 }
 
 // Watched in real time, the first environment's clock is the global /clock that rviz2 with
