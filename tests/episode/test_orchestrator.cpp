@@ -217,15 +217,30 @@ TEST_F(Orchestrator, TheColourTrackerFollowsFromFramesAlone) {
 const fs::path kShm = "/dev/shm";
 const std::string kSegmentPrefix = "fastrtps_";
 
-// Fast DDS's shared-memory segments of participants (its per-port segments are shared and
-// stay by design).
+// A file of a Fast DDS participant's segment (its per-port segments are shared and stay by
+// design: the next participant in the same domain opens them again).
+bool participant_file(const std::string& name) {
+  return name.rfind(kSegmentPrefix, 0) == 0 && name.find("port") == std::string::npos;
+}
+
+// Fast DDS's shared-memory segments of participants.
 std::set<std::string> participant_segments() {
   std::set<std::string> out;
-  for (const auto& e : fs::directory_iterator(kShm)) {
-    const std::string n = e.path().filename().string();
-    if (n.rfind(kSegmentPrefix, 0) == 0 && n.find("port") == std::string::npos) out.insert(n);
-  }
+  for (const auto& e : fs::directory_iterator(kShm))
+    if (participant_file(e.path().filename().string())) out.insert(e.path().filename().string());
   return out;
+}
+
+// At least `n` episodes of `dir`'s run are on disk within 60 s.
+bool episodes_within_60s(const fs::path& dir, std::size_t n) {
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (fs::exists(dir / "episodes.csv") &&
+        follow::reward::read_episode_csv((dir / "episodes.csv").string()).episodes.size() >= n)
+      return true;
+    std::this_thread::sleep_for(20ms);
+  }
+  return false;
 }
 
 // The segments some live process maps: another DDS program on this machine (a training run
@@ -246,11 +261,7 @@ std::set<std::string> mapped_segments() {
 TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
   const auto before = participant_segments();
   auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "50", "--out", dir_.string()});
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (std::chrono::steady_clock::now() < deadline &&
-         !(fs::exists(dir_ / "episodes.csv") &&
-           follow::reward::read_episode_csv((dir_ / "episodes.csv").string()).episodes.size() >= 2))
-    std::this_thread::sleep_for(20ms);
+  episodes_within_60s(dir_, 2);  // the report checked below says whether they came
   std::vector<pid_t> nodes;
   for (const char* n : {"sim_bridge", "actor_driver", "reward_monitor", "baseline_policy"})
     for (pid_t p : children_named(run.pid(), n)) nodes.push_back(p);
@@ -280,8 +291,7 @@ TEST_F(Orchestrator, SigintStopsEverythingAndLeavesAConsistentRunDirectory) {
 }
 
 // The Fast DDS participant segments' files in /dev/shm that `pid` holds open: a participant
-// keeps its segment's "_el" lock open (and locked) while it lives. (Ports are shared: the
-// next run in the same domain opens them again.)
+// keeps its segment's "_el" lock open (and locked) while it lives.
 std::set<std::string> segment_files_of(pid_t pid) {
   std::set<std::string> out;
   std::error_code ec;
@@ -290,22 +300,9 @@ std::set<std::string> segment_files_of(pid_t pid) {
     std::error_code link_ec;
     const fs::path target = fs::read_symlink(it->path(), link_ec);
     const std::string n = target.filename().string();
-    if (!link_ec && target.parent_path() == kShm && n.rfind(kSegmentPrefix, 0) == 0 && n.find("port") == std::string::npos)
-      out.insert(n);
+    if (!link_ec && target.parent_path() == kShm && participant_file(n)) out.insert(n);
   }
   return out;
-}
-
-// An episode of `dir`'s run is on disk within 60 s.
-bool first_episode_within_60s(const fs::path& dir) {
-  const auto deadline = std::chrono::steady_clock::now() + 60s;
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (fs::exists(dir / "episodes.csv") &&
-        !follow::reward::read_episode_csv((dir / "episodes.csv").string()).episodes.empty())
-      return true;
-    std::this_thread::sleep_for(20ms);
-  }
-  return false;
 }
 
 TEST_F(Orchestrator, WhatAKilledRunLeftInSharedMemoryIsGoneOnceTheNextRunStarts) {
@@ -314,7 +311,7 @@ TEST_F(Orchestrator, WhatAKilledRunLeftInSharedMemoryIsGoneOnceTheNextRunStarts)
   const auto started = std::chrono::steady_clock::now();
   auto killed = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "50", "--out",
                        (dir_ / "killed").string()});
-  ASSERT_TRUE(first_episode_within_60s(dir_ / "killed"));
+  ASSERT_TRUE(episodes_within_60s(dir_ / "killed", 1));
   const auto held = segment_files_of(killed.pid());
   ASSERT_FALSE(held.empty()) << "the orchestrator holds no Fast DDS segment in " << kShm;
   killed.signal(SIGKILL);
@@ -325,7 +322,7 @@ TEST_F(Orchestrator, WhatAKilledRunLeftInSharedMemoryIsGoneOnceTheNextRunStarts)
   // test may have removed them already: that can only make them gone sooner.)
   auto next = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "50", "--out",
                      (dir_ / "next").string()});
-  ASSERT_TRUE(first_episode_within_60s(dir_ / "next"));
+  ASSERT_TRUE(episodes_within_60s(dir_ / "next", 1));
   std::vector<std::string> left;
   for (const auto& f : held)
     if (fs::exists(kShm / f)) left.push_back(f);
