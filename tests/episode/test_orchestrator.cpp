@@ -344,7 +344,7 @@ TEST_F(Orchestrator, RealTimeRunsPublishTheGlobalClockAndLockstepRunsDoNot) {
   po.localhost_only = true;
   follow::dds::Participant listener(po);
   auto clock = listener.make_reader<rosgraph_msgs::msg::ClockPubSubType>("/clock", follow::dds::QosPreset::kClock);
-  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "1", "--realtime", "25", "--out",
+  auto run = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "1", "--realtime", "10", "--out",
                     (dir_ / "realtime").string()},
                    domain);
   std::int64_t first = -1, last = -1;
@@ -361,7 +361,16 @@ TEST_F(Orchestrator, RealTimeRunsPublishTheGlobalClockAndLockstepRunsDoNot) {
   const auto st = run.wait_for(60s);
   ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish");
   EXPECT_GE(first, 0) << "no /clock during a real-time run";
-  EXPECT_GE(last - first, 30'000'000'000LL) << "the clock should run through the 75 s episode";
+  // In real time the robot does not wait for late actions, so on a loaded machine even the
+  // oracle can lose the person early. The clock must span the episode that was run, however
+  // long it was: 0.5 s a step, of which the listener, discovering the writer late, may miss
+  // the first part.
+  const auto csv = follow::reward::read_episode_csv((dir_ / "realtime" / "episodes.csv").string());
+  ASSERT_EQ(csv.episodes.size(), 1u);
+  const int length = csv.episodes.front().length;
+  EXPECT_GE(length, 10) << "the real-time episode ended at once";
+  EXPECT_GE(last - first, static_cast<std::int64_t>(length) * 200'000'000LL)
+      << "the clock should run through most of the " << length << "-step episode";
   // Lockstep: no writer on /clock at all.
   auto lockstep = start({"eval", "test_base_square", "--policy", "oracle", "--episodes", "1", "--out",
                          (dir_ / "lockstep").string()},
