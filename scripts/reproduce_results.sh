@@ -279,23 +279,22 @@ generalization() {
   orchestrator report "${dirs[@]}" --out "$out/generalization.md"
 }
 
-# The shipped policy's recipe (imitation-a2c, the default: imitation on 200 worlds of
-# rooms-v1's train split, more imitation on standardised frames, then A2C, each stage
-# resumed from the one before's checkpoint), seed 1; its 16-bit file
+# The shipped policy's recipe (imitation-frame-norm, the default: 700,000 steps of imitation
+# on 200 worlds of rooms-v1's train split, each frame standardised), seed 1; its 16-bit file
 # on the validation split, then once on the held-out suite and the five tests, greedy and
 # sampled.
 procedural() {
-  local run="$out/train-imitation-a2c-seed1"
-  [ -e "$run/a2c/agent/policy.pt" ] || timed train-imitation-a2c orchestrator train --synchronous --out "$run"
-  [ -e "$out/im-a2c.pt" ] || a2c_agent --mode eval --policy "$run/a2c/agent/policy.pt" --export-half "$out/im-a2c.pt"
+  local run="$out/train-imitation-frame-norm-seed1"
+  [ -e "$run/agent/policy.pt" ] || timed train-imitation-frame-norm orchestrator train --synchronous --out "$run"
+  [ -e "$run/agent/follow_a2c.pt" ] || a2c_agent --mode eval --policy "$run/agent/policy.pt" --export-half "$run/agent/follow_a2c.pt"
   local sample
   for sample in "" --sample; do
     local tag=${sample:+-sampled}
-    [ -e "$out/validation-im-a2c$tag/report.md" ] ||
-      timed "validation-im-a2c$tag" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$out/im-a2c.pt" $sample --out "$out/validation-im-a2c$tag"
-    [ -e "$out/generalization-im-a2c$tag/report.md" ] ||
-      timed "generalization-im-a2c$tag" orchestrator eval generalization --envs 2 --policy "$out/im-a2c.pt" $sample --out "$out/generalization-im-a2c$tag"
-    suite "suite-im-a2c$tag" "$out/im-a2c.pt" $sample
+    [ -e "$out/validation-im-fn$tag/report.md" ] ||
+      timed "validation-im-fn$tag" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$run/agent/follow_a2c.pt" $sample --out "$out/validation-im-fn$tag"
+    [ -e "$out/generalization-im-fn$tag/report.md" ] ||
+      timed "generalization-im-fn$tag" orchestrator eval generalization --envs 2 --policy "$run/agent/follow_a2c.pt" $sample --out "$out/generalization-im-fn$tag"
+    suite "suite-im-fn$tag" "$run/agent/follow_a2c.pt" $sample
   done
 }
 

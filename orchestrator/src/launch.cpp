@@ -18,6 +18,7 @@
 #include "follow_scenario/pool.hpp"
 #include "follow_dds/process.hpp"
 #include "sim_bridge/robot_model.hpp"
+#include "orchestrator/recipes.hpp"
 
 namespace follow::orchestrator {
 namespace fs = std::filesystem;
@@ -60,7 +61,7 @@ std::string policy_method(const std::string& file, int depth) {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(file, ec);
   try {
-    if (!ec && canonical.string() == shipped_policy()) return "imitation then imitation+A2C";  // the default recipe's
+    if (!ec && canonical.string() == shipped_policy()) return default_recipe().label;  // it made the shipped file
   } catch (const std::runtime_error&) {
     // no shipped policy installed: it is not that one
   }

@@ -28,6 +28,14 @@ const std::vector<std::vector<std::string>> kFineTune = {
     {"--lr", "1e-4"},         {"--max-grad-norm", "5"},  {"--value-norm"},         {"--advantage-norm"},
     {"--seed", "1"}};
 
+// `groups` with the value of `flag` set to `value`.
+std::vector<std::vector<std::string>> setting(std::vector<std::vector<std::string>> groups, const std::string& flag,
+                                              const std::string& value) {
+  for (auto& g : groups)
+    if (g.front() == flag) g = {flag, value};
+  return groups;
+}
+
 std::vector<std::vector<std::string>> with(std::vector<std::vector<std::string>> front,
                                            const std::vector<std::vector<std::string>>& rest) {
   front.insert(front.end(), rest.begin(), rest.end());
@@ -94,6 +102,18 @@ std::string group_value(const std::vector<std::string>& g) {
 
 std::string flag_name(const std::vector<std::string>& g) { return g.front().substr(0, g.front().find('=')); }
 
+// The value of `flag` in the first of `groups` to give it; "" when none does.
+std::string value_in(const std::vector<std::vector<std::string>>& groups, const std::string& flag) {
+  for (const auto& g : groups)
+    if (flag_name(g) == flag) return group_value(g);
+  return "";
+}
+
+// A recipe's run directory when the user names none: runs/train-NAME-seedS.
+std::string default_out(const Recipe& r, const std::string& seed) {
+  return "runs/train-" + r.name + "-seed" + (seed.empty() ? "1" : seed);
+}
+
 // A staged recipe's budget: its stages' steps together.
 long stages_steps(const Recipe& r) {
   long total = 0;
@@ -105,13 +125,23 @@ long stages_steps(const Recipe& r) {
 
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
+      {"imitation-frame-norm", "imitation of the safe teacher (DAgger, the learner driving), frames standardised",
+       "the shipped policy's recipe (IM-FN3, docs/results.md; it was made by resumed runs with these flags): 700,000 "
+       "steps of imitation with each frame standardised (--frame-norm) from the first step, on 200 worlds of "
+       "rooms-v1's train split, a world drawn each episode, 8 environments",
+       "imitation",
+       setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "700000"),
+       110,  // IM-FN2 and IM-FN3, resumed from 300,000 steps: 101 and 112 steps/s
+       700000,
+       {}},
       {"imitation-a2c",
        "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic, frames standardised "
        "from step 700,000",
-       "the shipped policy's recipe (L3N-FT, docs/results.md; it was made by resumed runs with these flags): 700,000 "
-       "steps of imitation on frames scaled to [0, 1], 200,000 more with each frame standardised (--frame-norm), then "
-       "120,000 of A2C on standardised frames, each stage resumed from the last checkpoint of the one before, all on "
-       "200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
+       "L3N-FT's recipe (the policy shipped before IM-FN3, docs/results.md; it was made by resumed runs with these "
+       "flags): 700,000 steps of imitation on frames scaled to [0, 1], 200,000 more with each frame standardised "
+       "(--frame-norm), then 120,000 of A2C on standardised frames, each stage resumed from the last checkpoint of "
+       "the one before, all on 200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
+       "imitation then imitation+A2C",
        {},
        0,
        0,
@@ -122,29 +152,33 @@ const std::vector<Recipe>& recipes() {
        "L2-FT's recipe (the policy shipped before L3N-FT, docs/results.md): 700,000 steps of imitation, then 120,000 "
        "of A2C resumed from its last checkpoint, frames scaled to [0, 1] throughout, on 200 worlds of rooms-v1's "
        "train split, a world drawn each episode, 8 environments",
+       "imitation then imitation+A2C",
        {},
        0,
        0,
        {{"imitation", with({{"--train-worlds", "200"}}, kImitation), 700000, 0, 0, 140},
         {"a2c", with({{"--train-worlds", "200"}}, kFineTune), 120000, 0.2, 1.0, 170}}},
       {"imitation", "imitation of the safe teacher (DAgger, the learner driving)",
-       "imitation as P-IM (shipped before IM-A2C) was trained: 300,000 steps (imitation-a2c's first stage runs 700,000) on 200 "
-       "worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
+       "imitation as P-IM (shipped before IM-A2C) was trained: 300,000 steps on frames scaled to [0, 1] (the "
+       "default, imitation-frame-norm, runs 700,000 on standardised frames) on 200 worlds of rooms-v1's train split, "
+       "a world drawn each episode, 8 environments",
+       "imitation",
        with({{"--train-worlds", "200"}}, kImitation), 100, 300000, {}},
       {"imitation-lookalikes", "imitation of the safe teacher (DAgger, the learner driving)",
        "the recipe of the policy shipped before (IM-mix3): 300,000 steps on three look-alikes of tests 3 and 5 "
        "and an L-shaped room, 8 environments",
+       "imitation",
        with({{"train_obstacle_colours"}, {"train_randomized_turns"}, {"train_l_room_both_ways"}, {"--allow-lookalikes"}},
             kImitation),
        230, 300000, {}},
       {"paper", "A2C from Eq. 1 (the paper's method, no teacher)",
-       "the paper's setup: train_base_square, its 1000 episodes, 8 environments", {{"train_base_square"}}, 210,
+       "the paper's setup: train_base_square, its 1000 episodes, 8 environments", "A2C", {{"train_base_square"}}, 210,
        25000, {}},
   };
   return all;
 }
 
-const Recipe& default_recipe() { return find_recipe("imitation-a2c"); }
+const Recipe& default_recipe() { return find_recipe("imitation-frame-norm"); }
 
 const Recipe& find_recipe(const std::string& name) {
   for (const auto& r : recipes())
@@ -180,7 +214,12 @@ std::vector<std::string> expand_recipe(const std::vector<std::string>& args, con
   }
   const Recipe& r = find_recipe(recipe);
   if (r.staged()) return rest;  // its stages are planned by plan_stages
-  return expand_groups(r.groups, user);
+  std::vector<std::string> out = expand_groups(r.groups, user);
+  if (!user.given.count("--out")) {
+    const std::string seed = user.given.count("--seed") ? value_in(user.groups, "--seed") : value_in(r.groups, "--seed");
+    out.insert(out.end(), {"--out", default_out(r, seed)});
+  }
+  return out;
 }
 
 std::vector<StagePlan> plan_stages(const Recipe& r, const std::vector<std::string>& user_args, const FlagArity& arity) {
@@ -212,10 +251,8 @@ std::vector<StagePlan> plan_stages(const Recipe& r, const std::vector<std::strin
     if (g.front()[0] == '-') passed.given.insert(canonical(name));
   }
   passed.given.insert({"--steps", "--out"});  // the driver's: the stages' own are dropped
-  if (seed.empty())
-    for (const auto& g : r.stages.front().groups)
-      if (g.front() == "--seed") seed = group_value(g);
-  if (out.empty()) out = "runs/train-" + r.name + "-seed" + (seed.empty() ? "1" : seed);
+  if (seed.empty()) seed = value_in(r.stages.front().groups, "--seed");
+  if (out.empty()) out = default_out(r, seed);
   const long total = stages_steps(r);
   if (budget == 0) budget = total;
   std::vector<StagePlan> plans;

@@ -39,11 +39,33 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   std::string used;
   const Words w = expand_recipe({}, arity, used);
   EXPECT_EQ(used, default_recipe().name);
-  EXPECT_TRUE(w.empty()) << "a staged recipe's stages are planned by plan_stages";
   EXPECT_FALSE(default_recipe().method.empty());
-  ASSERT_TRUE(default_recipe().staged());
-  // The shipped policy's path: imitation, imitation on standardised frames, then A2C on them.
-  const auto plans = plan_stages(default_recipe(), w, arity);
+  EXPECT_EQ(default_recipe().label, "imitation");
+  ASSERT_FALSE(default_recipe().staged());
+  // The shipped policy's path: 700,000 steps of imitation on standardised frames.
+  EXPECT_EQ(value(w, "--steps"), "700000");
+  EXPECT_EQ(value(w, "--pg-coef"), "0") << "imitation: no reward reaches the weights";
+  EXPECT_EQ(value(w, "--value-coef"), "0");
+  EXPECT_EQ(value(w, "--teacher-coef"), "1");
+  EXPECT_TRUE(has(w, "--safe-teacher"));
+  EXPECT_TRUE(has(w, "--frame-norm"));
+  EXPECT_EQ(value(w, "--train-worlds"), "200");
+  EXPECT_EQ(value(w, "--envs"), "8");
+  EXPECT_EQ(value(w, "--seed"), "1");
+  EXPECT_EQ(value(w, "--out"), "runs/train-imitation-frame-norm-seed1") << "named after the recipe and its seed";
+  EXPECT_EQ(value(expand_recipe({"--seed", "2"}, arity, used), "--out"), "runs/train-imitation-frame-norm-seed2");
+  EXPECT_EQ(value(expand_recipe({"--recipe", "paper"}, arity, used), "--out"), "runs/train-paper-seed1");
+}
+
+TEST(Recipes, TheFilesShippedBeforeStayOneFlagAway) {
+  std::string used;
+  EXPECT_TRUE(expand_recipe({"--recipe", "imitation-a2c"}, arity, used).empty())
+      << "a staged recipe's stages are planned by plan_stages";
+  EXPECT_EQ(used, "imitation-a2c");
+  // L3N-FT's path: imitation, imitation on standardised frames, then A2C on them.
+  const Recipe& r = find_recipe("imitation-a2c");
+  EXPECT_EQ(r.label, "imitation then imitation+A2C");
+  const auto plans = plan_stages(r, {}, arity);
   ASSERT_EQ(plans.size(), 3u);
   for (std::size_t k = 0; k < 2; ++k) {
     EXPECT_EQ(value(plans[k].args, "--pg-coef"), "0") << "imitation first";
@@ -59,15 +81,25 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   EXPECT_EQ(plans[0].steps, 700000);
   EXPECT_EQ(plans[1].steps, 200000);
   EXPECT_EQ(plans[2].steps, 120000);
-  EXPECT_EQ(plans[0].out, "runs/train-" + default_recipe().name + "-seed1/imitation");
-  EXPECT_EQ(plans[2].out, "runs/train-" + default_recipe().name + "-seed1/a2c");
+  EXPECT_EQ(plans[0].out, "runs/train-imitation-a2c-seed1/imitation");
+  EXPECT_EQ(plans[2].out, "runs/train-imitation-a2c-seed1/a2c");
   EXPECT_EQ(value(plans[0].args, "--out"), plans[0].out);
-  // The file shipped before it, L2-FT, stays one flag away, frames in [0, 1] throughout.
-  const auto before = plan_stages(find_recipe("imitation-a2c-unnormalised"), w, arity);
+  // L2-FT's: frames in [0, 1] throughout.
+  const auto before = plan_stages(find_recipe("imitation-a2c-unnormalised"), {}, arity);
   ASSERT_EQ(before.size(), 2u);
   EXPECT_EQ(before[0].steps, 700000);
   EXPECT_EQ(before[1].steps, 120000);
   for (const auto& p : before) EXPECT_FALSE(has(p.args, "--frame-norm"));
+}
+
+TEST(Recipes, EveryRecipeSaysWhatItMakes) {
+  for (const auto& r : recipes()) {
+    EXPECT_FALSE(r.method.empty()) << r.name;
+    EXPECT_FALSE(r.summary.empty()) << r.name;
+    EXPECT_TRUE(r.label == "imitation" || r.label == "imitation then imitation+A2C" || r.label == "A2C")
+        << r.name << ": " << r.label;
+  }
+  EXPECT_EQ(find_recipe("paper").label, "A2C");
 }
 
 TEST(Recipes, AStagedRecipeSharesTheUsersBudgetAndPassesTheirFlagsToEveryStage) {
@@ -97,14 +129,15 @@ TEST(Recipes, AStagedRecipeSharesTheUsersBudgetAndPassesTheirFlagsToEveryStage) 
   const auto tiny = plan_stages(r, {"--steps", "2"}, arity);
   EXPECT_EQ(tiny[0].steps, 1);
   EXPECT_EQ(tiny[1].steps, 1);
-  // Three stages, the default's, share it the same way.
-  const auto three = plan_stages(default_recipe(), {"--steps", "1020"}, arity);
+  // Three stages share it the same way.
+  const Recipe& three_stages = find_recipe("imitation-a2c");
+  const auto three = plan_stages(three_stages, {"--steps", "1020"}, arity);
   ASSERT_EQ(three.size(), 3u);
   EXPECT_EQ(three[0].steps, 700);
   EXPECT_EQ(three[1].steps, 200);
   EXPECT_EQ(three[2].steps, 120);
-  for (const auto& p : plan_stages(default_recipe(), {"--steps", "3"}, arity)) EXPECT_EQ(p.steps, 1) << p.name;
-  EXPECT_THROW(plan_stages(default_recipe(), {"--steps", "2"}, arity), std::runtime_error);
+  for (const auto& p : plan_stages(three_stages, {"--steps", "3"}, arity)) EXPECT_EQ(p.steps, 1) << p.name;
+  EXPECT_THROW(plan_stages(three_stages, {"--steps", "2"}, arity), std::runtime_error);
 }
 
 TEST(Recipes, AStagedRecipeRefusesWhatItSetsItselfAndABadBudget) {
@@ -180,7 +213,9 @@ TEST(Recipes, EstimatesCountStepsAndWorlds) {
   const Recipe& staged = find_recipe("imitation-a2c-unnormalised");  // 700,000 at 140 and 120,000 at 170 steps/s
   EXPECT_EQ(duration_estimate(staged, 820000, 200), "about 99 min");
   // 700,000 at 140, 200,000 at 125 and 120,000 at 170 steps/s: 5,000 + 1,600 + 706 s, and 260 s of worlds.
-  EXPECT_EQ(duration_estimate(default_recipe(), 1020000, 200), "about 126 min");
+  EXPECT_EQ(duration_estimate(find_recipe("imitation-a2c"), 1020000, 200), "about 126 min");
+  // The default: 700,000 steps at 110 steps/s, 6,364 s, and 260 s of worlds.
+  EXPECT_EQ(duration_estimate(default_recipe(), 700000, 200), "about 110 min");
 }
 
 }  // namespace

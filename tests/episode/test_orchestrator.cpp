@@ -394,7 +394,7 @@ TEST_F(Orchestrator, PlainEvalRunsTheShippedPolicyOnThePapersFiveTests) {
   for (const auto& [test, rate] : paper) {
     SCOPED_TRACE(test);
     EXPECT_EQ(follow::reward::read_episode_csv((dir_ / test / "episodes.csv").string()).episodes.size(), 1u);
-    EXPECT_NE(slurp(dir_ / test / "config.json").find("\"policy\":\"imitation then imitation+A2C:follow_a2c.pt\""), std::string::npos);
+    EXPECT_NE(slurp(dir_ / test / "config.json").find("\"policy\":\"imitation:follow_a2c.pt\""), std::string::npos);
     const auto row = report.find("| " + test + " | 1 |");
     ASSERT_NE(row, std::string::npos) << report;
     EXPECT_NE(report.substr(row, report.find('\n', row) - row).find("| " + rate + " |"), std::string::npos) << report;

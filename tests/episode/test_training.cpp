@@ -197,7 +197,7 @@ TEST_F(Training, EachEpisodePlaysAWorldDrawnFromTheFamilysTrainSplit) {
   EXPECT_EQ(sims.find("rejected"), std::string::npos) << sims;
 }
 
-// A staged recipe (the default: imitation, imitation on standardised frames, then A2C):
+// A staged recipe (imitation-a2c, L3N-FT's: imitation, imitation on standardised frames, then A2C):
 // each stage a train run of its own under the recipe's directory, each resumed from the
 // last checkpoint of the one before on the same worlds, the teacher decayed over the last
 // stage's own steps; run again, it trains nothing twice.

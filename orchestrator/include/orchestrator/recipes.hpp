@@ -28,6 +28,9 @@ struct Recipe {
   std::string name;
   std::string method;   ///< what it is, in words: "imitation of the safe teacher (DAgger)", "A2C from Eq. 1"
   std::string summary;  ///< one line: what it trains on, how long
+  /// What reports call the policy it makes, as they name a run's (training_method, a
+  /// stage's after the one before): "imitation", "imitation then imitation+A2C", "A2C".
+  std::string label;
   /// Its flags, one group a flag with its values; a group without a leading "-" is a
   /// scenario (kept whatever the user names).
   std::vector<std::vector<std::string>> groups;
@@ -42,7 +45,8 @@ struct Recipe {
 };
 
 const std::vector<Recipe>& recipes();
-/// The recipe `orchestrator train` uses when told neither a recipe nor a scenario.
+/// The recipe `orchestrator train` uses when told neither a recipe nor a scenario: the one
+/// that made the shipped policy, so reports label the shipped file with its `label`.
 const Recipe& default_recipe();
 /// The recipe of that name; throws std::runtime_error naming the known ones.
 const Recipe& find_recipe(const std::string& name);
@@ -57,6 +61,7 @@ using FlagArity = std::function<int(const std::string& name)>;
 /// groups the user does not give, and its scenarios. Takes "--recipe NAME" (or
 /// "--recipe=NAME") out of `args`. Without it, the default recipe applies only when no
 /// scenario, --train-worlds or --resume is named; `recipe` tells which applied ("" none).
+/// Without --out, a recipe's run directory is runs/train-NAME-seedS (S the seed it trains).
 std::vector<std::string> expand_recipe(const std::vector<std::string>& args, const FlagArity& arity,
                                        std::string& recipe);
 
