@@ -216,7 +216,8 @@ std::vector<std::string> expand_recipe(const std::vector<std::string>& args, con
   if (r.staged()) return rest;  // its stages are planned by plan_stages
   std::vector<std::string> out = expand_groups(r.groups, user);
   if (!user.given.count("--out")) {
-    const std::string seed = user.given.count("--seed") ? value_in(user.groups, "--seed") : value_in(r.groups, "--seed");
+    std::string seed = value_in(user.groups, "--seed");
+    if (seed.empty()) seed = value_in(r.groups, "--seed");
     out.insert(out.end(), {"--out", default_out(r, seed)});
   }
   return out;
