@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <string>
 #include <system_error>
 #include <vector>
@@ -55,6 +56,22 @@ StaleShm remove_stale_shm(const fs::path& dir, std::chrono::seconds min_age) {
     if (port) out.bytes += remove_file(dir / ("sem." + base + "_mutex"));
     remove_file(lock);
     ++(port ? out.ports : out.segments);
+  }
+  // A port with no lock beside it at all: no listener holds it. Runs whose recorder was
+  // starved of CPU and killed left three; a participant given one of those port numbers
+  // was never heard, and every later run on that DDS domain failed to connect.
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string n = it->path().filename().string();
+    const std::string digits = n.substr(std::min(n.size(), (kPrefix + "port").size()));
+    if (n.rfind(kPrefix + "port", 0) != 0 || digits.empty() ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      continue;
+    std::error_code e;
+    const auto written = fs::last_write_time(it->path(), e);
+    if (e || now - written < min_age || fs::exists(dir / (n + kLockSuffix), e)) continue;
+    out.bytes += remove_file(it->path());
+    out.bytes += remove_file(dir / ("sem." + n + "_mutex"));
+    ++out.ports;
   }
   return out;
 }

@@ -135,6 +135,18 @@ TEST(StaleShm, YoungFilesAndOtherFilesAreLeftAlone) {
   EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef_el"));
   EXPECT_TRUE(fs::exists(dir / "other_el"));
   EXPECT_TRUE(fs::exists(dir / "fastrtps_el"));
+  // A port with no lock beside it (its listener died; a writer opened it again) goes;
+  // so does one whose lock is free; a port with only a number-like name of another kind stays.
+  for (const char* n : {"fastrtps_port7411", "sem.fastrtps_port7411_mutex", "fastrtps_port7412", "fastrtps_port7412_el",
+                        "fastrtps_port74x"})
+    std::ofstream(dir / n) << "x";
+  EXPECT_EQ(remove_stale_shm(dir).ports, 0);  // young: left alone
+  EXPECT_EQ(remove_stale_shm(dir, 0s).ports, 2);
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7411"));
+  EXPECT_FALSE(fs::exists(dir / "sem.fastrtps_port7411_mutex"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7412"));
+  EXPECT_FALSE(fs::exists(dir / "fastrtps_port7412_el"));
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_port74x"));
   // A directory that does not exist is nothing to clean.
   EXPECT_EQ(remove_stale_shm(dir / "missing", 0s).segments, 0);
   fs::remove_all(dir);

@@ -17,10 +17,11 @@ struct StaleShm {
   std::uintmax_t bytes = 0;  ///< what they held
 };
 
-/// Removes from `dir` every Fast DDS segment and port whose "_el" lock no process holds
-/// and that is older than `min_age` (a participant being created opens its lock file a
-/// moment before it locks it: one that young is left alone). Files of other programs and
-/// files it cannot read are skipped, never an error.
+/// Removes from `dir` every Fast DDS segment and port whose "_el" lock no process holds,
+/// and every port with no lock file at all (no listener holds it; a new listener given its
+/// number was never heard), older than `min_age` (a participant being
+/// created opens its lock file a moment before it locks it: one that young is left alone).
+/// Files of other programs and files it cannot read are skipped, never an error.
 StaleShm remove_stale_shm(const std::filesystem::path& dir = "/dev/shm",
                           std::chrono::seconds min_age = std::chrono::seconds(10));
 
