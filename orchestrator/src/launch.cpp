@@ -209,7 +209,7 @@ NodeSpec plan_recorder(int envs, const fs::path& dir, const fs::path& bag, int d
 
 std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs, const fs::path& dir,
                                  int domain, double realtime, const PolicyPlan& policy,
-                                 const std::vector<std::string>& pool_files) {
+                                 const std::vector<std::string>& pool_files, bool record) {
   const scenario::Scenario& first = *mix.front();
   // The field of view the URDF gives the camera, for the judge and the vision followers;
   // its height above the floor, for the tracker's distance.
@@ -229,6 +229,8 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
     const std::string& file = scenario_of_env(mix, k)->file;
     std::vector<std::string> sim = {find_executable("sim_bridge", "sim_bridge"), file, "--namespace", ns};
     if (realtime > 0) sim.insert(sim.end(), {"--realtime", exact(realtime)});
+    // A bag of a lockstep run holds every frame: a recorder that falls behind slows the run.
+    if (record && realtime <= 0) sim.push_back("--lossless-frames");
     // Watched in real time: the first environment's clock is also the global /clock, for
     // ROS 2 tools with use_sim_time. Lockstep keeps every clock in its namespace.
     if (realtime > 0 && k == 0) sim.push_back("--global-clock");

@@ -27,7 +27,8 @@ Run::Impl::Impl(const std::vector<const scenario::Scenario*>& scenarios, const R
   o.domain_id = s.domain;
   participant = std::make_unique<dds::Participant>(o);
   std::vector<std::string> names;
-  for (auto& spec : plan_nodes(scenarios, s.envs, s.dir, s.domain, s.realtime, s.plan, s.draw.pool_files)) {
+  const bool record = !s.record.empty();
+  for (auto& spec : plan_nodes(scenarios, s.envs, s.dir, s.domain, s.realtime, s.plan, s.draw.pool_files, record)) {
     names.push_back(spec.name);
     procs.push_back({std::move(spec), nullptr});
   }

@@ -6,6 +6,9 @@
 // frames the simulator rendered.
 #include <gtest/gtest.h>
 
+#include <sched.h>
+
+#include <atomic>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +16,7 @@
 #include <sstream>
 #include <algorithm>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/files.hpp"
@@ -31,6 +35,20 @@ long number_after(const std::string& s, const std::string& key, std::size_t from
   const auto at = s.find("\"" + key + "\":", from);
   if (at == std::string::npos) return -1;
   return std::strtol(s.c_str() + at + key.size() + 3, nullptr, 10);
+}
+
+// The pid of the running bag_recorder whose command line names `bag_dir`, or -1.
+pid_t recorder_of(const fs::path& bag_dir) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::string cmdline = slurp(entry.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find("bag_recorder") != std::string::npos && cmdline.find(bag_dir.string()) != std::string::npos)
+      return static_cast<pid_t>(std::stol(name));
+  }
+  return -1;
 }
 
 class BagRecord : public ::testing::Test {
@@ -53,19 +71,61 @@ class BagRecord : public ::testing::Test {
     if (!st) return child.stop();
     return *st;
   }
-  fs::path dir_;
-};
 
-TEST_F(BagRecord, AnEpisodesBagReadsBackWithForeignReadersFrameForFrame) {
   // The reader, installed from npm once into the build tree.
-  const fs::path check = BAG_CHECK_DIR;
-  if (!fs::exists(check / "node_modules" / "@mcap" / "core" / "package.json")) {
+  static void install_reader() {
+    const fs::path check = BAG_CHECK_DIR;
+    if (fs::exists(check / "node_modules" / "@mcap" / "core" / "package.json")) return;
     const auto st = run({"npm", "install", "--no-audit", "--no-fund", "--prefix", check.string()},
                         check / "npm-install.log", 240s);
     ASSERT_TRUE(st.ok()) << "npm install in " << check << " " << st.describe()
                          << " (this test needs Node.js and npm: docker/install-deps.sh installs them):\n"
                          << slurp(check / "npm-install.log");
   }
+
+  // check_bag.mjs on the bag of a 2-episode, 2-environment run in `out`: both episodes
+  // (one per environment) match the policy's log, and every topic is there, as its ROS
+  // type, with every frame and every reward the policy got. Its report into `result`.
+  void expect_every_frame(const fs::path& out, std::string& result) {
+    const fs::path check = BAG_CHECK_DIR;
+    const auto st = run({"node", (check / "check_bag.mjs").string(), (out / "bag").string(),
+                         (out / "actions.jsonl").string()},
+                        dir_ / "check.json", 120s);
+    result = slurp(dir_ / "check.json");
+    ASSERT_TRUE(st.ok()) << "check_bag.mjs " << st.describe() << ":\n" << result;
+    EXPECT_EQ(number_after(result, "episodes_matching_the_policy_log"), 2) << result;
+    const auto csv = follow::reward::read_episode_csv((out / "episodes.csv").string());
+    ASSERT_EQ(csv.episodes.size(), 2u);
+    long steps = 0;
+    for (const auto& e : csv.episodes) steps += e.length + 1;  // the reset's frame, then one a step
+    long frames = 0, rewards = 0;
+    for (const char* ns : {"/env0", "/env1"}) {
+      SCOPED_TRACE(ns);
+      const std::string n(ns);
+      for (const auto& [topic, type] :
+           std::vector<std::pair<std::string, std::string>>{{"/camera/image_raw", "sensor_msgs/msg/Image"},
+                                                            {"/odom", "nav_msgs/msg/Odometry"},
+                                                            {"/tf", "tf2_msgs/msg/TFMessage"},
+                                                            {"/person/pose", "geometry_msgs/msg/PoseStamped"},
+                                                            {"/cmd_vel", "geometry_msgs/msg/Twist"},
+                                                            {"/reward", "follow_msgs/msg/StepReward"},
+                                                            {"/clock", "rosgraph_msgs/msg/Clock"}}) {
+        const auto at = result.find("\"" + n + topic + "\": {\n   \"type\": \"" + type + "\"");
+        ASSERT_NE(at, std::string::npos) << n + topic << " as " << type << "\n" << result;
+        EXPECT_GT(number_after(result, "messages", at), 0) << n + topic;
+      }
+      frames += number_after(result, "messages", result.find("\"" + n + "/camera/image_raw\""));
+      rewards += number_after(result, "messages", result.find("\"" + n + "/reward\""));
+    }
+    EXPECT_EQ(frames, steps);
+    EXPECT_EQ(rewards, steps);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(BagRecord, AnEpisodesBagReadsBackWithForeignReadersFrameForFrame) {
+  ASSERT_NO_FATAL_FAILURE(install_reader());
   const fs::path out = dir_ / "run";
   const auto eval = run({ORCHESTRATOR, "eval", "test_base_square", "--policy", "oracle", "--episodes", "2", "--envs",
                          "2", "--record", "--out", out.string()},
@@ -74,39 +134,8 @@ TEST_F(BagRecord, AnEpisodesBagReadsBackWithForeignReadersFrameForFrame) {
   ASSERT_TRUE(fs::exists(out / "bag" / "metadata.yaml"));
   EXPECT_TRUE(fs::exists(out / "bag" / "bag_0.mcap"));
 
-  const auto st = run({"node", (check / "check_bag.mjs").string(), (out / "bag").string(),
-                       (out / "actions.jsonl").string()},
-                      dir_ / "check.json", 120s);
-  const std::string result = slurp(dir_ / "check.json");
-  ASSERT_TRUE(st.ok()) << "check_bag.mjs " << st.describe() << ":\n" << result;
-
-  // Both episodes (one per environment), every frame and reward as the policy got them.
-  EXPECT_EQ(number_after(result, "episodes_matching_the_policy_log"), 2) << result;
-  const auto csv = follow::reward::read_episode_csv((out / "episodes.csv").string());
-  ASSERT_EQ(csv.episodes.size(), 2u);
-  long steps = 0;
-  for (const auto& e : csv.episodes) steps += e.length + 1;  // the reset's frame, then one a step
-  long frames = 0, rewards = 0;
-  for (const char* ns : {"/env0", "/env1"}) {
-    SCOPED_TRACE(ns);
-    const std::string n(ns);
-    for (const auto& [topic, type] :
-         std::vector<std::pair<std::string, std::string>>{{"/camera/image_raw", "sensor_msgs/msg/Image"},
-                                                          {"/odom", "nav_msgs/msg/Odometry"},
-                                                          {"/tf", "tf2_msgs/msg/TFMessage"},
-                                                          {"/person/pose", "geometry_msgs/msg/PoseStamped"},
-                                                          {"/cmd_vel", "geometry_msgs/msg/Twist"},
-                                                          {"/reward", "follow_msgs/msg/StepReward"},
-                                                          {"/clock", "rosgraph_msgs/msg/Clock"}}) {
-      const auto at = result.find("\"" + n + topic + "\": {\n   \"type\": \"" + type + "\"");
-      ASSERT_NE(at, std::string::npos) << n + topic << " as " << type << "\n" << result;
-      EXPECT_GT(number_after(result, "messages", at), 0) << n + topic;
-    }
-    frames += number_after(result, "messages", result.find("\"" + n + "/camera/image_raw\""));
-    rewards += number_after(result, "messages", result.find("\"" + n + "/reward\""));
-  }
-  EXPECT_EQ(frames, steps);
-  EXPECT_EQ(rewards, steps);
+  std::string result;
+  ASSERT_NO_FATAL_FAILURE(expect_every_frame(out, result));
   EXPECT_NE(result.find("\"profile\": \"ros2\""), std::string::npos);
   EXPECT_NE(result.find("\"width\": 128,\n  \"height\": 128,\n  \"encoding\": \"rgb8\""), std::string::npos) << result;
   EXPECT_EQ(number_after(result, "streamed"), number_after(result, "messages", result.find("\"statistics\"")));
@@ -130,6 +159,62 @@ TEST_F(BagRecord, AnEpisodesBagReadsBackWithForeignReadersFrameForFrame) {
     return lines;
   };
   EXPECT_EQ(sorted_lines(slurp(dir_ / "replay" / "bag_episodes.jsonl")), sorted_lines(slurp(out / "actions.jsonl")));
+}
+
+TEST_F(BagRecord, ARecorderStarvedOfCpuMidRunStillRecordsEveryFrame) {
+  // A recorder that gets no CPU for a while, as on a loaded machine: once frames are in
+  // its bag it is put under SCHED_IDLE and every core is kept busy for 3 s, while the
+  // lockstep run goes on. With the recorder's readers keeping the last 64 frames and
+  // sim_bridge the last 4, this lost most of a run's frames (29 and 49 of 151 reached the
+  // bag); with the readers keeping all but sim_bridge still 4, 7 to 8 in 2 runs of 3. It
+  // must lose none.
+  ASSERT_NO_FATAL_FAILURE(install_reader());
+  const fs::path out = dir_ / "run";
+  follow::proc::SpawnOptions o;
+  o.env = {"ROS_LOCALHOST_ONLY=1"};
+  o.log_file = (dir_ / "orchestrator.log").string();
+  follow::proc::Child eval({ORCHESTRATOR, "eval", "test_base_square", "--policy", "oracle", "--episodes", "2",
+                            "--envs", "2", "--record", "--out", out.string()},
+                           o);
+  pid_t recorder = -1;
+  const auto give_up = std::chrono::steady_clock::now() + 90s;
+  while (std::chrono::steady_clock::now() < give_up && !eval.poll()) {
+    if (recorder < 0) recorder = recorder_of(out / "bag");
+    std::error_code ec;
+    const auto bytes = fs::file_size(out / "bag" / "bag_0.mcap", ec);
+    if (recorder > 0 && !ec && bytes > 768 * 1024) break;  // its first chunk is on disk: it records
+    std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_GT(recorder, 0) << "no bag_recorder for " << out / "bag" << "\n" << slurp(dir_ / "orchestrator.log");
+  // Every thread of the recorder under `policy`; how many.
+  auto schedule = [recorder](int policy) {
+    int n = 0;
+    std::error_code ec;
+    for (const auto& task : fs::directory_iterator(fs::path("/proc") / std::to_string(recorder) / "task", ec)) {
+      sched_param none{};
+      if (sched_setscheduler(static_cast<pid_t>(std::stol(task.path().filename().string())), policy, &none) == 0) ++n;
+    }
+    return n;
+  };
+  ASSERT_GT(schedule(SCHED_IDLE), 0) << "could not put bag_recorder (pid " << recorder << ") under SCHED_IDLE";
+  {
+    std::atomic<bool> spin{true};
+    std::vector<std::thread> busy;
+    for (unsigned i = 0; i < std::max(1u, std::thread::hardware_concurrency()); ++i)
+      busy.emplace_back([&spin] {
+        while (spin.load(std::memory_order_relaxed)) {
+        }
+      });
+    std::this_thread::sleep_for(3s);
+    spin = false;
+    for (auto& t : busy) t.join();
+  }
+  schedule(SCHED_OTHER);  // on a machine busy with other work, SCHED_IDLE would starve it for good
+  auto st = eval.wait_for(120s);
+  if (!st) st = eval.stop();
+  ASSERT_TRUE(st->ok()) << st->describe() << "\n" << slurp(dir_ / "orchestrator.log");
+  std::string result;
+  ASSERT_NO_FATAL_FAILURE(expect_every_frame(out, result));
 }
 
 TEST_F(BagRecord, ABagDirectoryInUseStopsTheRunAtStartNamingIt) {

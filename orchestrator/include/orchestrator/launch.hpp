@@ -121,9 +121,11 @@ NodeSpec plan_recorder(int envs, const std::filesystem::path& dir, const std::fi
 /// actor_driver and reward_monitor, in that order, then the one policy that serves them
 /// all. Environment k's nodes are 3k..3k+2; the policy is last.
 /// With pool files (one per environment), each environment's sim_bridge and actor_driver
-/// read its own, to play what each RESET names.
+/// read its own, to play what each RESET names. A recorded lockstep run's sim_bridges keep
+/// every frame until each reader has it (--lossless-frames).
 std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& mix, int envs,
                                  const std::filesystem::path& dir, int domain, double realtime,
-                                 const PolicyPlan& policy, const std::vector<std::string>& pool_files = {});
+                                 const PolicyPlan& policy, const std::vector<std::string>& pool_files = {},
+                                 bool record = false);
 
 }  // namespace follow::orchestrator

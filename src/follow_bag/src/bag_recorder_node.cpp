@@ -61,7 +61,7 @@ class Recorder {
     for (std::size_t k = 0; k < namespaces.size(); ++k) {
       const std::string& ns = namespaces[k];
       reporters_.push_back(std::make_unique<node::StatusReporter>(participant, "bag_recorder", ns));
-      add<sensor_msgs::msg::ImagePubSubType>(k, ns, topics::kCameraImage, 64);
+      add<sensor_msgs::msg::ImagePubSubType>(k, ns, topics::kCameraImage, 1024);  // 50 MB of frames at most
       add<nav_msgs::msg::OdometryPubSubType>(k, ns, topics::kOdom);
       add<tf2_msgs::msg::TFMessagePubSubType>(k, ns, topics::kTf);
       add<geometry_msgs::msg::PoseStampedPubSubType>(k, ns, topics::kPersonPose);
@@ -100,11 +100,15 @@ class Recorder {
 
  private:
   template <class PubSubType>
-  void add(std::size_t env, const std::string& ns, const char* relative, int depth = 256) {
+  void add(std::size_t env, const std::string& ns, const char* relative, int max_samples = 4096) {
     using Raw = dds::RawPubSubType<PubSubType>;
     const std::string name = dds::qualify_ros_name(ns, relative);
-    auto reader = std::make_shared<dds::Reader<Raw>>(
-        participant_.make_reader<Raw>(name, dds::QosPreset::kDefault, depth));
+    // Every sample held until taken (KEEP_ALL): when this thread falls behind the receiving
+    // one (a loaded machine), nothing is dropped from the reader's history. With keep last
+    // 64 frames, a recorder starved of CPU for 3 s lost over half of a run's frames.
+    auto qos = dds::reader_qos(dds::QosPreset::kDefault);
+    dds::keep_all(qos, max_samples);
+    auto reader = std::make_shared<dds::Reader<Raw>>(participant_.make_reader<Raw>(name, qos, "default"));
     waiter_.add(*reader);
     const std::string ros_type = dds::dds_to_ros_type(reader->type_name()).value_or(reader->type_name());
     Source s;
@@ -167,6 +171,9 @@ int main(int argc, char** argv) {
   app.add_option("--out", out, "the bag directory to create (it must not exist, or be empty)")->required();
   CLI11_PARSE(app, argc, argv);
   if (flags.namespaces.empty()) flags.namespaces = {"/"};
+  // Every message of every environment comes through one port: room for a few seconds of
+  // them while the recorder is behind, not Fast DDS's 512 (about 20 steps of 2 environments).
+  flags.shm_port_queue = 16384;
   return node::run_node(flags, true, [&](follow::dds::Participant& participant) {
     Recorder recorder(participant, flags.namespaces, out);
     return recorder.spin();

@@ -87,6 +87,7 @@ fdds::DomainParticipantQos participant_qos(const ParticipantOptions& options, in
     auto shm = std::make_shared<eprosima::fastdds::rtps::SharedMemTransportDescriptor>();
     shm->segment_size(options.shm_segment_bytes);
     shm->max_message_size(options.shm_segment_bytes / 2);
+    shm->port_queue_capacity(options.shm_port_queue);
     qos.transport().user_transports.push_back(shm);
   }
   qos.transport().user_transports.push_back(udp);

@@ -1,5 +1,7 @@
 #include "follow_dds/qos.hpp"
 
+#include <algorithm>
+
 namespace follow::dds {
 namespace fdds = eprosima::fastdds::dds;
 
@@ -65,5 +67,22 @@ fdds::DataReaderQos reader_qos(QosPreset preset, int depth) {
   qos.data_sharing().off();
   return qos;
 }
+
+namespace {
+template <class Qos>
+void keep_all_samples(Qos& qos, int max_samples) {
+  qos.history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  qos.resource_limits().max_samples = max_samples;
+  qos.resource_limits().max_samples_per_instance = max_samples;
+  qos.resource_limits().allocated_samples = std::min(qos.resource_limits().allocated_samples, max_samples);
+}
+}  // namespace
+
+void keep_all(fdds::DataWriterQos& qos, int in_flight, double block_seconds) {
+  keep_all_samples(qos, in_flight);
+  qos.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(block_seconds);
+}
+
+void keep_all(fdds::DataReaderQos& qos, int max_samples) { keep_all_samples(qos, max_samples); }
 
 }  // namespace follow::dds

@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdint>
+#include <cstdio>
 
 #include "follow_node/node_main.hpp"
 #include "follow_scenario/pool.hpp"
@@ -36,12 +37,20 @@ int main(int argc, char** argv) {
       CLI::IsMember({"rgb8", "bgr8"}));
   app.add_flag("--global-clock", options.global_clock,
                "also publish the clock on /clock, for rviz2 and other ROS 2 tools with use_sim_time");
+  app.add_flag("--lossless-frames", options.lossless_frames,
+               "keep each camera frame until every reliable reader has it (lockstep only): a reader that falls "
+               "behind, such as a bag recorder, slows the simulation instead of missing frames");
   std::int64_t clock_start = 0;
   app.add_option("--clock-start", clock_start,
                  "s on the clock of the first episode (a restarted sim_bridge starts past its predecessor's)")
       ->capture_default_str()
       ->check(CLI::Range(std::int64_t{0}, std::int64_t{2000000000}));
   CLI11_PARSE(app, argc, argv);
+  if (options.lossless_frames && options.realtime_factor > 0) {
+    std::fprintf(stderr, "sim_bridge: --lossless-frames is for lockstep runs; with --realtime the clock does not wait "
+                         "for a reader\n");
+    return 2;
+  }
   options.clock_start_ns = clock_start * 1000000000LL;
   options.bgr = encoding == "bgr8";
   return follow::node::run_node(flags, false, [&](dds::Participant& p) {

@@ -41,6 +41,14 @@ using namespace std::chrono_literals;
 namespace control = follow_msgs::msg::EpisodeControl_Constants;
 
 
+// The camera's writer: reliable, keep last 4; with `lossless_frames`, every frame kept
+// until each reliable reader has acknowledged it, 32 in flight at most (a frame is 49 KB).
+eprosima::fastdds::dds::DataWriterQos image_qos(const NodeOptions& options) {
+  auto qos = dds::writer_qos(QosPreset::kDefault, 4);
+  if (options.lossless_frames) dds::keep_all(qos, 32, 0.2);
+  return qos;
+}
+
 class SimBridgeNode {
  public:
   SimBridgeNode(dds::Participant& p, EpisodeSim& env, scenario::ScenarioPool& pool, const RenderOptions& render,
@@ -53,7 +61,7 @@ class SimBridgeNode {
         person_(p.make_reader<geometry_msgs::msg::PoseStampedPubSubType>(topics::kPersonPose, QosPreset::kDefault, 16)),
         gait_(p.make_reader<follow_msgs::msg::PersonGaitPubSubType>(topics::kPersonGait, QosPreset::kDefault, 16)),
         control_(p.make_reader<follow_msgs::msg::EpisodeControlPubSubType>(topics::kEpisodeControl, QosPreset::kDefault)),
-        image_(p.make_writer<sensor_msgs::msg::ImagePubSubType>(topics::kCameraImage, QosPreset::kDefault, 4)),
+        image_(p.make_writer<sensor_msgs::msg::ImagePubSubType>(topics::kCameraImage, image_qos(options), "default")),
         odom_(p.make_writer<nav_msgs::msg::OdometryPubSubType>(topics::kOdom, QosPreset::kDefault, 16)),
         clock_(p.make_writer<rosgraph_msgs::msg::ClockPubSubType>(topics::kClock, QosPreset::kDefault, 16)),
         tf_(p.make_writer<tf2_msgs::msg::TFMessagePubSubType>(topics::kTf, QosPreset::kDefault, 16)),
@@ -81,6 +89,10 @@ class SimBridgeNode {
       while (cmd_.take(cmd)) on_command(cmd);
       report();
     }
+    // The last frames reach every reader (a bag recorder stops after us) before we go.
+    if (options_.lossless_frames && !image_.wait_for_acknowledgments(5s))
+      std::fprintf(stderr, "sim_bridge: a reader of %s did not acknowledge the last frames within 5 s\n",
+                   image_.topic().c_str());
     status_.report(node::NodeState::kStopping, progress(), "shutdown", true);
     return 0;
   }
@@ -310,7 +322,14 @@ class SimBridgeNode {
     image_msg_.height(static_cast<std::uint32_t>(ro.height));
     image_msg_.width(static_cast<std::uint32_t>(ro.width));
     image_msg_.step(static_cast<std::uint32_t>(ro.width * 3));
-    image_.write(image_msg_);
+    // Lossless frames: a reader 32 frames behind holds the step here until it catches up.
+    bool waited = false;
+    while (!image_.write(image_msg_) && options_.lossless_frames && !node::shutdown_requested()) {
+      if (!waited) problem_ = "waiting for a reader of " + image_.topic() + " 32 frames behind";
+      waited = true;
+      report();
+    }
+    if (waited) problem_.clear();
 
     nav_msgs::msg::Odometry o;
     o.header().stamp(stamp);

@@ -17,6 +17,10 @@ struct NodeOptions {
   /// Also publish the clock on the global /clock, for ROS 2 tools with use_sim_time
   /// (rviz2) watching one environment.
   bool global_clock = false;
+  /// Keep each camera frame until every reliable reader has acknowledged it (lockstep
+  /// only): a reader that falls behind, such as a bag recorder on a loaded machine, slows
+  /// the simulation instead of missing frames.
+  bool lossless_frames = false;
 };
 
 /// Serves the environment until shutdown is requested; 0 when it stopped cleanly. A RESET

@@ -51,6 +51,9 @@ struct ParticipantOptions {
   std::optional<bool> localhost_only;
   /// Shared-memory segment: room for several 640x480 rgb8 frames in flight.
   std::uint32_t shm_segment_bytes = 8u * 1024u * 1024u;
+  /// Messages the shared-memory port this participant listens on holds before a sender's
+  /// are dropped (and, if reliable, sent again from the writer's history): Fast DDS's 512.
+  std::uint32_t shm_port_queue = 512;
   /// Participant ids probed on this host for unicast discovery (Fast DDS default is 4).
   std::uint32_t max_local_participants = 64;
   /// Discovery lease: peers forget this participant this long after it died; it announces

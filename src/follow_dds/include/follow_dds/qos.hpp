@@ -22,4 +22,17 @@ eprosima::fastdds::dds::DataWriterQos writer_qos(QosPreset preset, int depth = 0
 /// Reader QoS for `preset`; `depth` > 0 overrides the preset's history depth.
 eprosima::fastdds::dds::DataReaderQos reader_qos(QosPreset preset, int depth = 0);
 
+/// Turns `qos` into a writer that keeps every sample until each matched reliable reader
+/// has acknowledged it (KEEP_ALL), `in_flight` at most: with that many unacknowledged,
+/// write() waits up to `block_seconds` for room and returns false if none came. A reader
+/// that falls behind then slows the writer instead of missing samples.
+void keep_all(eprosima::fastdds::dds::DataWriterQos& qos, int in_flight, double block_seconds);
+
+/// Turns `qos` into a reader that holds every sample until it is taken (KEEP_ALL), up to
+/// `max_samples`, rather than dropping the oldest unread one when a new one comes (KEEP_LAST):
+/// a reader whose thread falls behind its middleware's receiving thread loses nothing.
+/// Past `max_samples` it refuses new samples, and a reliable writer resends them while they
+/// are still in its own history.
+void keep_all(eprosima::fastdds::dds::DataReaderQos& qos, int max_samples);
+
 }  // namespace follow::dds

@@ -5,6 +5,7 @@
 // node. A node's main adds its own flags and hands run_node() what it does.
 #include <CLI/CLI.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <exception>
 #include <functional>
@@ -23,6 +24,7 @@ struct NodeFlags {
   std::optional<int> domain;
   std::string transport = "default";
   std::vector<std::string> remaps;      ///< "FROM:=TO", as ROS 2's --ros-args -r
+  std::uint32_t shm_port_queue = 0;     ///< messages its shared-memory port holds (0: Fast DDS's 512)
 };
 
 /// --namespace (one; with `several`, a comma-separated list: a policy serving several
@@ -51,6 +53,7 @@ inline int run_node(NodeFlags flags, bool several, const std::function<int(dds::
     o.name = flags.name;
     o.domain_id = flags.domain;
     o.transport = dds::parse_transport_profile(flags.transport);
+    if (flags.shm_port_queue > 0) o.shm_port_queue = flags.shm_port_queue;
     if (!several && !flags.namespaces.empty()) o.ros_namespace = flags.namespaces.front();
     for (const auto& r : flags.remaps) o.remaps.insert(dds::parse_remap(r, o.ros_namespace));
     install_shutdown_handlers();
