@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 
 const std::string kPrefix = "fastrtps_";
 const std::string kLockSuffix = "_el";
+constexpr long kPortBase = 7400, kDomainGain = 250, kFirstUnicastOffset = 10;
 
 // True when no process holds `lock` locked: the test lock is taken and let go at once.
 bool unlocked(const fs::path& lock) {
@@ -57,15 +58,21 @@ StaleShm remove_stale_shm(const fs::path& dir, std::chrono::seconds min_age) {
     remove_file(lock);
     ++(port ? out.ports : out.segments);
   }
-  // A port with no lock beside it at all: no listener holds it. Runs whose recorder was
-  // starved of CPU and killed left three; a participant given one of those port numbers
-  // was never heard, and every later run on that DDS domain failed to connect.
+  // A unicast port with no lock beside it at all: its listener is gone (a unicast port's
+  // listener holds an "_el" lock; a multicast port is opened shared, with no lock, so it
+  // is never taken here). Runs whose recorder was starved of CPU and killed left three;
+  // a participant given one of those port numbers was never heard, and every later run on
+  // that DDS domain failed to connect.
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string n = it->path().filename().string();
     const std::string digits = n.substr(std::min(n.size(), (kPrefix + "port").size()));
-    if (n.rfind(kPrefix + "port", 0) != 0 || digits.empty() ||
+    if (n.rfind(kPrefix + "port", 0) != 0 || digits.empty() || digits.size() > 5 ||
         digits.find_first_not_of("0123456789") != std::string::npos)
       continue;
+    // RTPS's port mapping (PB 7400, DG 250): offsets 0 and 1 in a domain's range are its
+    // multicast ports, 10 and up its participants' unicast ones.
+    const long number = std::stol(digits);
+    if (number < kPortBase || (number - kPortBase) % kDomainGain < kFirstUnicastOffset) continue;
     std::error_code e;
     const auto written = fs::last_write_time(it->path(), e);
     if (e || now - written < min_age || fs::exists(dir / (n + kLockSuffix), e)) continue;

@@ -135,10 +135,11 @@ TEST(StaleShm, YoungFilesAndOtherFilesAreLeftAlone) {
   EXPECT_FALSE(fs::exists(dir / "fastrtps_0123456789abcdef_el"));
   EXPECT_TRUE(fs::exists(dir / "other_el"));
   EXPECT_TRUE(fs::exists(dir / "fastrtps_el"));
-  // A port with no lock beside it (its listener died; a writer opened it again) goes;
-  // so does one whose lock is free; a port with only a number-like name of another kind stays.
+  // A unicast port with no lock beside it (its listener is gone) goes; so does one whose
+  // lock is free. A multicast port (domain 1's 7650 and 7651, opened shared, never with a
+  // lock) stays, as does a name that is not a port's.
   for (const char* n : {"fastrtps_port7411", "sem.fastrtps_port7411_mutex", "fastrtps_port7412", "fastrtps_port7412_el",
-                        "fastrtps_port74x"})
+                        "fastrtps_port74x", "fastrtps_port7650", "fastrtps_port7651"})
     std::ofstream(dir / n) << "x";
   EXPECT_EQ(remove_stale_shm(dir).ports, 0);  // young: left alone
   EXPECT_EQ(remove_stale_shm(dir, 0s).ports, 2);
@@ -147,6 +148,8 @@ TEST(StaleShm, YoungFilesAndOtherFilesAreLeftAlone) {
   EXPECT_FALSE(fs::exists(dir / "fastrtps_port7412"));
   EXPECT_FALSE(fs::exists(dir / "fastrtps_port7412_el"));
   EXPECT_TRUE(fs::exists(dir / "fastrtps_port74x"));
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_port7650"));
+  EXPECT_TRUE(fs::exists(dir / "fastrtps_port7651"));
   // A directory that does not exist is nothing to clean.
   EXPECT_EQ(remove_stale_shm(dir / "missing", 0s).segments, 0);
   fs::remove_all(dir);

@@ -18,8 +18,9 @@ struct StaleShm {
 };
 
 /// Removes from `dir` every Fast DDS segment and port whose "_el" lock no process holds,
-/// and every port with no lock file at all (no listener holds it; a new listener given its
-/// number was never heard), older than `min_age` (a participant being
+/// and every unicast port with no lock file at all (no listener holds it; a new listener
+/// given its number was never heard; multicast ports, opened shared, have no lock and are
+/// left alone), older than `min_age` (a participant being
 /// created opens its lock file a moment before it locks it: one that young is left alone).
 /// Files of other programs and files it cannot read are skipped, never an error.
 StaleShm remove_stale_shm(const std::filesystem::path& dir = "/dev/shm",
