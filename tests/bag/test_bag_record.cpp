@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "common/files.hpp"
+#include "common/processes.hpp"
 #include "follow_dds/process.hpp"
 #include "reward_monitor/episode_csv.hpp"
 
@@ -28,6 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
+using follow::testing::children_named;
 using follow::testing::slurp;
 
 // The first integer after "KEY": at or after `from`.
@@ -35,20 +37,6 @@ long number_after(const std::string& s, const std::string& key, std::size_t from
   const auto at = s.find("\"" + key + "\":", from);
   if (at == std::string::npos) return -1;
   return std::strtol(s.c_str() + at + key.size() + 3, nullptr, 10);
-}
-
-// The pid of the running bag_recorder whose command line names `bag_dir`, or -1.
-pid_t recorder_of(const fs::path& bag_dir) {
-  std::error_code ec;
-  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
-    const std::string name = entry.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::string cmdline = slurp(entry.path() / "cmdline");
-    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
-    if (cmdline.find("bag_recorder") != std::string::npos && cmdline.find(bag_dir.string()) != std::string::npos)
-      return static_cast<pid_t>(std::stol(name));
-  }
-  return -1;
 }
 
 class BagRecord : public ::testing::Test {
@@ -179,13 +167,15 @@ TEST_F(BagRecord, ARecorderStarvedOfCpuMidRunStillRecordsEveryFrame) {
   pid_t recorder = -1;
   const auto give_up = std::chrono::steady_clock::now() + 90s;
   while (std::chrono::steady_clock::now() < give_up && !eval.poll()) {
-    if (recorder < 0) recorder = recorder_of(out / "bag");
+    if (recorder < 0)
+      if (const auto found = children_named(eval.pid(), "bag_recorder"); !found.empty()) recorder = found.front();
     std::error_code ec;
     const auto bytes = fs::file_size(out / "bag" / "bag_0.mcap", ec);
     if (recorder > 0 && !ec && bytes > 768 * 1024) break;  // its first chunk is on disk: it records
     std::this_thread::sleep_for(20ms);
   }
-  ASSERT_GT(recorder, 0) << "no bag_recorder for " << out / "bag" << "\n" << slurp(dir_ / "orchestrator.log");
+  ASSERT_GT(recorder, 0) << "no bag_recorder child of the orchestrator recording into " << out / "bag" << "\n"
+                         << slurp(dir_ / "orchestrator.log");
   // Every thread of the recorder under `policy`; how many.
   auto schedule = [recorder](int policy) {
     int n = 0;

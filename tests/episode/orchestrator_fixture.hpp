@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "common/files.hpp"
+#include "common/processes.hpp"
 #include "follow_dds/participant.hpp"
 #include "follow_dds/process.hpp"
 #include "follow_dds/topics.hpp"
@@ -26,21 +27,6 @@ namespace follow::testing {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
-
-// Children of `parent` whose command name is `comm`.
-inline std::vector<pid_t> children_named(pid_t parent, const std::string& comm) {
-  std::vector<pid_t> out;
-  for (const auto& e : fs::directory_iterator("/proc")) {
-    const std::string name = e.path().filename().string();
-    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
-    std::ifstream stat(e.path() / "stat");
-    std::string pid, cmd, state;
-    pid_t ppid = 0;
-    if (!(stat >> pid >> cmd >> state >> ppid)) continue;
-    if (ppid == parent && cmd == "(" + comm + ")") out.push_back(std::stoi(pid));
-  }
-  return out;
-}
 
 // The step rewards of /env0 in a DDS domain of the test's choosing, heard before the run
 // starts: a test acts on a run's processes at a step it names.
