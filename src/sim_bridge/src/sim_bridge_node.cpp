@@ -41,11 +41,15 @@ using namespace std::chrono_literals;
 namespace control = follow_msgs::msg::EpisodeControl_Constants;
 
 
+// With `lossless_frames`, the frames a reader may have left to acknowledge before the
+// step waits for it (a frame is 49 KB).
+constexpr int kLosslessFramesInFlight = 32;
+
 // The camera's writer: reliable, keep last 4; with `lossless_frames`, every frame kept
-// until each reliable reader has acknowledged it, 32 in flight at most (a frame is 49 KB).
+// until each reliable reader has acknowledged it, kLosslessFramesInFlight at most.
 eprosima::fastdds::dds::DataWriterQos image_qos(const NodeOptions& options) {
   auto qos = dds::writer_qos(QosPreset::kDefault, 4);
-  if (options.lossless_frames) dds::keep_all(qos, 32, 0.2);
+  if (options.lossless_frames) dds::keep_all(qos, kLosslessFramesInFlight, 0.2);
   return qos;
 }
 
@@ -322,10 +326,12 @@ class SimBridgeNode {
     image_msg_.height(static_cast<std::uint32_t>(ro.height));
     image_msg_.width(static_cast<std::uint32_t>(ro.width));
     image_msg_.step(static_cast<std::uint32_t>(ro.width * 3));
-    // Lossless frames: a reader 32 frames behind holds the step here until it catches up.
+    // Lossless frames: a reader that far behind holds the step here until it catches up.
     bool waited = false;
     while (!image_.write(image_msg_) && options_.lossless_frames && !node::shutdown_requested()) {
-      if (!waited) problem_ = "waiting for a reader of " + image_.topic() + " 32 frames behind";
+      if (!waited)
+        problem_ = "waiting for a reader of " + image_.topic() + " " + std::to_string(kLosslessFramesInFlight) +
+                   " frames behind";
       waited = true;
       report();
     }
