@@ -10,6 +10,8 @@ find_package(nlohmann_json REQUIRED)
 find_package(Torch REQUIRED)
 include(CTest)
 
+# glibc's allocator set for LibTorch (one call at start-up): no LibTorch itself.
+follow_add_library(a2c_allocator SOURCES src/allocator.cpp)
 # Returns and advantages: plain arithmetic, no tensors (cheap to build and test).
 follow_add_library(a2c_returns SOURCES src/returns.cpp)
 # Every training option, its checks, flags and file: no LibTorch, so the orchestrator
@@ -27,11 +29,11 @@ follow_add_library(a2c_core
 
 follow_add_executable(a2c_agent
   SOURCES src/main.cpp src/agent_node.cpp src/update_worker.cpp
-  DEPS a2c_core follow_node::follow_node follow_policies::follow_policies CLI11::CLI11)
+  DEPS a2c_core a2c_allocator follow_node::follow_node follow_policies::follow_policies CLI11::CLI11)
 
 follow_add_executable(a2c_bench
   SOURCES bench/a2c_bench.cpp
-  DEPS a2c_core CLI11::CLI11)
+  DEPS a2c_core a2c_allocator CLI11::CLI11)
 
 follow_add_gtest(test_returns SOURCES test/test_returns.cpp DEPS a2c_returns)
 follow_add_gtest(test_config SOURCES test/test_config.cpp DEPS a2c_config CLI11::CLI11)

@@ -28,7 +28,7 @@ follow_add_library(deploy_policy
 
 follow_add_executable(follow_deploy
   SOURCES src/main.cpp src/deploy_node.cpp
-  DEPS deploy_core deploy_policy sim_bridge::sim_robot_model follow_policies::follow_vision
+  DEPS deploy_core deploy_policy a2c_agent::a2c_allocator sim_bridge::sim_robot_model follow_policies::follow_vision
        follow_node::follow_node CLI11::CLI11)
 
 # Frame-in to command-out through DDS, against the node installed beside it.

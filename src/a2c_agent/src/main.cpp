@@ -1,20 +1,20 @@
 // a2c_agent: the command line of the learned policy's node (agent_node.hpp).
 #include <CLI/CLI.hpp>
-#include <malloc.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <optional>
 
 #include "a2c_agent/a2c.hpp"
+#include "a2c_agent/allocator.hpp"
 #include "agent_node.hpp"
 #include "follow_node/node_main.hpp"
 
 int main(int argc, char** argv) {
   // LibTorch with glibc's defaults hands big tensors back to the OS and faults them in
-  // again on every use (3-8x slower updates): keep them.
-  mallopt(M_MMAP_THRESHOLD, 1 << 30);
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+  // again on every use (3-8x slower updates), the more so on the update's own thread.
+  if (!follow::a2c::keep_freed_memory())
+    std::fprintf(stderr, "a2c_agent: glibc refused a malloc setting; tensors may be faulted in on every use\n");
   CLI::App app{"a2c_agent: the conv-LSTM actor-critic of the paper, trained by A2C over DDS"};
   follow::a2c::Options o;
   follow::node::NodeFlags flags{"a2c_agent", {}, {}, "default", {}};

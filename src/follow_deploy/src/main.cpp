@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
+#include "a2c_agent/allocator.hpp"
 #include "deploy_node.hpp"
 #include "follow_dds/process.hpp"
 #include "follow_node/node_main.hpp"
@@ -22,6 +24,9 @@ std::string shipped_policy() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The policy's tensors kept between frames rather than faulted in again (a2c_agent's setting).
+  if (!follow::a2c::keep_freed_memory())
+    std::fprintf(stderr, "follow_deploy: glibc refused a malloc setting; tensors may be faulted in on every frame\n");
   namespace deploy = follow::deploy;
   CLI::App app{"follow_deploy: a trained following policy on a robot's ROS 2 topics, behind a safety layer"};
   follow::node::NodeFlags flags{"follow_deploy", {}, {}, "default", {}};
