@@ -1,5 +1,5 @@
 #!/bin/bash
-# Regenerates the runs behind docs/results.md. Run from the repository root after
+# Regenerates the runs behind docs/results.md and docs/experiments.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
 #   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|procedural|paper-vn|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
@@ -56,7 +56,7 @@ paper250k() {
   suite paper250k-sampled "$out/paper-250k-s1.pt" --sample
 }
 
-# Run E of docs/results.md: the 250,000-step checkpoint fine-tuned on the curriculum, learning from
+# Run E of docs/experiments.md: the 250,000-step checkpoint fine-tuned on the curriculum, learning from
 # Eq. 1 floored at -5 with 100 more off a collision's step.
 curriculum() {
   [ -e "$out/paper-250k-s1/agent/latest.pt" ] || paper250k
@@ -66,7 +66,7 @@ curriculum() {
   suite curriculum-e-eval "$out/curriculum-e/agent/policy.pt"
 }
 
-# Run F of docs/results.md: the 250,000-step checkpoint fine-tuned with domain
+# Run F of docs/experiments.md: the 250,000-step checkpoint fine-tuned with domain
 # randomisation, 100,000 then 120,000 steps.
 randomized() {
   [ -e "$out/paper-250k-s1/agent/latest.pt" ] || paper250k
@@ -79,7 +79,7 @@ randomized() {
   suite randomized-eval "$out/randomized-b/agent/policy.pt"
 }
 
-# Run L of docs/results.md (the policy shipped before N-c): run F's checkpoint trained on
+# Run L of docs/experiments.md (the policy shipped before N-c): run F's checkpoint trained on
 # with domain randomisation and the gradient norm clipped at 5 for 150,000 steps, and its
 # policy.pt with 16-bit weights. Beside it, L-b (150,000 steps more), L's seeds 2 and 3,
 # and M (L on the acute turns).
@@ -110,7 +110,7 @@ shipped() {
   suite shipped-l-sampled "$out/follow_a2c_l.pt" --sample
 }
 
-# The third round of docs/results.md and the policy shipped before IM-mix3: the auxiliary loss from
+# The third round of docs/experiments.md and the policy shipped before IM-mix3: the auxiliary loss from
 # scratch on train_randomized (run P, 350,000 steps); run L trained on with the auxiliary
 # loss in the training room with obstacles and slower people (N, N-b), then with a
 # collision penalty for learning (N-c; N-d; N-e with the auxiliary weight doubled),
@@ -237,9 +237,9 @@ sixth() {
 # The seventh round: the actor learns by imitation of the teacher that keeps clear
 # (--pg-coef 0), with no critic loss (--value-coef 0). DA is the same with the critic and
 # the teacher driving half the steps at first (stopped by hand at about 155,000 steps in
-# docs/results.md); IM trains in the obstacle room, IM-mix adds the loops of both turning
-# directions and acute turns, IM-mix3 (the shipped policy, seed 1; its 16-bit file is
-# follow_a2c.pt) the L-shaped room too.
+# docs/experiments.md); IM trains in the obstacle room, IM-mix adds the loops of both turning
+# directions and acute turns, IM-mix3 (shipped before procedural training, seed 1; its 16-bit
+# file was follow_a2c.pt then) the L-shaped room too.
 seventh() {
   local imitate="--aux-coef 0.5 --max-grad-norm 5 --lr 3e-4 --teacher-coef 1 --safe-teacher --pg-coef 0"
   local three="train_obstacle_colours train_randomized_turns train_l_room_both_ways"
