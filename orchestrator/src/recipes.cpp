@@ -123,6 +123,10 @@ long stages_steps(const Recipe& r) {
 
 }  // namespace
 
+// Each recipe's steps/s is a measured rate. The default's was measured with the update
+// thread keeping its memory (one malloc arena, a2c::keep_freed_memory); every other one
+// before that fix, when the update ran about 3x slower: their estimates are high, by how
+// much not measured.
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
       {"imitation-frame-norm", "imitation of the safe teacher (DAgger, the learner driving), frames standardised",
@@ -131,13 +135,13 @@ const std::vector<Recipe>& recipes() {
        "rooms-v1's train split, a world drawn each episode, 8 environments",
        "imitation",
        setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "700000"),
-       110,  // IM-FN2 and IM-FN3, resumed from 300,000 steps: 101 and 112 steps/s
+       260,  // the recipe as one command, seed 1, alone on the machine: 700,060 steps in 2,691 s
        700000,
        {}},
       {"imitation-a2c",
        "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic, frames standardised "
        "from step 700,000",
-       "L3N-FT's recipe (the policy shipped before IM-FN3, docs/results.md; it was made by resumed runs with these "
+       "L3N-FT's recipe (the policy shipped before IM-FN3, docs/experiments.md; it was made by resumed runs with these "
        "flags): 700,000 steps of imitation on frames scaled to [0, 1], 200,000 more with each frame standardised "
        "(--frame-norm), then 120,000 of A2C on standardised frames, each stage resumed from the last checkpoint of "
        "the one before, all on 200 worlds of rooms-v1's train split, a world drawn each episode, 8 environments",
@@ -149,7 +153,7 @@ const std::vector<Recipe>& recipes() {
         {"imitation-frame-norm", with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), 200000, 0, 0, 125},
         {"a2c", with({{"--train-worlds", "200"}, {"--frame-norm"}}, kFineTune), 120000, 0.2, 1.0, 170}}},
       {"imitation-a2c-unnormalised", "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic",
-       "L2-FT's recipe (the policy shipped before L3N-FT, docs/results.md): 700,000 steps of imitation, then 120,000 "
+       "L2-FT's recipe (the policy shipped before L3N-FT, docs/experiments.md): 700,000 steps of imitation, then 120,000 "
        "of A2C resumed from its last checkpoint, frames scaled to [0, 1] throughout, on 200 worlds of rooms-v1's "
        "train split, a world drawn each episode, 8 environments",
        "imitation then imitation+A2C",

@@ -214,8 +214,8 @@ TEST(Recipes, EstimatesCountStepsAndWorlds) {
   EXPECT_EQ(duration_estimate(staged, 820000, 200), "about 99 min");
   // 700,000 at 140, 200,000 at 125 and 120,000 at 170 steps/s: 5,000 + 1,600 + 706 s, and 260 s of worlds.
   EXPECT_EQ(duration_estimate(find_recipe("imitation-a2c"), 1020000, 200), "about 126 min");
-  // The default: 700,000 steps at 110 steps/s, 6,364 s, and 260 s of worlds.
-  EXPECT_EQ(duration_estimate(default_recipe(), 700000, 200), "about 110 min");
+  // The default: 700,000 steps at 260 steps/s, 2,692 s, and 260 s of worlds.
+  EXPECT_EQ(duration_estimate(default_recipe(), 700000, 200), "about 49 min");
 }
 
 }  // namespace
