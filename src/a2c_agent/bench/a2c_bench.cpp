@@ -104,7 +104,9 @@ int main(int argc, char** argv) {
   const int update_repeats = std::max(3, repeats / 5);
   const Figure update = time_it(update_repeats, [&] { learner.update(r, {}); });
   // As a2c_agent runs it: on a thread of its own (its UpdateWorker), with the page faults
-  // that costs where each thread has an arena of its own (--glibc-malloc-defaults).
+  // that costs where each thread has an arena of its own (--arena-per-thread,
+  // --glibc-malloc-defaults). Three updates first, so that the count is of updates that
+  // reuse their memory, not of the thread's first.
   Figure worker_update;
   long faults_before = 0, faults_after = 0;
   std::thread([&] {

@@ -44,6 +44,11 @@ std::uintmax_t remove_file(const fs::path& p) {
   return fs::remove(p, ec) && !ec ? size : 0;
 }
 
+// A port's file and its named semaphore (the port's mutex); their bytes.
+std::uintmax_t remove_port(const fs::path& dir, const std::string& port) {
+  return remove_file(dir / port) + remove_file(dir / ("sem." + port + "_mutex"));
+}
+
 }  // namespace
 
 StaleShm remove_stale_shm(const fs::path& dir, std::chrono::seconds min_age) {
@@ -69,8 +74,7 @@ StaleShm remove_stale_shm(const fs::path& dir, std::chrono::seconds min_age) {
     const std::string name = lock.filename().string();
     const std::string base = name.substr(0, name.size() - kLockSuffix.size());
     const bool port = base.rfind(kPortPrefix, 0) == 0;
-    out.bytes += remove_file(dir / base);
-    if (port) out.bytes += remove_file(dir / ("sem." + base + "_mutex"));
+    out.bytes += port ? remove_port(dir, base) : remove_file(dir / base);
     remove_file(lock);
     ++(port ? out.ports : out.segments);
   }
@@ -83,8 +87,7 @@ StaleShm remove_stale_shm(const fs::path& dir, std::chrono::seconds min_age) {
     const std::string n = port.filename().string();
     std::error_code e;
     if (!fs::exists(port, e) || fs::exists(dir / (n + kLockSuffix), e) || young(port)) continue;
-    out.bytes += remove_file(port);
-    out.bytes += remove_file(dir / ("sem." + n + "_mutex"));
+    out.bytes += remove_port(dir, n);
     ++out.ports;
   }
   return out;
