@@ -178,6 +178,13 @@ Learner::Learner(A2CNet net, const A2CConfig& config)
   }
 }
 
+double learning_rate_at(const A2CConfig& config, std::uint64_t env_steps) {
+  const std::uint64_t a = config.lr_decay_start, b = config.lr_decay_end;
+  if (b <= a || env_steps <= a) return config.learning_rate;
+  if (env_steps >= b) return 0.0;
+  return config.learning_rate * static_cast<double>(b - env_steps) / static_cast<double>(b - a);
+}
+
 float teacher_weight(const A2CConfig& config, std::uint64_t env_steps) {
   const std::uint64_t a = config.teacher_decay_start, b = config.teacher_decay_end;
   if (b <= a || env_steps <= a) return config.teacher_coef;
@@ -268,6 +275,8 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   ++updates_;
   UpdateStats s;
   s.grad_norm = torch::nn::utils::clip_grad_norm_(net_->parameters(), config_.max_grad_norm);
+  s.learning_rate = learning_rate_at(config_, env_steps);
+  take_learning_rate(optimizer_, s.learning_rate);
   optimizer_.step();
   if (norm) {
     // The statistics move toward this update's returns; the head is rescaled so that the
@@ -285,6 +294,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   if (aux_) {
     if (updates_ > config_.critic_warmup) {
       torch::nn::utils::clip_grad_norm_(aux_->parameters(), config_.max_grad_norm);
+      take_learning_rate(*aux_optimizer_, s.learning_rate);
       aux_optimizer_->step();
     }
     s.aux_loss = aux_loss.item<double>();

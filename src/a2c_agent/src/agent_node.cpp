@@ -178,8 +178,17 @@ class Agent {
   std::string describe_schedule() const {
     if (!learner_)
       return "one forward pass per group of waiting environments, " + std::to_string(groups_) + " group(s)";
-    return options_.training.synchronous ? "synchronous A2C (the environments wait for each update)"
-                                         : "updates beside the acting (the acting policy lags the learner by one update)";
+    const auto& c = options_.training.a2c;
+    std::string s = options_.training.synchronous
+                        ? "synchronous A2C (the environments wait for each update)"
+                        : "updates beside the acting (the acting policy lags the learner by one update)";
+    if (c.lr_decay_end > c.lr_decay_start) {
+      char lr[32];
+      std::snprintf(lr, sizeof lr, "%g", c.learning_rate);
+      s += std::string("; learning rate ") + lr + " to step " + std::to_string(c.lr_decay_start) +
+           ", then falling to 0 at step " + std::to_string(c.lr_decay_end);
+    }
+    return s;
   }
 
   a2c::Rollout& rollout() { return *rollouts_[collecting_]; }

@@ -32,6 +32,15 @@ std::string outside(const char* flag, double v, double lo, double hi, bool open_
 void add_training_flags(CLI::App& app, TrainingOptions& o) {
   A2CConfig& c = o.a2c;
   app.add_option("--lr", c.learning_rate, "Adam learning rate")->capture_default_str();
+  app.add_option_function<std::vector<std::uint64_t>>(
+         "--lr-decay",
+         [&c](const std::vector<std::uint64_t>& v) {
+           c.lr_decay_start = v[0];
+           c.lr_decay_end = v[1];
+         },
+         "START END, environment steps: the learning rate holds until START, then falls linearly to 0 at END "
+         "(default: constant)")
+      ->expected(2);
   app.add_option("--gamma", c.gamma, "discount")->capture_default_str();
   app.add_option("--entropy", c.entropy_coef, "entropy bonus")->capture_default_str();
   app.add_option("--value-coef", c.value_coef, "weight of the critic's loss")->capture_default_str();
@@ -116,6 +125,9 @@ std::string check_training_options(const TrainingOptions& o) {
     if (!why.empty()) return why;
   if (std::isnan(c.reward_floor)) return "--reward-floor: not a number";
   const bool teacher = c.teacher_coef > 0.0f;
+  if ((c.lr_decay_end != 0 || c.lr_decay_start != 0) && c.lr_decay_end <= c.lr_decay_start)
+    return "--lr-decay " + std::to_string(c.lr_decay_start) + " " + std::to_string(c.lr_decay_end) +
+           ": END must be past START";
   if (c.teacher_decay_end != 0 || c.teacher_decay_start != 0) {
     if (c.teacher_decay_end <= c.teacher_decay_start)
       return "--teacher-decay " + std::to_string(c.teacher_decay_start) + " " + std::to_string(c.teacher_decay_end) +
@@ -133,6 +145,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   const A2CConfig& c = o.a2c;
   Json j;
   j["lr"] = c.learning_rate;
+  j["lr_decay"] = {c.lr_decay_start, c.lr_decay_end};
   j["gamma"] = c.gamma;
   j["entropy"] = c.entropy_coef;
   j["value_coef"] = c.value_coef;
@@ -188,6 +201,14 @@ TrainingOptions read_training_options(const std::string& file) {
   TrainingOptions o;
   A2CConfig& c = o.a2c;
   take("lr", c.learning_rate);
+  seen.insert("lr_decay");  // absent in the files of runs before it existed: constant
+  if (j.contains("lr_decay")) {
+    std::vector<std::uint64_t> lr_decay;
+    take("lr_decay", lr_decay);
+    if (lr_decay.size() != 2) throw std::runtime_error(file + ": lr_decay holds two numbers");
+    c.lr_decay_start = lr_decay[0];
+    c.lr_decay_end = lr_decay[1];
+  }
   take("gamma", c.gamma);
   take("entropy", c.entropy_coef);
   take("value_coef", c.value_coef);

@@ -426,6 +426,38 @@ TEST_F(A2C, ADecayedTeacherWeighsLessAndThenNothing) {
   EXPECT_TRUE(moved) << "the teacher did not teach during its decay";
 }
 
+TEST_F(A2C, ADecayedLearningRateStepsLessAndThenNotAtAll) {
+  A2CConfig cfg;
+  cfg.learning_rate = 1e-3;
+  cfg.aux_coef = 0.5f;
+  EXPECT_EQ(learning_rate_at(cfg, 9000000), 1e-3) << "no decay: constant";
+  cfg.lr_decay_start = 1000;
+  cfg.lr_decay_end = 3000;
+  EXPECT_EQ(learning_rate_at(cfg, 1000), 1e-3);
+  EXPECT_NEAR(learning_rate_at(cfg, 2500), 2.5e-4, 1e-12);
+  EXPECT_EQ(learning_rate_at(cfg, 3000), 0.0);
+  EXPECT_EQ(learning_rate_at(cfg, 9000), 0.0);
+  // The update steps at the scheduled rate: at 0 no weight moves, the aux head's neither.
+  const Rollout r = labelled_rollout(tiny(), 6, 3);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  auto moved_after_one_update = [&](std::uint64_t env_steps, UpdateStats& st) {
+    torch::manual_seed(6);
+    Learner learner(A2CNet(tiny()), cfg);
+    std::vector<torch::Tensor> before;
+    for (const auto& p : learner.net()->parameters()) before.push_back(p.detach().clone());
+    st = learner.update(r, bootstrap, env_steps);
+    bool moved = false;
+    const auto after = learner.net()->parameters();
+    for (std::size_t i = 0; i < after.size(); ++i) moved = moved || !torch::equal(before[i], after[i]);
+    return moved;
+  };
+  UpdateStats st;
+  EXPECT_TRUE(moved_after_one_update(2000, st));
+  EXPECT_NEAR(st.learning_rate, 5e-4, 1e-12);
+  EXPECT_FALSE(moved_after_one_update(3000, st)) << "the rate is 0 past the decay";
+  EXPECT_EQ(st.learning_rate, 0.0);
+}
+
 TEST_F(A2C, TheTeacherDrivesLessAndThenNot) {
   A2CConfig cfg;
   EXPECT_EQ(teacher_drive_probability(cfg, 0), 0.0) << "the paper's: never";

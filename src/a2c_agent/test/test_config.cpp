@@ -38,7 +38,7 @@ TEST(TrainingOptions, TheDefaultsAreThePapersAndPassTheChecks) {
 }
 
 TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
-  TrainingOptions o = parse({"--lr", "1e-07", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
+  TrainingOptions o = parse({"--lr", "1e-07", "--lr-decay", "2000", "8000", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
                              "20000", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
                              "--advantage-norm", "--frame-norm"});
@@ -49,6 +49,8 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   write_training_options(file, o);
   const TrainingOptions r = read_training_options(file);
   EXPECT_DOUBLE_EQ(r.a2c.learning_rate, 1e-7) << "written exactly, not to 6 decimals";
+  EXPECT_EQ(r.a2c.lr_decay_start, 2000u);
+  EXPECT_EQ(r.a2c.lr_decay_end, 8000u);
   EXPECT_FLOAT_EQ(r.a2c.gamma, 0.95f);
   EXPECT_EQ(r.a2c.rollout, 40);
   EXPECT_DOUBLE_EQ(r.a2c.reward_floor, -3.5);
@@ -100,6 +102,7 @@ TEST(TrainingOptions, EachRuleNamesItsFlag) {
   EXPECT_EQ(why({"--gamma", "1.5"}), "--gamma 1.5: must be in [0, 1]");
   EXPECT_EQ(why({"--rollout", "0"}).rfind("--rollout 0:", 0), 0u);
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-decay", "500", "100"}), "--teacher-decay 500 100: END must be past START");
+  EXPECT_EQ(why({"--lr-decay", "500", "500"}), "--lr-decay 500 500: END must be past START");
   EXPECT_EQ(why({"--teacher-decay", "100", "500"}), "--teacher-decay needs a teacher (--teacher-coef > 0)");
   EXPECT_EQ(why({"--pg-coef", "0"}), "--pg-coef 0 needs a teacher (--teacher-coef > 0)");
   EXPECT_EQ(why({"--teacher-drive", "0.5", "100"}), "--teacher-drive needs a teacher (--teacher-coef > 0)");

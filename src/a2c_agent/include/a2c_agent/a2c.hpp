@@ -23,6 +23,9 @@ namespace follow::a2c {
 /// The probability that the teacher drives a step after `env_steps` environment steps.
 double teacher_drive_probability(const A2CConfig& config, std::uint64_t env_steps);
 
+/// The learning rate after `env_steps` environment steps (see lr_decay_start).
+double learning_rate_at(const A2CConfig& config, std::uint64_t env_steps);
+
 /// The teacher loss's weight after `env_steps` environment steps (see teacher_decay_start).
 float teacher_weight(const A2CConfig& config, std::uint64_t env_steps);
 
@@ -71,6 +74,7 @@ struct UpdateStats {
   double teacher_loss = 0;       ///< cross-entropy to the teacher's actions (0 without)
   double teacher_weight = 0;     ///< its weight in this update (teacher_weight())
   double teacher_agreement = 0;  ///< share of labelled steps where the policy's arg max is the teacher's
+  double learning_rate = 0;      ///< the rate of this update's step (learning_rate_at())
 };
 
 /// The teacher's cross-entropy, mean over the steps with `known` = 1, from logits [M, A],

@@ -18,6 +18,11 @@ namespace follow::a2c {
 /// The A2C update and what it learns from. Table 3's values are the defaults.
 struct A2CConfig {
   double learning_rate = 1e-4;
+  /// ...constant where both are 0; else it holds until lr_decay_start environment steps
+  /// and falls linearly to 0 at lr_decay_end (and stays 0 after): a stable-then-decay
+  /// schedule, which lets a short run settle where a constant rate keeps it noisy.
+  std::uint64_t lr_decay_start = 0;
+  std::uint64_t lr_decay_end = 0;
   float gamma = 0.99f;
   float entropy_coef = 0.01f;
   float value_coef = 0.5f;
