@@ -338,11 +338,17 @@ int main(int argc, char** argv) {
     if (training && !recipe_name.empty()) {
       const o::Recipe& r = o::find_recipe(recipe_name);
       const long budget = steps > 0 ? steps : r.typical_steps;
+      int to_make = train_worlds;  // the worlds the estimate counts: none where the cache holds them
+      if (train_worlds > 0) {
+        const sc::Family f = sc::load_family(sc::resolve_family(family_name));
+        if (o::world_cache_has(o::world_cache_dir(), f, "train", sc::find_split(f, "train").first, train_worlds, true))
+          to_make = 0;
+      }
       std::fprintf(stderr,
                    "orchestrator: recipe %s, %s: %s\norchestrator: %s\norchestrator: %s on a 2-core machine like "
                    "ours (%.0f steps/s measured)%s\n",
                    r.name.c_str(), r.method.c_str(), r.summary.c_str(), expanded_command.c_str(),
-                   o::duration_estimate(r, budget, train_worlds).c_str(), r.steps_per_s,
+                   o::duration_estimate(r, budget, to_make).c_str(), r.steps_per_s,
                    steps > 0 ? "" : ", while its episodes stay as short as an untrained policy's");
     }
     if (envs == 0) envs = training ? 8 : 1;
@@ -374,9 +380,10 @@ int main(int argc, char** argv) {
                                    std::to_string(train_worlds) + ": choose a new --out");
         std::fprintf(stderr, "orchestrator: %zu train worlds of %s already in %s\n", files.size(), family.name.c_str(), worlds_dir.c_str());
       } else {
-        std::fprintf(stderr, "orchestrator: writing %d worlds of %s's train split (from seed %llu, any seed without a feasible draw skipped) to %s, each checked with the oracle (about 1 s a world here)\n",
+        std::fprintf(stderr, "orchestrator: writing %d worlds of %s's train split (from seed %llu, any seed without a feasible draw skipped) to %s, each checked with the oracle (about 0.5 s a world here; seconds in all from the world cache)\n",
                      train_worlds, family.name.c_str(), static_cast<unsigned long long>(split.first), worlds_dir.c_str());
-        files = o::generate_split(family, "train", split.first, train_worlds, worlds_dir.string(), false, true);
+        files = o::generate_split_cached(family, "train", split.first, train_worlds, worlds_dir.string(),
+                                         o::world_cache_dir(), false, true);
       }
       for (const auto& f : files) suite.push_back(sc::load_scenario(f));
       std::vector<std::string> pool_files, pool_names;

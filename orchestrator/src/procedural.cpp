@@ -3,12 +3,14 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <optional>
 #include <sstream>
+#include <system_error>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -251,6 +253,149 @@ std::vector<std::string> generate_split(const scenario::Family& f, const std::st
   }
   std::vector<std::string> files;
   for (const auto& n : names) files.push_back((target / n).string());
+  return files;
+}
+
+namespace {
+
+std::string read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Copies the plain files of `from` into `to` through a staging folder beside `to`, all or
+// nothing (the names already in `to` are replaced).
+void copy_folder(const fs::path& from, const fs::path& to) {
+  const fs::path staging = to.parent_path() / (to.filename().string() + ".partial-" + std::to_string(::getpid()));
+  fs::remove_all(staging);
+  try {
+    fs::create_directories(staging);
+    for (const auto& e : fs::directory_iterator(from))
+      if (e.is_regular_file()) fs::copy_file(e.path(), staging / e.path().filename());
+    fs::create_directories(to);
+    for (const auto& e : fs::directory_iterator(staging)) fs::rename(e.path(), to / e.path().filename());
+    fs::remove_all(staging);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove_all(staging, ignored);
+    throw;
+  }
+}
+
+// The scenario files of a cached result in seed order, if every world in it is what the
+// family makes today from its seed and kept draw; why not, otherwise.
+std::optional<std::vector<std::string>> check_cached(const scenario::Family& f, const std::string& split,
+                                                     std::uint64_t first, int count, bool skip_infeasible,
+                                                     const fs::path& dir, std::string& why) {
+  std::ifstream index(dir / "index.csv");
+  if (!index) {
+    why = "no index.csv";
+    return std::nullopt;
+  }
+  std::string line;
+  std::getline(index, line);  // the header
+  std::vector<std::string> names;
+  std::uint64_t next = first;
+  while (std::getline(index, line)) {
+    std::stringstream row(line);
+    std::string seed_text, name, draws_text;
+    std::getline(row, seed_text, ',');
+    std::getline(row, name, ',');
+    std::getline(row, draws_text, ',');
+    std::uint64_t seed = 0;
+    int draws = 0;
+    try {
+      seed = std::stoull(seed_text);
+      draws = std::stoi(draws_text);
+    } catch (const std::exception&) {
+      why = "index.csv line \"" + line + "\" is not seed,scenario,draws,...";
+      return std::nullopt;
+    }
+    if (seed < next || (!skip_infeasible && seed != next) || draws < 1) {
+      why = "index.csv: seed " + seed_text + " out of order";
+      return std::nullopt;
+    }
+    next = seed + 1;
+    scenario::GeneratedScenario g;
+    try {
+      g = scenario::generate_scenario(f, split, seed, draws - 1);
+    } catch (const scenario::ScenarioError& e) {
+      why = name + ": " + e.what();
+      return std::nullopt;
+    }
+    if (g.name != name || read_bytes(dir / g.world_file) != g.sdf || read_bytes(dir / g.yaml_file) != g.yaml ||
+        !fs::exists(dir / (g.name + ".check.json"))) {
+      why = name + " differs from what seed " + seed_text + " draw " + std::to_string(draws - 1) + " makes now";
+      return std::nullopt;
+    }
+    names.push_back(g.yaml_file);
+  }
+  if (names.size() != static_cast<std::size_t>(count)) {
+    why = std::to_string(names.size()) + " worlds, not " + std::to_string(count);
+    return std::nullopt;
+  }
+  return names;
+}
+
+fs::path cache_entry(const std::string& cache, const scenario::Family& f, const std::string& split, std::uint64_t first,
+                     int count, bool skip_infeasible) {
+  return fs::path(cache) / (f.name + "-" + split + "-" + std::to_string(first) + "-" + std::to_string(count) +
+                            (skip_infeasible ? "-skipping" : ""));
+}
+
+}  // namespace
+
+bool world_cache_has(const std::string& cache, const scenario::Family& f, const std::string& split, std::uint64_t first,
+                     int count, bool skip_infeasible) {
+  return !cache.empty() && fs::exists(cache_entry(cache, f, split, first, count, skip_infeasible) / "index.csv");
+}
+
+std::string world_cache_dir() {
+  if (const char* c = std::getenv("FOLLOW_WORLD_CACHE")) return std::string(c) == "off" ? std::string() : std::string(c);
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x) return (fs::path(x) / "follow" / "worlds").string();
+  if (const char* h = std::getenv("HOME"); h && *h) return (fs::path(h) / ".cache" / "follow" / "worlds").string();
+  return {};
+}
+
+std::vector<std::string> generate_split_cached(const scenario::Family& f, const std::string& split, std::uint64_t first,
+                                               int count, const std::string& out, const std::string& cache, bool quiet,
+                                               bool skip_infeasible, bool* from_cache) {
+  if (from_cache) *from_cache = false;
+  if (cache.empty()) return generate_split(f, split, first, count, out, quiet, skip_infeasible);
+  (void)scenario::find_split(f, split);  // an unknown split is the caller's error, not a cache miss
+  const fs::path entry = cache_entry(cache, f, split, first, count, skip_infeasible);
+  std::string why;
+  if (fs::exists(entry)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (const auto names = check_cached(f, split, first, count, skip_infeasible, entry, why)) {
+      copy_folder(entry, fs::absolute(out));
+      if (!quiet)
+        std::fprintf(stderr,
+                     "follow_scenarios: %d worlds of %s's %s split copied from the cache %s, each regenerated and "
+                     "found identical (the oracle's checks reused) in %.1f s\n",
+                     count, f.name.c_str(), split.c_str(), entry.c_str(),
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      if (from_cache) *from_cache = true;
+      std::vector<std::string> files;
+      for (const auto& n : *names) files.push_back((fs::absolute(out) / n).string());
+      return files;
+    }
+    if (!quiet) std::fprintf(stderr, "follow_scenarios: the cache %s is stale (%s): generating anew\n", entry.c_str(), why.c_str());
+  }
+  const auto files = generate_split(f, split, first, count, out, quiet, skip_infeasible);
+  const fs::path fresh = fs::path(cache) / (entry.filename().string() + ".new-" + std::to_string(::getpid()));
+  try {
+    fs::create_directories(cache);
+    copy_folder(out, fresh);
+    fs::remove_all(entry);
+    fs::rename(fresh, entry);
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    fs::remove_all(fresh, ignored);
+    std::fprintf(stderr, "follow_scenarios: warning: the worlds were not kept in the cache %s (%s)\n", entry.c_str(), e.what());
+  }
   return files;
 }
 

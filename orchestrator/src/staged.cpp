@@ -13,6 +13,7 @@
 #include "follow_dds/process.hpp"
 #include "follow_node/shutdown.hpp"
 #include "orchestrator/launch.hpp"
+#include "orchestrator/procedural.hpp"
 #include "orchestrator/run_dir.hpp"
 
 namespace follow::orchestrator {
@@ -50,9 +51,16 @@ int run_staged_recipe(const Recipe& r, const std::vector<std::string>& user, con
                  plans[k].name.c_str(), plans[k].steps, k == 0 ? "" : ", resumed from the last checkpoint of the one before",
                  plans[k].out.c_str());
   int worlds = 0;
+  std::string family = "rooms-v1";
   for (const auto& p : plans)
-    for (std::size_t i = 0; i + 1 < p.args.size(); ++i)
+    for (std::size_t i = 0; i + 1 < p.args.size(); ++i) {
       if (p.args[i] == "--train-worlds") worlds = std::atoi(p.args[i + 1].c_str());
+      if (p.args[i] == "--family") family = p.args[i + 1];
+    }
+  if (worlds > 0) {  // the worlds the estimate counts: none where the cache holds them
+    const scenario::Family f = scenario::load_family(scenario::resolve_family(family));
+    if (world_cache_has(world_cache_dir(), f, "train", scenario::find_split(f, "train").first, worlds, true)) worlds = 0;
+  }
   std::fprintf(stderr, "orchestrator: %s on a 2-core machine like ours\n", duration_estimate(r, total, worlds).c_str());
 
   fs::create_directories(root);

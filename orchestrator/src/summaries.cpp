@@ -202,7 +202,7 @@ std::vector<LabelledRun> generalization_scenarios(const std::string& family_name
                static_cast<unsigned long long>(held.first + static_cast<std::uint64_t>(worlds) - 1),
                (dir / "worlds").c_str());
   std::vector<LabelledRun> labels;
-  for (const auto& f : generate_split(family, split, held.first, worlds, (dir / "worlds").string())) {
+  for (const auto& f : generate_split_cached(family, split, held.first, worlds, (dir / "worlds").string(), world_cache_dir())) {
     suite.push_back(sc::load_scenario(f));
     labels.push_back({{}, "worlds", "", suite.back().tags});
   }

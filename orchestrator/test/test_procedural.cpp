@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -68,6 +69,66 @@ TEST(Procedural, GenerateSplitWritesEveryFileAndIsByteIdenticalOnASecondRun) {
   EXPECT_EQ(std::count(index.begin(), index.end(), '\n'), 4);
   fs::remove_all(a);
   fs::remove_all(b);
+}
+
+TEST(Procedural, ACachedSplitIsCopiedWhileItMatchesAndRemadeWhenItDoesNot) {
+  const scenario::Family f = rooms();
+  const fs::path root = temp_dir("follow_split_cache");
+  const fs::path cache = root / "cache";
+  bool hit = true;
+  const auto made = generate_split_cached(f, "validation", 10000, 2, (root / "a").string(), cache.string(), true, false, &hit);
+  ASSERT_EQ(made.size(), 2u);
+  EXPECT_FALSE(hit) << "an empty cache";
+  const fs::path entry = cache / "rooms-v1-validation-10000-2";
+  ASSERT_TRUE(fs::exists(entry / "index.csv"));
+  auto same_as_a = [&](const fs::path& dir) {
+    for (const char* name : {"index.csv", "rooms-v1-10000.world", "rooms-v1-10001.yaml", "rooms-v1-10001.check.json"}) {
+      SCOPED_TRACE(dir.string() + "/" + name);
+      ASSERT_TRUE(fs::exists(dir / name));
+      EXPECT_EQ(read(dir / name), read(root / "a" / name));
+    }
+  };
+  const auto copied = generate_split_cached(f, "validation", 10000, 2, (root / "b").string(), cache.string(), true, false, &hit);
+  EXPECT_TRUE(hit);
+  ASSERT_EQ(copied.size(), 2u);
+  EXPECT_EQ(fs::path(copied[1]).filename(), "rooms-v1-10001.yaml");
+  EXPECT_TRUE(fs::exists(root / "b" / "rooms-v1-10000.png"));
+  same_as_a(root / "b");
+  // Another range, or a world that no longer matches its seed, is generated anew.
+  generate_split_cached(f, "validation", 10000, 1, (root / "c").string(), cache.string(), true, false, &hit);
+  EXPECT_FALSE(hit) << "one world is not the two cached";
+  std::ofstream(entry / "rooms-v1-10000.world", std::ios::app) << "<!-- edited -->";
+  generate_split_cached(f, "validation", 10000, 2, (root / "d").string(), cache.string(), true, false, &hit);
+  EXPECT_FALSE(hit) << "an edited world was reused";
+  same_as_a(root / "d");
+  generate_split_cached(f, "validation", 10000, 2, (root / "e").string(), cache.string(), true, false, &hit);
+  EXPECT_TRUE(hit) << "the stale entry was not replaced";
+  // A cache that cannot be made costs the run nothing.
+  std::ofstream(root / "a-file") << "not a folder";
+  const auto uncached =
+      generate_split_cached(f, "validation", 10000, 2, (root / "f").string(), (root / "a-file").string(), true, false, &hit);
+  EXPECT_FALSE(hit);
+  EXPECT_EQ(uncached.size(), 2u);
+  same_as_a(root / "f");
+  for (const auto& e : fs::directory_iterator(cache))
+    EXPECT_EQ(e.path().filename().string().find(".new-"), std::string::npos) << "staging left behind: " << e.path();
+  fs::remove_all(root);
+}
+
+TEST(Procedural, TheWorldCacheFollowsItsVariableAndCanBeTurnedOff) {
+  const char* before = std::getenv("FOLLOW_WORLD_CACHE");
+  const char* xdg_before = std::getenv("XDG_CACHE_HOME");
+  const std::string kept = before ? before : "", xdg_kept = xdg_before ? xdg_before : "";
+  ::setenv("FOLLOW_WORLD_CACHE", "off", 1);
+  EXPECT_EQ(world_cache_dir(), "");
+  ::setenv("FOLLOW_WORLD_CACHE", "/somewhere/worlds", 1);
+  EXPECT_EQ(world_cache_dir(), "/somewhere/worlds");
+  ::unsetenv("FOLLOW_WORLD_CACHE");
+  ::setenv("XDG_CACHE_HOME", "/xdg", 1);
+  EXPECT_EQ(world_cache_dir(), "/xdg/follow/worlds");
+  if (before) ::setenv("FOLLOW_WORLD_CACHE", kept.c_str(), 1);
+  if (xdg_before) ::setenv("XDG_CACHE_HOME", xdg_kept.c_str(), 1);
+  else ::unsetenv("XDG_CACHE_HOME");
 }
 
 TEST(Procedural, ASeedOutsideTheSplitIsRefusedAndWritesNothing) {

@@ -51,6 +51,26 @@ std::vector<std::string> generate_split(const scenario::Family& family, const st
                                         int count, const std::string& out, bool quiet = false,
                                         bool skip_infeasible = false);
 
+/// The folder of checked worlds kept between runs: $FOLLOW_WORLD_CACHE, else
+/// $XDG_CACHE_HOME/follow/worlds, else ~/.cache/follow/worlds; empty (no cache) where
+/// FOLLOW_WORLD_CACHE is "off" or no home is known.
+std::string world_cache_dir();
+
+/// Whether `cache` holds an entry for these worlds; not checked (for estimates only).
+bool world_cache_has(const std::string& cache, const scenario::Family& family, const std::string& split,
+                     std::uint64_t first, int count, bool skip_infeasible);
+
+/// generate_split through `cache` (a folder of earlier results; empty: none): a result
+/// for the same family, split, seeds and skipping is copied into `out` once every world
+/// in it is regenerated from its seed and kept draw and found byte-identical (the
+/// oracle's check, the slow part, is reused); else the split is generated and the cache
+/// (re)filled. A cache that cannot be written costs a one-line warning, not the run.
+/// `from_cache`, if given, says which happened.
+std::vector<std::string> generate_split_cached(const scenario::Family& family, const std::string& split,
+                                               std::uint64_t first, int count, const std::string& out,
+                                               const std::string& cache, bool quiet = false,
+                                               bool skip_infeasible = false, bool* from_cache = nullptr);
+
 /// A picture sheet: each scenario's map beside the robot's first camera frame of its
 /// episode 0, `columns` pairs a row, a caption above each; written as PNG (throws on failure).
 void write_scenario_sheet(const std::vector<std::string>& files, const std::vector<std::string>& captions,
