@@ -138,6 +138,19 @@ const std::vector<Recipe>& recipes() {
        260,  // the recipe as one command, seed 1, alone on the machine: 700,060 steps in 2,691 s
        700000,
        {}},
+      {"imitation-fast",
+       "imitation of the safe teacher (DAgger, the learner driving), frames standardised, a higher learning rate "
+       "decayed",
+       "the default's imitation at Adam 1e-3 (the default's 3e-4), held for the first half of 420,000 steps and "
+       "lowered linearly to 0 over the second (--lr-decay, from the run's --steps), on 200 worlds of rooms-v1's "
+       "train split, a world drawn each episode, 8 environments (IMF-420, docs/experiments.md)",
+       "imitation",
+       setting(setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "420000"), "--lr",
+               "1e-3"),
+       260,  // the same computation as the default's, a step for a step
+       420000,
+       {},
+       0.5},
       {"imitation-a2c",
        "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic, frames standardised "
        "from step 700,000",
@@ -219,6 +232,20 @@ std::vector<std::string> expand_recipe(const std::vector<std::string>& args, con
   const Recipe& r = find_recipe(recipe);
   if (r.staged()) return rest;  // its stages are planned by plan_stages
   std::vector<std::string> out = expand_groups(r.groups, user);
+  if (r.lr_decay_from > 0 && !user.given.count("--lr-decay")) {
+    if (user.given.count("--resume"))
+      throw std::runtime_error("--resume: recipe " + r.name + " decays its learning rate over a run's steps from 0; "
+                               "give --lr-decay START END yourself, in steps counted from the first run's start");
+    std::string steps = value_in(user.groups, "--steps");
+    if (steps.empty()) steps = value_in(r.groups, "--steps");
+    char* end = nullptr;
+    const long budget = std::strtol(steps.c_str(), &end, 10);
+    if (steps.empty() || *end != '\0' || budget < 2)
+      throw std::runtime_error("--steps " + steps + ": recipe " + r.name +
+                               " needs a whole number of steps, at least 2 (its learning rate decays over them)");
+    out.insert(out.end(), {"--lr-decay", std::to_string(std::lround(r.lr_decay_from * static_cast<double>(budget))),
+                           std::to_string(budget)});
+  }
   if (!user.given.count("--out")) {
     std::string seed = value_in(user.groups, "--seed");
     if (seed.empty()) seed = value_in(r.groups, "--seed");

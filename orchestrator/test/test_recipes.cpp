@@ -20,7 +20,7 @@ int arity(const std::string& flag) {
       {"--max-grad-norm", 1}, {"--safe-teacher", 0}, {"--allow-lookalikes", 0}, {"--train-worlds", 1},
       {"--resume", 1},      {"--out", 1},          {"--teacher-decay", 2}, {"--overlap-update", 0},
       {"--synchronous", 0}, {"--entropy", 1},     {"--seed", 1},          {"--critic-warmup", 1},
-      {"--value-norm", 0},  {"--advantage-norm", 0}, {"--frame-norm", 0}};
+      {"--value-norm", 0},  {"--advantage-norm", 0}, {"--frame-norm", 0},  {"--lr-decay", 2}};
   const auto it = known.find(flag);
   return it == known.end() ? -1 : it->second;
 }
@@ -189,6 +189,30 @@ TEST(Recipes, WithoutARecipeAScenarioTrainWorldsOrResumeIsTrainedAsGiven) {
   EXPECT_EQ(used, default_recipe().name);
   EXPECT_EQ(value(w, "--steps"), "1000");
   EXPECT_EQ(value(w, "--out"), "runs/y");
+}
+
+TEST(Recipes, ADecayingRecipeDecaysOverTheRunsOwnSteps) {
+  std::string used;
+  const Recipe& r = find_recipe("imitation-fast");
+  EXPECT_GT(r.lr_decay_from, 0.0);
+  const Words w = expand_recipe({"--recipe", "imitation-fast"}, arity, used);
+  EXPECT_EQ(value(w, "--steps"), "420000");
+  EXPECT_EQ(value(w, "--lr"), "1e-3");
+  const auto decay = std::find(w.begin(), w.end(), "--lr-decay");
+  ASSERT_NE(decay, w.end());
+  ASSERT_LT(decay + 2, w.end());
+  EXPECT_EQ(*(decay + 1), "210000");
+  EXPECT_EQ(*(decay + 2), "420000");
+  const Words shorter = expand_recipe({"--recipe", "imitation-fast", "--steps", "100000"}, arity, used);
+  const auto d = std::find(shorter.begin(), shorter.end(), "--lr-decay");
+  ASSERT_LT(d + 2, shorter.end());
+  EXPECT_EQ(*(d + 1), "50000") << "the user's budget decays over its own second half";
+  EXPECT_EQ(*(d + 2), "100000");
+  const Words own = expand_recipe({"--recipe", "imitation-fast", "--lr-decay", "5", "10"}, arity, used);
+  EXPECT_EQ(value(own, "--lr-decay"), "5") << "the user's schedule wins, given once";
+  EXPECT_THROW(expand_recipe({"--recipe", "imitation-fast", "--resume", "runs/a/agent/latest.pt"}, arity, used),
+               std::runtime_error);
+  EXPECT_FALSE(has(expand_recipe({}, arity, used), "--lr-decay")) << "the default keeps a constant rate";
 }
 
 TEST(Recipes, ABadRecipeIsNamedWithTheKnownOnes) {

@@ -41,6 +41,10 @@ struct Recipe {
   long typical_steps = 0;
   /// A staged recipe's stages, run one after the other (then `groups` is empty).
   std::vector<RecipeStage> stages;
+  /// Where above 0: the learning rate is held for this fraction of the run's --steps (the
+  /// user's or the recipe's), then falls linearly to 0 at its last step (--lr-decay, set from
+  /// the budget, so that a longer or shorter run decays over its own end). 0: constant.
+  double lr_decay_from = 0;
   bool staged() const { return !stages.empty(); }
 };
 
