@@ -47,11 +47,12 @@ long minor_faults() {
 int main(int argc, char** argv) {
   CLI::App app{"a2c_bench: inference and update cost of the paper's network"};
   int threads = 2, envs = 8, rollout = 20, repeats = 30;
-  bool json = false, glibc_defaults = false, arena_per_thread = false;
+  bool json = false, glibc_defaults = false, arena_per_thread = false, bf16_update = false;
   app.add_flag("--glibc-malloc-defaults", glibc_defaults,
                "leave glibc's allocator as it is (to measure what a2c::keep_freed_memory buys)");
   app.add_flag("--arena-per-thread", arena_per_thread,
                "raise the thresholds but leave each thread its own arena (to measure what one arena buys)");
+  app.add_flag("--bf16-update", bf16_update, "the update's forward pass in bfloat16 (a2c_agent --bf16-update)");
   app.add_option("--threads", threads, "LibTorch threads")->capture_default_str()->check(CLI::Range(1, 64));
   app.add_option("--envs", envs, "batch of environments")->capture_default_str()->check(CLI::Range(1, 256));
   app.add_option("--rollout", rollout, "T")->capture_default_str()->check(CLI::Range(1, 1000));
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
   torch::manual_seed(1);
   follow::a2c::A2CConfig cfg;
   cfg.rollout = rollout;
+  cfg.bf16_update = bf16_update;
   follow::a2c::Learner learner(follow::a2c::A2CNet(follow::a2c::NetConfig{}), cfg);
   auto& net = learner.net();
   const auto n = static_cast<std::int64_t>(envs);
@@ -133,11 +135,12 @@ int main(int argc, char** argv) {
                 "\"inference_batch%d_ms\":%.3f,\"inference_batch_ms\":%.3f,\"inference_gflops\":%.2f,"
                 "\"update_ms\":%.2f,\"update_ms_per_sample\":%.3f,\"update_gflop\":%.3f,\"update_gflops\":%.2f,"
                 "\"gemm_gflops\":%.2f,\"conv_gflops\":%.2f,\"update_share_of_gemm_peak\":%.3f,"
-                "\"learner_steps_per_s\":%.0f,\"worker_update_ms\":%.2f,\"worker_update_minor_faults\":%.0f}\n",
+                "\"learner_steps_per_s\":%.0f,\"worker_update_ms\":%.2f,\"worker_update_minor_faults\":%.0f,"
+                "\"bf16_update\":%s}\n",
                 glibc_defaults ? "false" : "true", threads, envs, rollout, one.median_ms, envs, many.median_ms,
                 many.median_ms, inference_gflops, update.median_ms, update.median_ms / samples, update_flops / 1e9,
                 update_gflops, gemm_gflops, conv_gflops, update_gflops / gemm_gflops, 1000.0 / per_step_ms,
-                worker_update.median_ms, worker_faults);
+                worker_update.median_ms, worker_faults, bf16_update ? "true" : "false");
     return 0;
   }
   std::printf("paper network, %d LibTorch threads, %s, median (p90) of %d\n", threads,
@@ -148,8 +151,8 @@ int main(int argc, char** argv) {
   std::printf("  inference, batch 1, LSTM state:   %7.3f ms (%.3f)\n", one.median_ms, one.p90_ms);
   std::printf("  inference, batch %-3d              %7.3f ms (%.3f), %.1f GFLOP/s\n", envs, many.median_ms,
               many.p90_ms, inference_gflops);
-  std::printf("  A2C update, T=%d x N=%d:          %7.1f ms (%.1f), %.3f ms a sample, %.2f GFLOP, %.1f GFLOP/s\n",
-              rollout, envs, update.median_ms, update.p90_ms, update.median_ms / samples, update_flops / 1e9,
+  std::printf("  A2C update, T=%d x N=%d%s:    %7.1f ms (%.1f), %.3f ms a sample, %.2f GFLOP, %.1f GFLOP/s\n",
+              rollout, envs, bf16_update ? ", bf16" : "      ", update.median_ms, update.p90_ms, update.median_ms / samples, update_flops / 1e9,
               update_gflops);
   std::printf("  the same on a thread of its own:   %7.1f ms (%.1f), %.0f minor page faults an update\n",
               worker_update.median_ms, worker_update.p90_ms, worker_faults);

@@ -1,5 +1,7 @@
 #include "a2c_agent/a2c.hpp"
 
+#include <ATen/autocast_mode.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -84,6 +86,33 @@ torch::serialize::InputArchive open_archive(const std::string& path) {
 void take_learning_rate(torch::optim::Adam& optimizer, double lr) {
   for (auto& group : optimizer.param_groups()) static_cast<torch::optim::AdamOptions&>(group.options()).lr(lr);
 }
+
+// LibTorch's CPU autocast to bfloat16 for the guard's scope, on this thread, as Python's
+// torch.autocast("cpu") enters and leaves it; nothing where `on` is false.
+class CpuAutocast {
+ public:
+  explicit CpuAutocast(bool on) : on_(on) {
+    if (!on_) return;
+    was_enabled_ = at::autocast::is_cpu_enabled();
+    was_dtype_ = at::autocast::get_autocast_cpu_dtype();
+    at::autocast::set_cpu_enabled(true);
+    at::autocast::set_autocast_cpu_dtype(at::kBFloat16);
+    at::autocast::increment_nesting();
+  }
+  ~CpuAutocast() {
+    if (!on_) return;
+    if (at::autocast::decrement_nesting() == 0) at::autocast::clear_cache();
+    at::autocast::set_cpu_enabled(was_enabled_);
+    at::autocast::set_autocast_cpu_dtype(was_dtype_);
+  }
+  CpuAutocast(const CpuAutocast&) = delete;
+  CpuAutocast& operator=(const CpuAutocast&) = delete;
+
+ private:
+  bool on_;
+  bool was_enabled_ = false;
+  at::ScalarType was_dtype_ = at::kBFloat16;
+};
 
 // Mean of `x` over the steps where `known` is 1; 0 where none is.
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& known) {
@@ -203,16 +232,20 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   const auto& c = net_->config();
   net_->train();
   const torch::Tensor obs = frames_to_input(r.frames.reshape({T * N, c.height, c.width, 3}), c);
-  const torch::Tensor features = net_->encode(obs).reshape({T, N, -1});
   LstmState state = r.initial;
   std::vector<torch::Tensor> logits, values, hidden;
-  for (std::int64_t t = 0; t < T; ++t) {
-    state = mask_state(state, r.starts[t]);
-    StepOutput out = net_->recur(features[t], state);
-    state = out.state;
-    logits.push_back(out.logits);
-    values.push_back(out.value);
-    hidden.push_back(out.state.h);
+  {
+    // With bf16_update the products run in bfloat16; what leaves the pass is 32-bit.
+    CpuAutocast autocast(config_.bf16_update);
+    const torch::Tensor features = net_->encode(obs).reshape({T, N, -1});
+    for (std::int64_t t = 0; t < T; ++t) {
+      state = mask_state(state, r.starts[t]);
+      StepOutput out = net_->recur(features[t], state);
+      state = {out.state.h.to(torch::kFloat32), out.state.c.to(torch::kFloat32)};
+      logits.push_back(out.logits.to(torch::kFloat32));
+      values.push_back(out.value.to(torch::kFloat32));
+      hidden.push_back(state.h);
+    }
   }
   // The critic's output stands for mean + sd * output with value_norm (PopArt), for itself
   // without.

@@ -27,20 +27,26 @@ std::string outside(const char* flag, double v, double lo, double hi, bool open_
          (open_lo ? "" : ", " + number(hi) + "]") + (open_lo && hi < 1e300 ? " and <= " + number(hi) : "");
 }
 
+// A flag of two environment-step counts, START END.
+void add_step_range(CLI::App& app, const char* flag, std::uint64_t& start, std::uint64_t& end, const std::string& help) {
+  app.add_option_function<std::vector<std::uint64_t>>(
+         flag,
+         [&start, &end](const std::vector<std::uint64_t>& v) {
+           start = v[0];
+           end = v[1];
+         },
+         help)
+      ->expected(2);
+}
+
 }  // namespace
 
 void add_training_flags(CLI::App& app, TrainingOptions& o) {
   A2CConfig& c = o.a2c;
   app.add_option("--lr", c.learning_rate, "Adam learning rate")->capture_default_str();
-  app.add_option_function<std::vector<std::uint64_t>>(
-         "--lr-decay",
-         [&c](const std::vector<std::uint64_t>& v) {
-           c.lr_decay_start = v[0];
-           c.lr_decay_end = v[1];
-         },
-         "START END, environment steps: the learning rate holds until START, then falls linearly to 0 at END "
-         "(default: constant)")
-      ->expected(2);
+  add_step_range(app, "--lr-decay", c.lr_decay_start, c.lr_decay_end,
+                 "START END, environment steps: the learning rate holds until START, then falls linearly to 0 at END "
+                 "(default: constant)");
   app.add_option("--gamma", c.gamma, "discount")->capture_default_str();
   app.add_option("--entropy", c.entropy_coef, "entropy bonus")->capture_default_str();
   app.add_option("--value-coef", c.value_coef, "weight of the critic's loss")->capture_default_str();
@@ -63,15 +69,9 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
                  "learning only: weight of a cross-entropy to the oracle follower's action on the simulator's ground "
                  "truth, at the steps the agent visits (0: none, the paper's)")
       ->capture_default_str();
-  app.add_option_function<std::vector<std::uint64_t>>(
-         "--teacher-decay",
-         [&c](const std::vector<std::uint64_t>& v) {
-           c.teacher_decay_start = v[0];
-           c.teacher_decay_end = v[1];
-         },
-         "learning only: START END, environment steps over which the teacher's weight falls linearly to 0 "
-         "(default: constant)")
-      ->expected(2);
+  add_step_range(app, "--teacher-decay", c.teacher_decay_start, c.teacher_decay_end,
+                 "learning only: START END, environment steps over which the teacher's weight falls linearly to 0 "
+                 "(default: constant)");
   app.add_option("--pg-coef", c.pg_coef,
                  "weight of the policy-gradient term (1: the paper's; 0 with a teacher: the actor learns by imitation "
                  "alone)")
@@ -93,6 +93,9 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
   app.add_flag("--advantage-norm", c.advantage_norm,
                "learning only: advantages normalised over each update to mean 0, deviation 1 (default: off, the "
                "paper's)");
+  app.add_flag("--bf16-update", c.bf16_update,
+               "learning only: the update's forward pass in bfloat16 (CPU autocast; weights, gradients, Adam and the "
+               "losses stay 32-bit, the acting policy too)");
   app.add_flag("--frame-norm", o.frame_norm,
                "learning only: the network standardises each frame (mean 0, deviation 1) rather than scaling it to "
                "[0, 1], so brightness and contrast do not change its input (default: off, the paper's; the policy "
@@ -162,6 +165,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["teacher_drive"] = {c.teacher_drive, c.teacher_drive_end};
   j["value_norm"] = c.value_norm;
   j["advantage_norm"] = c.advantage_norm;
+  j["bf16_update"] = c.bf16_update;
   j["frame_norm"] = o.frame_norm;
   j["teacher_clearance"] = o.teacher_clearance;
   j["teacher_worlds"] = o.teacher_worlds;
@@ -233,6 +237,7 @@ TrainingOptions read_training_options(const std::string& file) {
   take("pg_coef", c.pg_coef);
   for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm},
                            {"advantage_norm", &c.advantage_norm},
+                           {"bf16_update", &c.bf16_update},
                            {"frame_norm", &o.frame_norm}}) {
     seen.insert(key);  // absent in the files of runs before they existed: off
     if (j.contains(key)) take(key, *flag);

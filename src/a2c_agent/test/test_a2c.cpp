@@ -1,5 +1,9 @@
 // The network, the A2C losses and update, and the policy and checkpoint files.
 #include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include <ATen/autocast_mode.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -301,6 +305,46 @@ Rollout labelled_rollout(const NetConfig& c, std::int64_t T, std::int64_t N) {
   r.aux_known.select(1, 1).fill_(0.0f);
   r.aux_targets.select(1, 1).fill_(1000.0f);
   return r;
+}
+
+TEST_F(A2C, ABfloat16UpdateTakesTheSameStepRoughlyAndStillLearns) {
+  const Rollout r = labelled_rollout(tiny(), 6, 3);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  auto learner_with = [](bool bf16) {
+    A2CConfig cfg;
+    cfg.learning_rate = 3e-3;
+    cfg.entropy_coef = 0.0f;
+    cfg.teacher_coef = 1.0f;
+    cfg.aux_coef = 1.0f;
+    cfg.bf16_update = bf16;
+    torch::manual_seed(9);
+    return Learner(A2CNet(tiny()), cfg);
+  };
+  Learner full = learner_with(false), half = learner_with(true);
+  const UpdateStats a = full.update(r, bootstrap), b = half.update(r, bootstrap);
+  // bfloat16 keeps 8 bits of mantissa: the same losses and gradient to a few per cent.
+  EXPECT_NEAR(b.value_loss, a.value_loss, 0.03 * a.value_loss);
+  EXPECT_NEAR(b.teacher_loss, a.teacher_loss, 0.03 * a.teacher_loss);
+  EXPECT_NEAR(b.aux_loss, a.aux_loss, 0.03 * a.aux_loss);
+  EXPECT_NEAR(b.grad_norm, a.grad_norm, 0.05 * a.grad_norm);
+  EXPECT_FALSE(at::autocast::is_cpu_enabled()) << "the autocast stayed on after the update";
+  for (const auto& p : half.net()->parameters()) EXPECT_EQ(p.scalar_type(), torch::kFloat32) << "the weights stay 32-bit";
+  // And it learns as the 32-bit update does, to within bfloat16's rounding.
+  UpdateStats last, last_full;
+  for (int i = 0; i < 200; ++i) {
+    last = half.update(r, bootstrap);
+    last_full = full.update(r, bootstrap);
+  }
+  std::printf("after 200 updates, 32-bit / bf16: value loss %.4f / %.4f, aux %.4f / %.4f, teacher %.4f / %.4f\n",
+              last_full.value_loss, last.value_loss, last_full.aux_loss, last.aux_loss, last_full.teacher_loss,
+              last.teacher_loss);
+  EXPECT_LT(last.value_loss, 0.1 * b.value_loss) << b.value_loss << " -> " << last.value_loss;
+  EXPECT_LT(last.aux_loss, 0.1 * b.aux_loss) << b.aux_loss << " -> " << last.aux_loss;
+  EXPECT_LT(last.teacher_loss, 0.2 * b.teacher_loss) << b.teacher_loss << " -> " << last.teacher_loss;
+  EXPECT_NEAR(last.value_loss, last_full.value_loss, 0.1 * last_full.value_loss);
+  EXPECT_NEAR(last.aux_loss, last_full.aux_loss, 0.1 * last_full.aux_loss);
+  EXPECT_NEAR(last.teacher_loss, last_full.teacher_loss, 0.1 * last_full.teacher_loss);
+  EXPECT_GT(last.teacher_agreement, 0.9);
 }
 
 TEST_F(A2C, TheAuxiliaryHeadLearnsItsLabelsAndShapesTheEncoder) {

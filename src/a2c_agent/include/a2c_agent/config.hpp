@@ -76,6 +76,11 @@ struct A2CConfig {
   /// Learning only: the policy gradient's advantages normalised over each update to mean 0
   /// and standard deviation 1. The paper's: off.
   bool advantage_norm = false;
+  /// Learning only: the update's forward pass (the convolutions, the LSTM's and the heads'
+  /// products) runs in bfloat16 under LibTorch's CPU autocast; the weights, their
+  /// gradients, Adam and every loss stay 32-bit, and so does the acting policy. The paper's
+  /// (and the default): off.
+  bool bf16_update = false;
 };
 
 /// What a training run takes beyond its scenarios.
