@@ -338,12 +338,7 @@ int main(int argc, char** argv) {
     if (training && !recipe_name.empty()) {
       const o::Recipe& r = o::find_recipe(recipe_name);
       const long budget = steps > 0 ? steps : r.typical_steps;
-      int to_make = train_worlds;  // the worlds the estimate counts: none where the cache holds them
-      if (train_worlds > 0) {
-        const sc::Family f = sc::load_family(sc::resolve_family(family_name));
-        if (o::world_cache_has(o::world_cache_dir(), f, "train", sc::find_split(f, "train").first, train_worlds, true))
-          to_make = 0;
-      }
+      const int to_make = o::train_worlds_cached(family_name, train_worlds) ? 0 : train_worlds;
       std::fprintf(stderr,
                    "orchestrator: recipe %s, %s: %s\norchestrator: %s\norchestrator: %s on a 2-core machine like "
                    "ours (%.0f steps/s measured)%s\n",

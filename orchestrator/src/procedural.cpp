@@ -347,9 +347,11 @@ fs::path cache_entry(const std::string& cache, const scenario::Family& f, const 
 
 }  // namespace
 
-bool world_cache_has(const std::string& cache, const scenario::Family& f, const std::string& split, std::uint64_t first,
-                     int count, bool skip_infeasible) {
-  return !cache.empty() && fs::exists(cache_entry(cache, f, split, first, count, skip_infeasible) / "index.csv");
+bool train_worlds_cached(const std::string& family_name, int count) {
+  const std::string cache = world_cache_dir();
+  if (cache.empty() || count < 1) return false;
+  const scenario::Family f = scenario::load_family(scenario::resolve_family(family_name));
+  return fs::exists(cache_entry(cache, f, "train", scenario::find_split(f, "train").first, count, true) / "index.csv");
 }
 
 std::string world_cache_dir() {

@@ -57,10 +57,7 @@ int run_staged_recipe(const Recipe& r, const std::vector<std::string>& user, con
       if (p.args[i] == "--train-worlds") worlds = std::atoi(p.args[i + 1].c_str());
       if (p.args[i] == "--family") family = p.args[i + 1];
     }
-  if (worlds > 0) {  // the worlds the estimate counts: none where the cache holds them
-    const scenario::Family f = scenario::load_family(scenario::resolve_family(family));
-    if (world_cache_has(world_cache_dir(), f, "train", scenario::find_split(f, "train").first, worlds, true)) worlds = 0;
-  }
+  if (train_worlds_cached(family, worlds)) worlds = 0;  // the estimate counts no time for cached worlds
   std::fprintf(stderr, "orchestrator: %s on a 2-core machine like ours\n", duration_estimate(r, total, worlds).c_str());
 
   fs::create_directories(root);

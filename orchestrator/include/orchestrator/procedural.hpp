@@ -56,9 +56,10 @@ std::vector<std::string> generate_split(const scenario::Family& family, const st
 /// FOLLOW_WORLD_CACHE is "off" or no home is known.
 std::string world_cache_dir();
 
-/// Whether `cache` holds an entry for these worlds; not checked (for estimates only).
-bool world_cache_has(const std::string& cache, const scenario::Family& family, const std::string& split,
-                     std::uint64_t first, int count, bool skip_infeasible);
+/// Whether the world cache holds the first `count` worlds of family `family_name`'s
+/// train split as `orchestrator train --train-worlds` makes them; not checked (for an
+/// estimate of what a run will spend generating).
+bool train_worlds_cached(const std::string& family_name, int count);
 
 /// generate_split through `cache` (a folder of earlier results; empty: none): a result
 /// for the same family, split, seeds and skipping is copied into `out` once every world
