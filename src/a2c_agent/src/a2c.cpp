@@ -207,18 +207,23 @@ Learner::Learner(A2CNet net, const A2CConfig& config)
   }
 }
 
-double learning_rate_at(const A2CConfig& config, std::uint64_t env_steps) {
-  const std::uint64_t a = config.lr_decay_start, b = config.lr_decay_end;
-  if (b <= a || env_steps <= a) return config.learning_rate;
+namespace {
+// What is left of a weight that holds until environment step `a` and falls linearly to 0
+// at `b`: 1 up to a (and always, where b is not past a), 0 from b on.
+double left_of_decay(std::uint64_t a, std::uint64_t b, std::uint64_t env_steps) {
+  if (b <= a || env_steps <= a) return 1.0;
   if (env_steps >= b) return 0.0;
-  return config.learning_rate * static_cast<double>(b - env_steps) / static_cast<double>(b - a);
+  return static_cast<double>(b - env_steps) / static_cast<double>(b - a);
+}
+}  // namespace
+
+double learning_rate_at(const A2CConfig& config, std::uint64_t env_steps) {
+  return config.learning_rate * left_of_decay(config.lr_decay_start, config.lr_decay_end, env_steps);
 }
 
 float teacher_weight(const A2CConfig& config, std::uint64_t env_steps) {
-  const std::uint64_t a = config.teacher_decay_start, b = config.teacher_decay_end;
-  if (b <= a || env_steps <= a) return config.teacher_coef;
-  if (env_steps >= b) return 0.0f;
-  return config.teacher_coef * static_cast<float>(static_cast<double>(b - env_steps) / static_cast<double>(b - a));
+  return config.teacher_coef *
+         static_cast<float>(left_of_decay(config.teacher_decay_start, config.teacher_decay_end, env_steps));
 }
 
 double teacher_drive_probability(const A2CConfig& config, std::uint64_t env_steps) {
