@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md and docs/experiments.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|procedural|paper-vn|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|procedural|fast|paper-vn|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -279,24 +279,38 @@ generalization() {
   orchestrator report "${dirs[@]}" --out "$out/generalization.md"
 }
 
-# The shipped policy's recipe (imitation-frame-norm, the default: 700,000 steps of imitation
-# on 200 worlds of rooms-v1's train split, each frame standardised), seed 1; its 16-bit file
-# on the validation split, then once on the held-out suite and the five tests, greedy and
-# sampled.
-procedural() {
-  local run="$out/train-imitation-frame-norm-seed1"
-  [ -e "$run/agent/policy.pt" ] || timed train-imitation-frame-norm orchestrator train --synchronous --out "$run"
-  [ -e "$run/agent/follow_a2c.pt" ] || a2c_agent --mode eval --policy "$run/agent/policy.pt" --export-half "$run/agent/follow_a2c.pt"
+# recipe_final RECIPE TAG SEEDS: a recipe trained as one command for each seed; each seed's
+# 16-bit file on the validation split; then the first seed's (the one chosen on validation)
+# once on the held-out suite and the five tests, greedy and sampled.
+recipe_final() {
+  local recipe=$1 tag=$2 first=""
+  local seed
+  for seed in $3; do
+    local run="$out/train-$recipe-seed$seed"
+    [ -e "$run/agent/policy.pt" ] || timed "train-$recipe-seed$seed" orchestrator train --synchronous --recipe "$recipe" --seed "$seed" --out "$run"
+    [ -e "$run/agent/follow_a2c.pt" ] || a2c_agent --mode eval --policy "$run/agent/policy.pt" --export-half "$run/agent/follow_a2c.pt"
+    [ -e "$out/validation-$tag-s$seed/report.md" ] ||
+      timed "validation-$tag-s$seed" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$run/agent/follow_a2c.pt" --out "$out/validation-$tag-s$seed"
+    first=${first:-$run}
+  done
   local sample
   for sample in "" --sample; do
-    local tag=${sample:+-sampled}
-    [ -e "$out/validation-im-fn$tag/report.md" ] ||
-      timed "validation-im-fn$tag" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$run/agent/follow_a2c.pt" $sample --out "$out/validation-im-fn$tag"
-    [ -e "$out/generalization-im-fn$tag/report.md" ] ||
-      timed "generalization-im-fn$tag" orchestrator eval generalization --envs 2 --policy "$run/agent/follow_a2c.pt" $sample --out "$out/generalization-im-fn$tag"
-    suite "suite-im-fn$tag" "$run/agent/follow_a2c.pt" $sample
+    local s=${sample:+-sampled}
+    [ -e "$out/validation-$tag$s/report.md" ] || [ -z "$sample" ] ||
+      timed "validation-$tag$s" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$first/agent/follow_a2c.pt" $sample --out "$out/validation-$tag$s"
+    [ -e "$out/generalization-$tag$s/report.md" ] ||
+      timed "generalization-$tag$s" orchestrator eval generalization --envs 2 --policy "$first/agent/follow_a2c.pt" $sample --out "$out/generalization-$tag$s"
+    suite "suite-$tag$s" "$first/agent/follow_a2c.pt" $sample
   done
 }
+
+# IM-FN3's recipe (imitation-frame-norm: 700,000 steps of imitation on 200 worlds of
+# rooms-v1's train split, each frame standardised), seed 1.
+procedural() { recipe_final imitation-frame-norm im-fn 1; }
+
+# The shipped policy's recipe (imitation-fast, the default: the same imitation at Adam 1e-3,
+# decayed over the second half of 420,000 steps), seeds 1 2 3; seed 1's file is the shipped one.
+fast() { recipe_final imitation-fast imf "$seeds"; }
 
 # The paper's A2C from Eq. 1 alone with the critic's targets and the advantages
 # normalised: train_base_square, 150,000 steps, each seed; the validation split, then the
@@ -327,7 +341,8 @@ case "$part" in
   seventh) seventh ;;
   generalization) generalization ;;
   procedural) procedural ;;
+  fast) fast ;;
   paper-vn) paper-vn ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh; generalization; procedural; paper-vn ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh, generalization, procedural, paper-vn or all)" >&2; exit 2 ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh; generalization; procedural; fast; paper-vn ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh, generalization, procedural, fast, paper-vn or all)" >&2; exit 2 ;;
 esac

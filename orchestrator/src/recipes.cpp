@@ -130,8 +130,8 @@ long stages_steps(const Recipe& r) {
 const std::vector<Recipe>& recipes() {
   static const std::vector<Recipe> all = {
       {"imitation-frame-norm", "imitation of the safe teacher (DAgger, the learner driving), frames standardised",
-       "the shipped policy's recipe (IM-FN3, docs/results.md; it was made by resumed runs with these flags): 700,000 "
-       "steps of imitation with each frame standardised (--frame-norm) from the first step, on 200 worlds of "
+       "IM-FN3's recipe (shipped before IMF-420, docs/results.md; it was made by resumed runs with these flags): "
+       "700,000 steps of imitation with each frame standardised (--frame-norm) from the first step, on 200 worlds of "
        "rooms-v1's train split, a world drawn each episode, 8 environments",
        "imitation",
        setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "700000"),
@@ -141,13 +141,14 @@ const std::vector<Recipe>& recipes() {
       {"imitation-fast",
        "imitation of the safe teacher (DAgger, the learner driving), frames standardised, a higher learning rate "
        "decayed",
-       "the default's imitation at Adam 1e-3 (the default's 3e-4), held for the first half of 420,000 steps and "
-       "lowered linearly to 0 over the second (--lr-decay, from the run's --steps), on 200 worlds of rooms-v1's "
-       "train split, a world drawn each episode, 8 environments (IMF-420, docs/experiments.md)",
+       "the shipped policy's recipe (IMF-420, seed 1, docs/results.md): imitation-frame-norm's imitation at Adam "
+       "1e-3 (its 3e-4), held for the first half of 420,000 steps and lowered linearly to 0 over the second "
+       "(--lr-decay, from the run's --steps), on 200 worlds of rooms-v1's train split, a world drawn each episode, "
+       "8 environments",
        "imitation",
        setting(setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "420000"), "--lr",
                "1e-3"),
-       260,  // the same computation as the default's, a step for a step
+       260,  // imitation-frame-norm's computation, a step for a step (IMF-420's seed 2, alone: 274 steps/s)
        420000,
        {},
        0.5},
@@ -176,8 +177,8 @@ const std::vector<Recipe>& recipes() {
        {{"imitation", with({{"--train-worlds", "200"}}, kImitation), 700000, 0, 0, 140},
         {"a2c", with({{"--train-worlds", "200"}}, kFineTune), 120000, 0.2, 1.0, 170}}},
       {"imitation", "imitation of the safe teacher (DAgger, the learner driving)",
-       "imitation as P-IM (shipped before IM-A2C) was trained: 300,000 steps on frames scaled to [0, 1] (the "
-       "default, imitation-frame-norm, runs 700,000 on standardised frames) on 200 worlds of rooms-v1's train split, "
+       "imitation as P-IM (shipped before IM-A2C) was trained: 300,000 steps on frames scaled to [0, 1] "
+       "(imitation-frame-norm runs 700,000 on standardised frames) on 200 worlds of rooms-v1's train split, "
        "a world drawn each episode, 8 environments",
        "imitation",
        with({{"--train-worlds", "200"}}, kImitation), 100, 300000, {}},
@@ -195,7 +196,7 @@ const std::vector<Recipe>& recipes() {
   return all;
 }
 
-const Recipe& default_recipe() { return find_recipe("imitation-frame-norm"); }
+const Recipe& default_recipe() { return find_recipe("imitation-fast"); }
 
 const Recipe& find_recipe(const std::string& name) {
   for (const auto& r : recipes())

@@ -42,8 +42,12 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   EXPECT_FALSE(default_recipe().method.empty());
   EXPECT_EQ(default_recipe().label, "imitation");
   ASSERT_FALSE(default_recipe().staged());
-  // The shipped policy's path: 700,000 steps of imitation on standardised frames.
-  EXPECT_EQ(value(w, "--steps"), "700000");
+  // The shipped policy's path: 420,000 steps of imitation on standardised frames, Adam at 1e-3
+  // held for the first half and decayed to 0 over the second.
+  EXPECT_EQ(default_recipe().name, "imitation-fast");
+  EXPECT_EQ(value(w, "--steps"), "420000");
+  EXPECT_EQ(value(w, "--lr"), "1e-3");
+  EXPECT_EQ(value(w, "--lr-decay"), "210000");
   EXPECT_EQ(value(w, "--pg-coef"), "0") << "imitation: no reward reaches the weights";
   EXPECT_EQ(value(w, "--value-coef"), "0");
   EXPECT_EQ(value(w, "--teacher-coef"), "1");
@@ -52,8 +56,8 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   EXPECT_EQ(value(w, "--train-worlds"), "200");
   EXPECT_EQ(value(w, "--envs"), "8");
   EXPECT_EQ(value(w, "--seed"), "1");
-  EXPECT_EQ(value(w, "--out"), "runs/train-imitation-frame-norm-seed1") << "named after the recipe and its seed";
-  EXPECT_EQ(value(expand_recipe({"--seed", "2"}, arity, used), "--out"), "runs/train-imitation-frame-norm-seed2");
+  EXPECT_EQ(value(w, "--out"), "runs/train-imitation-fast-seed1") << "named after the recipe and its seed";
+  EXPECT_EQ(value(expand_recipe({"--seed", "2"}, arity, used), "--out"), "runs/train-imitation-fast-seed2");
   EXPECT_EQ(value(expand_recipe({"--recipe", "paper"}, arity, used), "--out"), "runs/train-paper-seed1");
 }
 
@@ -212,7 +216,8 @@ TEST(Recipes, ADecayingRecipeDecaysOverTheRunsOwnSteps) {
   EXPECT_EQ(value(own, "--lr-decay"), "5") << "the user's schedule wins, given once";
   EXPECT_THROW(expand_recipe({"--recipe", "imitation-fast", "--resume", "runs/a/agent/latest.pt"}, arity, used),
                std::runtime_error);
-  EXPECT_FALSE(has(expand_recipe({}, arity, used), "--lr-decay")) << "the default keeps a constant rate";
+  EXPECT_FALSE(has(expand_recipe({"--recipe", "imitation-frame-norm"}, arity, used), "--lr-decay"))
+      << "IM-FN3's recipe keeps a constant rate";
 }
 
 TEST(Recipes, ABadRecipeIsNamedWithTheKnownOnes) {
@@ -238,8 +243,10 @@ TEST(Recipes, EstimatesCountStepsAndWorlds) {
   EXPECT_EQ(duration_estimate(staged, 820000, 200), "about 99 min");
   // 700,000 at 140, 200,000 at 125 and 120,000 at 170 steps/s: 5,000 + 1,600 + 706 s, and 260 s of worlds.
   EXPECT_EQ(duration_estimate(find_recipe("imitation-a2c"), 1020000, 200), "about 126 min");
-  // The default: 700,000 steps at 260 steps/s, 2,692 s, and 260 s of worlds.
-  EXPECT_EQ(duration_estimate(default_recipe(), 700000, 200), "about 49 min");
+  // IM-FN3's: 700,000 steps at 260 steps/s, 2,692 s, and 260 s of worlds.
+  EXPECT_EQ(duration_estimate(find_recipe("imitation-frame-norm"), 700000, 200), "about 49 min");
+  // The default: 420,000 steps at 260 steps/s, 1,615 s, and none for worlds the cache holds.
+  EXPECT_EQ(duration_estimate(default_recipe(), 420000, 0), "about 27 min");
 }
 
 }  // namespace
