@@ -188,6 +188,7 @@ class Agent {
       s += std::string("; learning rate ") + lr + " to step " + std::to_string(c.lr_decay_start) +
            ", then falling to 0 at step " + std::to_string(c.lr_decay_end);
     }
+    if (c.bf16_update) s += "; the update's forward pass in bfloat16";
     return s;
   }
 
