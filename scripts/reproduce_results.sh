@@ -279,11 +279,16 @@ generalization() {
   orchestrator report "${dirs[@]}" --out "$out/generalization.md"
 }
 
+# validation_failures REPORT_DIR: the failures of a generalization run, all its worlds together.
+validation_failures() {
+  python3 -c 'import json, sys; print(sum(w["failures"] for w in json.load(open(sys.argv[1]))))' "$1/summary.json"
+}
+
 # recipe_final RECIPE TAG SEEDS: a recipe trained as one command for each seed; each seed's
-# 16-bit file on the validation split; then the first seed's (the one chosen on validation)
-# once on the held-out suite and the five tests, greedy and sampled.
+# 16-bit file on the validation split; then the seed with the fewest validation failures
+# (the first of those tied) once on the held-out suite and the five tests, greedy and sampled.
 recipe_final() {
-  local recipe=$1 tag=$2 first=""
+  local recipe=$1 tag=$2 first="" best=""
   local seed
   for seed in $3; do
     local run="$out/train-$recipe-seed$seed"
@@ -291,8 +296,11 @@ recipe_final() {
     [ -e "$run/agent/follow_a2c.pt" ] || a2c_agent --mode eval --policy "$run/agent/policy.pt" --export-half "$run/agent/follow_a2c.pt"
     [ -e "$out/validation-$tag-s$seed/report.md" ] ||
       timed "validation-$tag-s$seed" orchestrator eval generalization --split validation --worlds 50 --envs 2 --policy "$run/agent/follow_a2c.pt" --out "$out/validation-$tag-s$seed"
-    first=${first:-$run}
+    local failed
+    failed=$(validation_failures "$out/validation-$tag-s$seed")
+    if [ -z "$best" ] || [ "$failed" -lt "$best" ]; then best=$failed first=$run; fi
   done
+  echo "recipe $recipe: seed $(basename "$first") chosen on validation ($best failures)" | tee -a "$out/times.txt"
   local sample
   for sample in "" --sample; do
     local s=${sample:+-sampled}
