@@ -1,7 +1,7 @@
 #!/bin/bash
 # Regenerates the runs behind docs/results.md and docs/experiments.md. Run from the repository root after
 # `colcon build && . install/setup.bash`; each part can run alone:
-#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|procedural|fast|paper-vn|all] [SEEDS="1 2 3"]
+#   scripts/reproduce_results.sh [baselines|paper|paper250k|curriculum|randomized|shipped|third|fourth|fifth|sixth|seventh|generalization|procedural|fast|fast-bf16|paper-vn|all] [SEEDS="1 2 3"]
 # (each part trains the runs it starts from when they are not there: shipped is
 # paper250k, then randomized, then two clipped runs on top).
 # Runs go to runs/results/ (override with OUT=...); every run leaves its report.md,
@@ -316,9 +316,13 @@ recipe_final() {
 # rooms-v1's train split, each frame standardised), seed 1.
 procedural() { recipe_final imitation-frame-norm im-fn 1; }
 
-# The shipped policy's recipe (imitation-fast, the default: the same imitation at Adam 1e-3,
-# decayed over the second half of 420,000 steps), seeds 1 2 3; seed 1's file is the shipped one.
+# IMF-420's recipe (imitation-fast, shipped before IMF-B16: the same imitation at Adam 1e-3,
+# decayed over the second half of 420,000 steps), seeds 1 2 3; seed 1's file was shipped.
 fast() { recipe_final imitation-fast imf "$seeds"; }
+
+# The shipped policy's recipe (imitation-fast-bf16, the default: imitation-fast with the
+# update's forward pass in bfloat16), seeds 1 2 3; seed 2's file is the shipped one.
+fast-bf16() { recipe_final imitation-fast-bf16 imfb "$seeds"; }
 
 # The paper's A2C from Eq. 1 alone with the critic's targets and the advantages
 # normalised: train_base_square, 150,000 steps, each seed; the validation split, then the
@@ -350,7 +354,8 @@ case "$part" in
   generalization) generalization ;;
   procedural) procedural ;;
   fast) fast ;;
+  fast-bf16) fast-bf16 ;;
   paper-vn) paper-vn ;;
-  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh; generalization; procedural; fast; paper-vn ;;
-  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh, generalization, procedural, fast, paper-vn or all)" >&2; exit 2 ;;
+  all) baselines; paper; paper250k; curriculum; randomized; shipped; third; fourth; fifth; sixth; seventh; generalization; procedural; fast; fast-bf16; paper-vn ;;
+  *) echo "reproduce_results.sh: unknown part '$part' (baselines, paper, paper250k, curriculum, randomized, shipped, third, fourth, fifth, sixth, seventh, generalization, procedural, fast, fast-bf16, paper-vn or all)" >&2; exit 2 ;;
 esac

@@ -141,7 +141,7 @@ const std::vector<Recipe>& recipes() {
       {"imitation-fast",
        "imitation of the safe teacher (DAgger, the learner driving), frames standardised, a higher learning rate "
        "decayed",
-       "the shipped policy's recipe (IMF-420, seed 1, docs/results.md): imitation-frame-norm's imitation at Adam "
+       "IMF-420's recipe (the policy shipped before IMF-B16, docs/results.md): imitation-frame-norm's imitation at Adam "
        "1e-3 (its 3e-4), held for the first half of 420,000 steps and lowered linearly to 0 over the second "
        "(--lr-decay, from the run's --steps), on 200 worlds of rooms-v1's train split, a world drawn each episode, "
        "8 environments",
@@ -149,6 +149,21 @@ const std::vector<Recipe>& recipes() {
        setting(setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "420000"), "--lr",
                "1e-3"),
        260,  // imitation-frame-norm's computation, a step for a step (IMF-420's seed 2, alone: 274 steps/s)
+       420000,
+       {},
+       0.5},
+      {"imitation-fast-bf16",
+       "imitation of the safe teacher (DAgger, the learner driving), frames standardised, a higher learning rate "
+       "decayed, the update's forward pass in bfloat16",
+       "the shipped policy's recipe (IMF-B16, seed 2, docs/results.md): imitation-fast's imitation (Adam at 1e-3, "
+       "held for the first half of 420,000 steps and lowered linearly to 0 over the second) with the update's "
+       "forward pass in bfloat16 (--bf16-update; acting, the gradients and the weights stay 32-bit), on 200 worlds "
+       "of rooms-v1's train split, a world drawn each episode, 8 environments",
+       "imitation",
+       with({{"--bf16-update"}},
+            setting(setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "420000"),
+                    "--lr", "1e-3")),
+       315,  // IMF-B16's seeds 1 and 2, each alone on the machine: 319 and 314 steps/s
        420000,
        {},
        0.5},
@@ -196,7 +211,7 @@ const std::vector<Recipe>& recipes() {
   return all;
 }
 
-const Recipe& default_recipe() { return find_recipe("imitation-fast"); }
+const Recipe& default_recipe() { return find_recipe("imitation-fast-bf16"); }
 
 const Recipe& find_recipe(const std::string& name) {
   for (const auto& r : recipes())

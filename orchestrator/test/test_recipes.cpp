@@ -43,8 +43,9 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   EXPECT_EQ(default_recipe().label, "imitation");
   ASSERT_FALSE(default_recipe().staged());
   // The shipped policy's path: 420,000 steps of imitation on standardised frames, Adam at 1e-3
-  // held for the first half and decayed to 0 over the second.
-  EXPECT_EQ(default_recipe().name, "imitation-fast");
+  // held for the first half and decayed to 0 over the second, the update's forward pass in bfloat16.
+  EXPECT_EQ(default_recipe().name, "imitation-fast-bf16");
+  EXPECT_TRUE(has(w, "--bf16-update"));
   EXPECT_EQ(value(w, "--steps"), "420000");
   EXPECT_EQ(value(w, "--lr"), "1e-3");
   EXPECT_EQ(value(w, "--lr-decay"), "210000");
@@ -56,8 +57,10 @@ TEST(Recipes, WithNothingNamedTheDefaultRecipeTrainsAndSaysSo) {
   EXPECT_EQ(value(w, "--train-worlds"), "200");
   EXPECT_EQ(value(w, "--envs"), "8");
   EXPECT_EQ(value(w, "--seed"), "1");
-  EXPECT_EQ(value(w, "--out"), "runs/train-imitation-fast-seed1") << "named after the recipe and its seed";
-  EXPECT_EQ(value(expand_recipe({"--seed", "2"}, arity, used), "--out"), "runs/train-imitation-fast-seed2");
+  EXPECT_EQ(value(w, "--out"), "runs/train-imitation-fast-bf16-seed1") << "named after the recipe and its seed";
+  EXPECT_EQ(value(expand_recipe({"--seed", "2"}, arity, used), "--out"), "runs/train-imitation-fast-bf16-seed2");
+  EXPECT_FALSE(has(expand_recipe({"--recipe", "imitation-fast"}, arity, used), "--bf16-update"))
+      << "IMF-420's recipe, shipped before, updates in 32 bits";
   EXPECT_EQ(value(expand_recipe({"--recipe", "paper"}, arity, used), "--out"), "runs/train-paper-seed1");
 }
 
@@ -245,8 +248,10 @@ TEST(Recipes, EstimatesCountStepsAndWorlds) {
   EXPECT_EQ(duration_estimate(find_recipe("imitation-a2c"), 1020000, 200), "about 126 min");
   // IM-FN3's: 700,000 steps at 260 steps/s, 2,692 s, and 260 s of worlds.
   EXPECT_EQ(duration_estimate(find_recipe("imitation-frame-norm"), 700000, 200), "about 49 min");
-  // The default: 420,000 steps at 260 steps/s, 1,615 s, and none for worlds the cache holds.
-  EXPECT_EQ(duration_estimate(default_recipe(), 420000, 0), "about 27 min");
+  // IMF-420's: 420,000 steps at 260 steps/s, 1,615 s, and none for worlds the cache holds.
+  EXPECT_EQ(duration_estimate(find_recipe("imitation-fast"), 420000, 0), "about 27 min");
+  // The default: the same steps at 315 steps/s, 1,333 s.
+  EXPECT_EQ(duration_estimate(default_recipe(), 420000, 0), "about 22 min");
 }
 
 }  // namespace

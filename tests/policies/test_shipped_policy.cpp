@@ -14,14 +14,14 @@ using namespace follow::testing;
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-// Measured with the shipped file (IMF-420, seed 1: 420,000 steps of imitation, each frame
-// standardised, Adam at 1e-3 decayed over the second half) on this subset, the same counts
-// as the first 4 episodes of each run of its full suite (docs/results.md), and the bound each
-// count may reach: three episodes more. (The files shipped before it: IM-FN3 11 and 1 as
-// well; L3N-FT 18 and 4, L2-FT 20 and 5, IM-A2C after 300,000 steps
-// of imitation 26 and 6, P-IM 30 and 9.)
+// Measured with the shipped file (IMF-B16, seed 2: 420,000 steps of imitation, each frame
+// standardised, Adam at 1e-3 decayed over the second half, the update's forward pass in
+// bfloat16) on this subset, the same counts as the first 4 episodes of each run of its full
+// suite (docs/results.md), and the bound each count may reach: three episodes more. (The
+// files shipped before it: IMF-420 11 and 1, IM-FN3 11 and 1 as well; L3N-FT 18 and 4, L2-FT
+// 20 and 5, IM-A2C after 300,000 steps of imitation 26 and 6, P-IM 30 and 9.)
 constexpr int kWorldEpisodes = 40, kWorldFailuresMeasured = 11, kWorldFailuresBound = 14;
-constexpr int kTestEpisodes = 40, kTestFailuresMeasured = 1, kTestFailuresBound = 4;
+constexpr int kTestEpisodes = 40, kTestFailuresMeasured = 3, kTestFailuresBound = 6;
 
 class ShippedPolicy : public Orchestrator {};
 
