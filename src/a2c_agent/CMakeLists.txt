@@ -38,6 +38,17 @@ follow_add_executable(a2c_bench
 follow_add_gtest(test_returns SOURCES test/test_returns.cpp DEPS a2c_returns)
 follow_add_gtest(test_config SOURCES test/test_config.cpp DEPS a2c_config CLI11::CLI11)
 follow_add_gtest(test_a2c SOURCES test/test_a2c.cpp DEPS a2c_core TIMEOUT 300)
+if(BUILD_TESTING)
+  # Asked for bfloat16 where oneDNN is capped below its bfloat16 instructions, as on a CPU
+  # without them, the bench says so and measures the 32-bit update (the autocast would stop
+  # the process with a oneDNN error); the JSON, its last line, says what it measured.
+  add_test(NAME a2c_bench.Bfloat16BelowItsInstructionsRunsIn32Bits
+    COMMAND a2c_bench --bf16-update --repeats 3 --envs 2 --rollout 4 --json)
+  set_tests_properties(a2c_bench.Bfloat16BelowItsInstructionsRunsIn32Bits PROPERTIES
+    ENVIRONMENT "ONEDNN_MAX_CPU_ISA=AVX2"
+    PASS_REGULAR_EXPRESSION "--bf16-update: ONEDNN_MAX_CPU_ISA=AVX2 caps oneDNN below.*\"bf16_update\":false}"
+    TIMEOUT 300)
+endif()
 
 # The shipped policy, what `orchestrator eval` runs when no policy is named: how it was
 # trained and what it scores are in docs/results.md.

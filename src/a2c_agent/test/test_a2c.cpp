@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstdlib>
 
 #include <ATen/autocast_mode.h>
 #include <unistd.h>
@@ -320,7 +321,9 @@ TEST_F(A2C, ABfloat16UpdateTakesTheSameStepRoughlyAndStillLearns) {
     torch::manual_seed(9);
     return Learner(A2CNet(tiny()), cfg);
   };
+  if (const std::string why = bf16_unavailable(); !why.empty()) GTEST_SKIP() << why;
   Learner full = learner_with(false), half = learner_with(true);
+  ASSERT_TRUE(half.config().bf16_update);
   const UpdateStats a = full.update(r, bootstrap), b = half.update(r, bootstrap);
   // bfloat16 keeps 8 bits of mantissa: the same losses and gradient to a few per cent.
   EXPECT_NEAR(b.value_loss, a.value_loss, 0.03 * a.value_loss);
@@ -345,6 +348,42 @@ TEST_F(A2C, ABfloat16UpdateTakesTheSameStepRoughlyAndStillLearns) {
   EXPECT_NEAR(last.aux_loss, last_full.aux_loss, 0.1 * last_full.aux_loss);
   EXPECT_NEAR(last.teacher_loss, last_full.teacher_loss, 0.1 * last_full.teacher_loss);
   EXPECT_GT(last.teacher_agreement, 0.9);
+}
+
+TEST(Bfloat16, ItIsUsedOnlyWithTheCpusInstructionsAndNoOneDnnCapBelowThem) {
+  EXPECT_EQ(bf16_unavailable(true, "", nullptr), "");
+  EXPECT_EQ(bf16_unavailable(true, "ONEDNN_MAX_CPU_ISA", ""), "") << "an empty cap is none";
+  for (const char* at_or_above : {"AVX512_CORE_BF16", "avx512_core_amx", "AVX512_CORE_FP16", "ALL", "all"})
+    EXPECT_EQ(bf16_unavailable(true, "ONEDNN_MAX_CPU_ISA", at_or_above), "") << at_or_above;
+  for (const char* below : {"AVX2", "avx512_core", "AVX512_CORE_VNNI", "SSE41", "AVX2_VNNI"}) {
+    const std::string why = bf16_unavailable(true, "DNNL_MAX_CPU_ISA", below);
+    EXPECT_NE(why.find(std::string("DNNL_MAX_CPU_ISA=") + below), std::string::npos) << why;
+  }
+  const std::string no_cpu = bf16_unavailable(false, "", nullptr);
+  EXPECT_NE(no_cpu.find("no bfloat16 instructions"), std::string::npos) << no_cpu;
+  EXPECT_EQ(bf16_unavailable(false, "ONEDNN_MAX_CPU_ISA", "ALL"), no_cpu) << "a cap adds no instructions";
+}
+
+TEST_F(A2C, ALearnerAskedForBfloat16WhereItIsUnavailableUpdatesIn32Bits) {
+  const char* was = std::getenv("ONEDNN_MAX_CPU_ISA");
+  const std::string kept = was ? was : "";
+  ::setenv("ONEDNN_MAX_CPU_ISA", "AVX2", 1);
+  const Rollout r = labelled_rollout(tiny(), 6, 3);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  auto learner_with = [](bool bf16) {
+    A2CConfig cfg;
+    cfg.teacher_coef = 1.0f;
+    cfg.bf16_update = bf16;
+    torch::manual_seed(9);
+    return Learner(A2CNet(tiny()), cfg);
+  };
+  Learner asked = learner_with(true), full = learner_with(false);
+  if (was) ::setenv("ONEDNN_MAX_CPU_ISA", kept.c_str(), 1); else ::unsetenv("ONEDNN_MAX_CPU_ISA");
+  EXPECT_FALSE(asked.config().bf16_update);
+  const UpdateStats a = asked.update(r, bootstrap), b = full.update(r, bootstrap);
+  EXPECT_EQ(a.value_loss, b.value_loss) << "the same 32-bit update, bit for bit";
+  EXPECT_EQ(a.teacher_loss, b.teacher_loss);
+  EXPECT_EQ(a.grad_norm, b.grad_norm);
 }
 
 TEST_F(A2C, TheAuxiliaryHeadLearnsItsLabelsAndShapesTheEncoder) {

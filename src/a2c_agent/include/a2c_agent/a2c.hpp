@@ -82,8 +82,19 @@ struct UpdateStats {
 torch::Tensor teacher_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions,
                            const torch::Tensor& known);
 
+/// Why this process cannot run the update in bfloat16 at speed, in words; "" where it can:
+/// an x86 CPU with bfloat16 instructions (avx512_bf16 or amx_bf16), oneDNN not capped
+/// below them (ONEDNN_MAX_CPU_ISA, or DNNL_MAX_CPU_ISA). Without them LibTorch emulates
+/// bfloat16, slower than 32 bits, or oneDNN stops the process, so a Learner asked for
+/// bf16_update then updates in 32 bits (its config() says which it does).
+std::string bf16_unavailable();
+/// The same from what it reads: whether the CPU has the instructions, and the cap's name
+/// and value (value null: no cap).
+std::string bf16_unavailable(bool cpu_has_bf16, const std::string& cap_name, const char* cap_value);
+
 class Learner {
  public:
+  /// config.bf16_update is kept only where bf16_unavailable() is "".
   Learner(A2CNet net, const A2CConfig& config);
   /// One A2C update from `rollout` and the critic's values of the states after its last
   /// step (`bootstrap`, [N]), `env_steps` into the training (for the teacher's schedule).
