@@ -41,12 +41,13 @@ follow_add_gtest(test_a2c SOURCES test/test_a2c.cpp DEPS a2c_core TIMEOUT 300)
 if(BUILD_TESTING)
   # Asked for bfloat16 where oneDNN is capped below its bfloat16 instructions, as on a CPU
   # without them, the bench says so and measures the 32-bit update (the autocast would stop
-  # the process with a oneDNN error); the JSON, its last line, says what it measured.
+  # the process with a oneDNN error); the JSON, its last line, says what it measured. On a
+  # CPU that lacks them the line names the CPU instead of the cap.
   add_test(NAME a2c_bench.Bfloat16BelowItsInstructionsRunsIn32Bits
     COMMAND a2c_bench --bf16-update --repeats 3 --envs 2 --rollout 4 --json)
   set_tests_properties(a2c_bench.Bfloat16BelowItsInstructionsRunsIn32Bits PROPERTIES
     ENVIRONMENT "ONEDNN_MAX_CPU_ISA=AVX2"
-    PASS_REGULAR_EXPRESSION "--bf16-update: ONEDNN_MAX_CPU_ISA=AVX2 caps oneDNN below.*\"bf16_update\":false}"
+    PASS_REGULAR_EXPRESSION "--bf16-update: [^\n]*; the update runs in 32 bits.*\"bf16_update\":false}"
     TIMEOUT 300)
 endif()
 
