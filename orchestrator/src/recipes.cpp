@@ -121,6 +121,13 @@ long stages_steps(const Recipe& r) {
   return total;
 }
 
+// imitation-fast's flags (IMF-420's), which imitation-fast-bf16 extends: the imitation on
+// standardised frames at Adam 1e-3 for 420,000 steps.
+std::vector<std::vector<std::string>> imitation_fast() {
+  return setting(setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "420000"), "--lr",
+                 "1e-3");
+}
+
 }  // namespace
 
 // Each recipe's steps/s is a measured rate. The default's was measured with the update
@@ -146,8 +153,7 @@ const std::vector<Recipe>& recipes() {
        "(--lr-decay, from the run's --steps), on 200 worlds of rooms-v1's train split, a world drawn each episode, "
        "8 environments",
        "imitation",
-       setting(setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "420000"), "--lr",
-               "1e-3"),
+       imitation_fast(),
        260,  // imitation-frame-norm's computation, a step for a step (IMF-420's seed 2, alone: 274 steps/s)
        420000,
        {},
@@ -160,9 +166,7 @@ const std::vector<Recipe>& recipes() {
        "forward pass in bfloat16 (--bf16-update; acting, the gradients and the weights stay 32-bit), on 200 worlds "
        "of rooms-v1's train split, a world drawn each episode, 8 environments",
        "imitation",
-       with({{"--bf16-update"}},
-            setting(setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "420000"),
-                    "--lr", "1e-3")),
+       with({{"--bf16-update"}}, imitation_fast()),
        315,  // IMF-B16's seeds 1 and 2, each alone on the machine: 319 and 314 steps/s
        420000,
        {},
