@@ -14,6 +14,8 @@ include(CTest)
 follow_add_library(a2c_allocator SOURCES src/allocator.cpp)
 # Returns and advantages: plain arithmetic, no tensors (cheap to build and test).
 follow_add_library(a2c_returns SOURCES src/returns.cpp)
+# Whether the update can run in bfloat16 here (the CPU's instructions, oneDNN's cap): no LibTorch.
+follow_add_library(a2c_bf16 SOURCES src/bf16.cpp)
 # Every training option, its checks, flags and file: no LibTorch, so the orchestrator
 # binds the same flags and writes the same file.
 follow_add_library(a2c_config
@@ -24,7 +26,7 @@ follow_add_library(a2c_config
 # include torch headers, besides the node.
 follow_add_library(a2c_core
   SOURCES src/model.cpp src/a2c.cpp
-  PUBLIC_DEPS a2c_returns a2c_config torch
+  PUBLIC_DEPS a2c_returns a2c_config a2c_bf16 torch
   PRIVATE_DEPS follow_episode::follow_episode)
 
 follow_add_executable(a2c_agent

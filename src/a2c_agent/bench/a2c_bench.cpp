@@ -71,9 +71,9 @@ int main(int argc, char** argv) {
   cfg.rollout = rollout;
   cfg.bf16_update = bf16_update;
   follow::a2c::Learner learner(follow::a2c::A2CNet(follow::a2c::NetConfig{}), cfg);
-  if (bf16_update && !learner.config().bf16_update) {
+  if (!learner.bf16_declined().empty()) {
     std::fprintf(stderr, "a2c_bench: --bf16-update: %s; the update runs in 32 bits\n",
-                 follow::a2c::bf16_unavailable().c_str());
+                 learner.bf16_declined().c_str());
     bf16_update = false;  // what is measured, and what the figures say
   }
   auto& net = learner.net();

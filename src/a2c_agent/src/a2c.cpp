@@ -3,10 +3,8 @@
 #include <ATen/autocast_mode.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <stdexcept>
@@ -198,35 +196,14 @@ Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, s
       last_frames(torch::zeros({envs_, height, width, 3}, torch::kUInt8)),
       last_starts(torch::zeros({envs_}, torch::kBool)) {}
 
-std::string bf16_unavailable(bool cpu_has_bf16, const std::string& cap_name, const char* cap_value) {
-  if (!cpu_has_bf16) return "this CPU has no bfloat16 instructions (avx512_bf16 or amx_bf16)";
-  if (cap_value == nullptr || *cap_value == '\0') return "";
-  std::string cap = cap_value;
-  std::transform(cap.begin(), cap.end(), cap.begin(), [](unsigned char ch) { return std::toupper(ch); });
-  // oneDNN's ISA names at or above avx512_core_bf16: the bf16, fp16 and AMX levels, AVX10, all.
-  for (const char* at_or_above : {"BF16", "FP16", "AMX", "AVX10"})
-    if (cap.find(at_or_above) != std::string::npos) return "";
-  if (cap == "ALL") return "";
-  return cap_name + "=" + cap_value + " caps oneDNN below its bfloat16 instructions";
-}
-
-std::string bf16_unavailable() {
-#if defined(__x86_64__) && defined(__GNUC__)
-  const bool cpu = __builtin_cpu_supports("avx512bf16") || __builtin_cpu_supports("amx-bf16");
-#else
-  const bool cpu = false;  // measured on x86 only; elsewhere the update stays 32-bit
-#endif
-  for (const char* name : {"ONEDNN_MAX_CPU_ISA", "DNNL_MAX_CPU_ISA"})
-    if (const char* value = std::getenv(name); value != nullptr && *value != '\0')
-      return bf16_unavailable(cpu, name, value);
-  return bf16_unavailable(cpu, "", nullptr);
-}
-
 Learner::Learner(A2CNet net, const A2CConfig& config)
     : net_(std::move(net)),
       config_(config),
       optimizer_(net_->parameters(), torch::optim::AdamOptions(config.learning_rate)) {
-  if (config_.bf16_update && !bf16_unavailable().empty()) config_.bf16_update = false;
+  if (config_.bf16_update) {
+    bf16_declined_ = bf16_unavailable();
+    if (!bf16_declined_.empty()) config_.bf16_update = false;
+  }
   if (config_.aux_coef > 0.0f) {
     aux_ = torch::nn::Linear(net_->config().hidden, kAuxTargets);
     aux_optimizer_ = std::make_unique<torch::optim::Adam>(aux_->parameters(),

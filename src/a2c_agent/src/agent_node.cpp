@@ -111,9 +111,9 @@ class Agent {
       a2c::NetConfig net_config;
       net_config.frame_norm = options_.training.frame_norm;
       learner_ = std::make_unique<a2c::Learner>(a2c::A2CNet(net_config), options_.training.a2c);
-      if (options_.training.a2c.bf16_update && !learner_->config().bf16_update)
+      if (!learner_->bf16_declined().empty())
         std::fprintf(stderr, "a2c_agent: --bf16-update: %s; the update runs in 32 bits\n",
-                     a2c::bf16_unavailable().c_str());
+                     learner_->bf16_declined().c_str());
       if (!options_.training.resume.empty()) {
         state_ = a2c::load_checkpoint(*learner_, options_.training.resume);
         std::fprintf(stderr, "a2c_agent: resumed %s: %llu episodes, %llu steps, %llu updates\n",

@@ -380,6 +380,8 @@ TEST_F(A2C, ALearnerAskedForBfloat16WhereItIsUnavailableUpdatesIn32Bits) {
   Learner asked = learner_with(true), full = learner_with(false);
   if (was) ::setenv("ONEDNN_MAX_CPU_ISA", kept.c_str(), 1); else ::unsetenv("ONEDNN_MAX_CPU_ISA");
   EXPECT_FALSE(asked.config().bf16_update);
+  EXPECT_FALSE(asked.bf16_declined().empty()) << "it says why";
+  EXPECT_TRUE(full.bf16_declined().empty()) << "nothing declined where nothing was asked";
   const UpdateStats a = asked.update(r, bootstrap), b = full.update(r, bootstrap);
   EXPECT_EQ(a.value_loss, b.value_loss) << "the same 32-bit update, bit for bit";
   EXPECT_EQ(a.teacher_loss, b.teacher_loss);

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "a2c_agent/bf16.hpp"
 #include "a2c_agent/config.hpp"
 #include "a2c_agent/model.hpp"
 
@@ -82,20 +83,13 @@ struct UpdateStats {
 torch::Tensor teacher_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions,
                            const torch::Tensor& known);
 
-/// Why this process cannot run the update in bfloat16 at speed, in words; "" where it can:
-/// an x86 CPU with bfloat16 instructions (avx512_bf16 or amx_bf16), oneDNN not capped
-/// below them (ONEDNN_MAX_CPU_ISA, or DNNL_MAX_CPU_ISA). Without them LibTorch emulates
-/// bfloat16, slower than 32 bits, or oneDNN stops the process, so a Learner asked for
-/// bf16_update then updates in 32 bits (its config() says which it does).
-std::string bf16_unavailable();
-/// The same from what it reads: whether the CPU has the instructions, and the cap's name
-/// and value (value null: no cap).
-std::string bf16_unavailable(bool cpu_has_bf16, const std::string& cap_name, const char* cap_value);
-
 class Learner {
  public:
   /// config.bf16_update is kept only where bf16_unavailable() is "".
   Learner(A2CNet net, const A2CConfig& config);
+  /// Why the bf16_update it was asked for was declined (bf16_unavailable()'s words); "" where
+  /// it was not asked for, or is kept.
+  const std::string& bf16_declined() const { return bf16_declined_; }
   /// One A2C update from `rollout` and the critic's values of the states after its last
   /// step (`bootstrap`, [N]), `env_steps` into the training (for the teacher's schedule).
   /// With `bootstrap` empty, the learner's own critic gives them, from the rollout's
@@ -128,6 +122,7 @@ class Learner {
   std::unique_ptr<torch::optim::Adam> aux_optimizer_;
   std::int64_t updates_ = 0;
   ValueStats stats_;
+  std::string bf16_declined_;
 };
 
 /// An action from logits [A]: the arg max when greedy, else a draw from the softmax with
