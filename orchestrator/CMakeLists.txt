@@ -52,7 +52,7 @@ follow_add_executable(follow_scenarios
 follow_add_executable(orchestrator
   SOURCES src/main.cpp src/launch.cpp src/run.cpp src/run_restart.cpp src/summaries.cpp src/bench.cpp src/deploy_check.cpp src/staged.cpp src/cpu_time.cpp
   DEPS orchestrator_core orchestrator_plots orchestrator_procedural orchestrator_bag follow_node::follow_node sim_bridge::sim_bridge_core
-       a2c_agent::a2c_config CLI11::CLI11 nlohmann_json::nlohmann_json)
+       a2c_agent::a2c_config a2c_agent::a2c_bf16 CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 follow_add_gtest(test_procedural SOURCES test/test_procedural.cpp DEPS orchestrator_procedural TIMEOUT 300

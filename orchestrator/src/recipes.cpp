@@ -170,7 +170,8 @@ const std::vector<Recipe>& recipes() {
        315,  // IMF-B16's seeds 1 and 2, each alone on the machine: 319 and 314 steps/s
        420000,
        {},
-       0.5},
+       0.5,
+       260},  // where the CPU has no bfloat16: imitation-fast's computation, as its rate
       {"imitation-a2c",
        "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic, frames standardised "
        "from step 700,000",
@@ -343,7 +344,11 @@ std::vector<std::string> stage_command(const StagePlan& plan, const std::string&
   return w;
 }
 
-std::string duration_estimate(const Recipe& r, long steps, int worlds) {
+double recipe_rate(const Recipe& r, bool bf16_declined) {
+  return bf16_declined && r.steps_per_s_32bit > 0 ? r.steps_per_s_32bit : r.steps_per_s;
+}
+
+std::string duration_estimate(const Recipe& r, long steps, int worlds, bool bf16_declined) {
   double s = 0;
   if (r.staged()) {
     const long total = stages_steps(r);
@@ -351,7 +356,7 @@ std::string duration_estimate(const Recipe& r, long steps, int worlds) {
       s += static_cast<double>(steps) * static_cast<double>(st.steps) / static_cast<double>(total) / st.steps_per_s;
     s += 1.3 * worlds;
   } else {
-    s = static_cast<double>(steps) / r.steps_per_s + 1.3 * worlds;
+    s = static_cast<double>(steps) / recipe_rate(r, bf16_declined) + 1.3 * worlds;
   }
   if (s < 90) return "about " + std::to_string(static_cast<int>(std::lround(s))) + " s";
   return "about " + std::to_string(static_cast<int>(std::lround(s / 60))) + " min";

@@ -254,5 +254,25 @@ TEST(Recipes, EstimatesCountStepsAndWorlds) {
   EXPECT_EQ(duration_estimate(default_recipe(), 420000, 0), "about 22 min");
 }
 
+TEST(Recipes, ABfloat16RecipeIsEstimatedAtItsThirtyTwoBitRateWhereTheCpuDeclinesIt) {
+  // The default asks for bfloat16: 315 steps/s with it, imitation-fast's 260 without (the
+  // learner then runs imitation-fast's 32-bit update).
+  const Recipe& r = default_recipe();
+  ASSERT_GT(r.steps_per_s_32bit, 0);
+  EXPECT_EQ(recipe_rate(r, false), 315);
+  EXPECT_EQ(recipe_rate(r, true), find_recipe("imitation-fast").steps_per_s);
+  EXPECT_EQ(duration_estimate(r, 420000, 0, true), "about 27 min");
+  // A recipe that asks for no bfloat16 keeps its rate either way.
+  const Recipe& fast = find_recipe("imitation-fast");
+  EXPECT_EQ(fast.steps_per_s_32bit, 0);
+  EXPECT_EQ(recipe_rate(fast, true), fast.steps_per_s);
+  // Every recipe with a 32-bit rate asks for bfloat16, and every one asking for it has one.
+  for (const Recipe& each : recipes()) {
+    bool asks = false;
+    for (const auto& g : each.groups) asks = asks || (!g.empty() && g.front() == "--bf16-update");
+    EXPECT_EQ(asks, each.steps_per_s_32bit > 0) << each.name;
+  }
+}
+
 }  // namespace
 }  // namespace follow::orchestrator

@@ -45,6 +45,10 @@ struct Recipe {
   /// user's or the recipe's), then falls linearly to 0 at its last step (--lr-decay, set from
   /// the budget, so that a longer or shorter run decays over its own end). 0: constant.
   double lr_decay_from = 0;
+  /// Where its flags ask for the update in bfloat16 (--bf16-update): its rate on a CPU that
+  /// cannot give it, where the learner updates in 32 bits (a2c::bf16_unavailable()). 0: the
+  /// recipe asks for no bfloat16.
+  double steps_per_s_32bit = 0;
   bool staged() const { return !stages.empty(); }
 };
 
@@ -69,9 +73,14 @@ using FlagArity = std::function<int(const std::string& name)>;
 std::vector<std::string> expand_recipe(const std::vector<std::string>& args, const FlagArity& arity,
                                        std::string& recipe);
 
-/// "about 25 min" for `steps` at the recipe's rate, plus `worlds` generated at about 1.3 s each
-/// (by each stage of a staged recipe, its steps shared out as its stages' are).
-std::string duration_estimate(const Recipe& r, long steps, int worlds);
+/// The rate a single-stage recipe trains at here: its steps_per_s, or its 32-bit rate where it
+/// asks for bfloat16 and this process cannot have it (`bf16_declined`: a2c::bf16_unavailable()
+/// said why).
+double recipe_rate(const Recipe& r, bool bf16_declined);
+
+/// "about 25 min" for `steps` at the recipe's rate (recipe_rate), plus `worlds` generated at
+/// about 1.3 s each (by each stage of a staged recipe, its steps shared out as its stages' are).
+std::string duration_estimate(const Recipe& r, long steps, int worlds, bool bf16_declined = false);
 
 /// One stage of a staged recipe as it will run.
 struct StagePlan {
