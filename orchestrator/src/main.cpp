@@ -379,8 +379,8 @@ int main(int argc, char** argv) {
                                    std::to_string(train_worlds) + ": choose a new --out");
         std::fprintf(stderr, "orchestrator: %zu train worlds of %s already in %s\n", files.size(), family.name.c_str(), worlds_dir.c_str());
       } else {
-        std::fprintf(stderr, "orchestrator: writing %d worlds of %s's train split (from seed %llu, any seed without a feasible draw skipped) to %s, each checked with the oracle (about 0.5 s a world here; seconds in all from the world cache)\n",
-                     train_worlds, family.name.c_str(), static_cast<unsigned long long>(split.first), worlds_dir.c_str());
+        std::fprintf(stderr, "orchestrator: writing %d worlds of %s's train split (from seed %llu, any seed without a feasible draw skipped) to %s, each checked with the oracle (about %.1f s a world here; seconds in all from the world cache)\n",
+                     train_worlds, family.name.c_str(), static_cast<unsigned long long>(split.first), worlds_dir.c_str(), o::kSecondsPerWorld);
         files = o::generate_split_cached(family, "train", split.first, train_worlds, worlds_dir.string(),
                                          o::world_cache_dir(), false, true);
       }

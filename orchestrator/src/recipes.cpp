@@ -354,9 +354,9 @@ std::string duration_estimate(const Recipe& r, long steps, int worlds, bool bf16
     const long total = stages_steps(r);
     for (const auto& st : r.stages)  // the later stages reuse the first one's worlds
       s += static_cast<double>(steps) * static_cast<double>(st.steps) / static_cast<double>(total) / st.steps_per_s;
-    s += 1.3 * worlds;
+    s += kSecondsPerWorld * worlds;
   } else {
-    s = static_cast<double>(steps) / recipe_rate(r, bf16_declined) + 1.3 * worlds;
+    s = static_cast<double>(steps) / recipe_rate(r, bf16_declined) + kSecondsPerWorld * worlds;
   }
   if (s < 90) return "about " + std::to_string(static_cast<int>(std::lround(s))) + " s";
   return "about " + std::to_string(static_cast<int>(std::lround(s / 60))) + " min";

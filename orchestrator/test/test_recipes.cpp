@@ -239,15 +239,15 @@ TEST(Recipes, ABadRecipeIsNamedWithTheKnownOnes) {
 TEST(Recipes, EstimatesCountStepsAndWorlds) {
   const Recipe& r = find_recipe("paper");  // 210 steps/s
   EXPECT_EQ(duration_estimate(r, 300000, 0), "about 24 min");
-  EXPECT_EQ(duration_estimate(r, 300000, 200), "about 28 min");
+  EXPECT_EQ(duration_estimate(r, 300000, 200), "about 25 min");  // 1,429 s and 100 s of worlds
   EXPECT_EQ(duration_estimate(r, 2100, 0), "about 10 s");
   // A staged recipe: each stage's share at its own rate, the worlds made once.
   const Recipe& staged = find_recipe("imitation-a2c-unnormalised");  // 700,000 at 140 and 120,000 at 170 steps/s
-  EXPECT_EQ(duration_estimate(staged, 820000, 200), "about 99 min");
-  // 700,000 at 140, 200,000 at 125 and 120,000 at 170 steps/s: 5,000 + 1,600 + 706 s, and 260 s of worlds.
-  EXPECT_EQ(duration_estimate(find_recipe("imitation-a2c"), 1020000, 200), "about 126 min");
-  // IM-FN3's: 700,000 steps at 260 steps/s, 2,692 s, and 260 s of worlds.
-  EXPECT_EQ(duration_estimate(find_recipe("imitation-frame-norm"), 700000, 200), "about 49 min");
+  EXPECT_EQ(duration_estimate(staged, 820000, 200), "about 97 min");
+  // 700,000 at 140, 200,000 at 125 and 120,000 at 170 steps/s: 5,000 + 1,600 + 706 s, and 100 s of worlds.
+  EXPECT_EQ(duration_estimate(find_recipe("imitation-a2c"), 1020000, 200), "about 123 min");
+  // IM-FN3's: 700,000 steps at 260 steps/s, 2,692 s, and 100 s of worlds.
+  EXPECT_EQ(duration_estimate(find_recipe("imitation-frame-norm"), 700000, 200), "about 47 min");
   // IMF-420's: 420,000 steps at 260 steps/s, 1,615 s, and none for worlds the cache holds.
   EXPECT_EQ(duration_estimate(find_recipe("imitation-fast"), 420000, 0), "about 27 min");
   // The default: the same steps at 315 steps/s, 1,333 s.

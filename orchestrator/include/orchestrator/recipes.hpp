@@ -78,8 +78,12 @@ std::vector<std::string> expand_recipe(const std::vector<std::string>& args, con
 /// said why).
 double recipe_rate(const Recipe& r, bool bf16_declined);
 
+/// About how long one world of the train split takes to generate and check here (200 in 79.5 s,
+/// 2026-12).
+constexpr double kSecondsPerWorld = 0.5;
+
 /// "about 25 min" for `steps` at the recipe's rate (recipe_rate), plus `worlds` generated at
-/// about 1.3 s each (by each stage of a staged recipe, its steps shared out as its stages' are).
+/// kSecondsPerWorld each (by each stage of a staged recipe, its steps shared out as its stages' are).
 std::string duration_estimate(const Recipe& r, long steps, int worlds, bool bf16_declined = false);
 
 /// One stage of a staged recipe as it will run.
