@@ -121,6 +121,11 @@ long stages_steps(const Recipe& r) {
   return total;
 }
 
+// imitation-frame-norm's rate, measured with the recipe as one command, seed 1, alone on the
+// machine: 700,060 steps in 2,691 s. imitation-fast and imitation-fast-bf16's 32-bit fallback
+// make the same computation a step.
+constexpr double kFrameNormImitationRate = 260;
+
 // imitation-fast's flags (IMF-420's), which imitation-fast-bf16 extends: the imitation on
 // standardised frames at Adam 1e-3 for 420,000 steps.
 std::vector<std::vector<std::string>> imitation_fast() {
@@ -142,7 +147,7 @@ const std::vector<Recipe>& recipes() {
        "rooms-v1's train split, a world drawn each episode, 8 environments",
        "imitation",
        setting(with({{"--train-worlds", "200"}, {"--frame-norm"}}, kImitation), "--steps", "700000"),
-       260,  // the recipe as one command, seed 1, alone on the machine: 700,060 steps in 2,691 s
+       kFrameNormImitationRate,
        700000,
        {}},
       {"imitation-fast",
@@ -154,7 +159,7 @@ const std::vector<Recipe>& recipes() {
        "8 environments",
        "imitation",
        imitation_fast(),
-       260,  // imitation-frame-norm's computation, a step for a step (IMF-420's seed 2, alone: 274 steps/s)
+       kFrameNormImitationRate,  // imitation-frame-norm's computation, a step for a step (IMF-420's seed 2, alone: 274 steps/s)
        420000,
        {},
        0.5},
@@ -171,7 +176,7 @@ const std::vector<Recipe>& recipes() {
        420000,
        {},
        0.5,
-       260},  // where the CPU has no bfloat16: imitation-fast's computation, as its rate
+       kFrameNormImitationRate},  // where the CPU has no bfloat16: imitation-fast's computation
       {"imitation-a2c",
        "imitation of the safe teacher (DAgger), then A2C from Eq. 1 with a normalised critic, frames standardised "
        "from step 700,000",
