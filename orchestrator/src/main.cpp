@@ -342,13 +342,7 @@ int main(int argc, char** argv) {
       const int to_make = o::train_worlds_cached(family_name, train_worlds) ? 0 : train_worlds;
       // A recipe asking for bfloat16 trains at its 32-bit rate where the learner will decline it.
       const std::string bf16_why = r.steps_per_s_32bit > 0 ? follow::a2c::bf16_unavailable() : "";
-      std::fprintf(stderr,
-                   "orchestrator: recipe %s, %s: %s\norchestrator: %s\norchestrator: %s on a 2-core machine like "
-                   "ours (%.0f steps/s measured%s%s)%s\n",
-                   r.name.c_str(), r.method.c_str(), r.summary.c_str(), expanded_command.c_str(),
-                   o::duration_estimate(r, budget, to_make, !bf16_why.empty()).c_str(),
-                   o::recipe_rate(r, !bf16_why.empty()), bf16_why.empty() ? "" : ", the update in 32 bits: ",
-                   bf16_why.c_str(), steps > 0 ? "" : ", while its episodes stay as short as an untrained policy's");
+      std::fputs(o::recipe_start_message(r, expanded_command, budget, to_make, steps > 0, bf16_why).c_str(), stderr);
     }
     if (envs == 0) envs = training ? 8 : 1;
     std::vector<sc::Scenario> suite;

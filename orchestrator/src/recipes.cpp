@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cstdlib>
 #include <cmath>
 #include <set>
@@ -365,6 +366,17 @@ std::string duration_estimate(const Recipe& r, long steps, int worlds, bool bf16
   }
   if (s < 90) return "about " + std::to_string(static_cast<int>(std::lround(s))) + " s";
   return "about " + std::to_string(static_cast<int>(std::lround(s / 60))) + " min";
+}
+
+std::string recipe_start_message(const Recipe& r, const std::string& command, long steps, int worlds, bool steps_given,
+                                 const std::string& bf16_why) {
+  const bool declined = !bf16_why.empty();
+  char rate[32];
+  std::snprintf(rate, sizeof rate, "%.0f", recipe_rate(r, declined));
+  return "orchestrator: recipe " + r.name + ", " + r.method + ": " + r.summary + "\norchestrator: " + command +
+         "\norchestrator: " + duration_estimate(r, steps, worlds, declined) + " on a 2-core machine like ours (" + rate +
+         " steps/s measured" + (declined ? ", the update in 32 bits: " + bf16_why : std::string()) + ")" +
+         (steps_given ? "" : ", while its episodes stay as short as an untrained policy's") + "\n";
 }
 
 }  // namespace follow::orchestrator

@@ -266,6 +266,18 @@ TEST(Recipes, ABfloat16RecipeIsEstimatedAtItsThirtyTwoBitRateWhereTheCpuDeclines
   const Recipe& fast = find_recipe("imitation-fast");
   EXPECT_EQ(fast.steps_per_s_32bit, 0);
   EXPECT_EQ(recipe_rate(fast, true), fast.steps_per_s);
+  // What train says before it starts: the rate it estimates at, and why.
+  const std::string declined = recipe_start_message(r, "orchestrator train", 420000, 0, false, "no avx512_bf16");
+  EXPECT_NE(declined.find("about 27 min on a 2-core machine like ours (260 steps/s measured, the update in 32 bits: "
+                          "no avx512_bf16), while its episodes"),
+            std::string::npos)
+      << declined;
+  const std::string kept = recipe_start_message(r, "orchestrator train", 420000, 0, true, "");
+  EXPECT_NE(kept.find("\norchestrator: orchestrator train\norchestrator: about 22 min on a 2-core machine like ours "
+                      "(315 steps/s measured)\n"),
+            std::string::npos)
+      << kept;
+  EXPECT_EQ(kept.rfind("orchestrator: recipe " + r.name + ", " + r.method + ": " + r.summary + "\n", 0), 0u) << kept;
   // Every recipe with a 32-bit rate asks for bfloat16, and every one asking for it has one.
   for (const Recipe& each : recipes()) {
     bool asks = false;

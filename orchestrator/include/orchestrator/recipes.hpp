@@ -86,6 +86,15 @@ constexpr double kSecondsPerWorld = 0.5;
 /// kSecondsPerWorld each (by each stage of a staged recipe, its steps shared out as its stages' are).
 std::string duration_estimate(const Recipe& r, long steps, int worlds, bool bf16_declined = false);
 
+/// What `orchestrator train` says before a single-stage recipe starts, one line each: the
+/// recipe and what it is, the command it expands to (`command`), and how long `steps` and
+/// `worlds` take here (`steps_given`: the user set --steps; otherwise the budget is the
+/// recipe's, in episodes as short as an untrained policy's). `bf16_why` is why this process
+/// declines bfloat16 (a2c::bf16_unavailable()), "" where it does not: the estimate is then at
+/// the recipe's 32-bit rate, and says why.
+std::string recipe_start_message(const Recipe& r, const std::string& command, long steps, int worlds, bool steps_given,
+                                 const std::string& bf16_why);
+
 /// One stage of a staged recipe as it will run.
 struct StagePlan {
   std::string name;
