@@ -2,6 +2,7 @@
 // resumption, the teacher and auxiliary labels, mixes of scenarios, a killed learner.
 #include "orchestrator_fixture.hpp"
 
+#include <fstream>
 #include <map>
 
 #include "a2c_agent/config.hpp"
@@ -96,20 +97,41 @@ TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {
   std::istringstream log(slurp(run / "agent" / "train_log.csv"));
   std::string line;
   std::getline(log, line);
-  ASSERT_EQ(line.substr(line.rfind(",aux_loss")), ",aux_loss,teacher_loss,teacher_agreement");
+  ASSERT_EQ(line.substr(line.rfind(",aux_loss")),
+            ",aux_loss,teacher_loss,teacher_agreement,near_share,near_agreement,unseen_share,unseen_agreement");
   int rows = 0;
   while (std::getline(log, line)) {
+    // An agreement over no step (none near the person, or none out of sight) is left empty.
     std::vector<double> v;
-    std::istringstream cells(line);
-    for (std::string c; std::getline(cells, c, ',');) v.push_back(std::stod(c));
-    ASSERT_EQ(v.size(), 13u) << line;
+    std::istringstream cells(line + ",");
+    for (std::string c; std::getline(cells, c, ',');) v.push_back(c.empty() ? 0.5 : std::stod(c));
+    ASSERT_EQ(v.size(), 17u) << line;
     EXPECT_GT(v[10], 0.0) << "aux_loss: " << line;
     EXPECT_GT(v[11], 0.0) << "teacher_loss: " << line;
-    EXPECT_GE(v[12], 0.0) << line;
-    EXPECT_LE(v[12], 1.0) << line;
+    for (int k : {12, 13, 14, 15, 16}) {
+      EXPECT_GE(v[k], 0.0) << k << ": " << line;
+      EXPECT_LE(v[k], 1.0) << k << ": " << line;
+    }
     ++rows;
   }
   EXPECT_GE(rows, 2);
+}
+
+// A folder whose training log has an older version's columns is not written into: the
+// learner stops at start naming the file, which keeps every row it had.
+TEST_F(Training, ALogOfAnOlderVersionsColumnsIsRefusedAndKept) {
+  const auto run = dir_ / "train";
+  fs::create_directories(run / "agent");
+  const std::string old =
+      "update,env_steps,episodes,policy_loss,value_loss,entropy,mean_return,grad_norm,steps_per_s,"
+      "mean_episode_reward,aux_loss,teacher_loss,teacher_agreement\n1,20,0,0.1,0.2,1.09,0.5,3,100,0,0,0,0\n";
+  std::ofstream(run / "agent" / "train_log.csv") << old;
+  auto t = start({"train", "--recipe", "paper", "--episodes", "2", "--envs", "1", "--rollout", "5", "--out", run.string()});
+  const auto st = t.wait_for(120s);
+  ASSERT_TRUE(st) << "did not finish";
+  const std::string log = slurp(run / "logs" / "policy.log");
+  EXPECT_NE(log.find("train_log.csv: its columns are an older version's"), std::string::npos) << log;
+  EXPECT_EQ(slurp(run / "agent" / "train_log.csv"), old);
 }
 
 // --teacher-drive 1: the teacher takes every step of training, so the learner's episodes

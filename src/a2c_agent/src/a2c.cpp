@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "a2c_agent/returns.hpp"
+#include "follow_episode/params.hpp"
 #include "follow_episode/random.hpp"
 
 namespace follow::a2c {
@@ -114,9 +115,10 @@ class CpuAutocast {
   at::ScalarType was_dtype_ = at::kBFloat16;
 };
 
-// Mean of `x` over the steps where `known` is 1; 0 where none is.
+// Mean of `x` over the steps where `known` is 1 (weighted by it, where it holds weights); 0
+// where none is.
 torch::Tensor masked_mean(const torch::Tensor& x, const torch::Tensor& known) {
-  return (x * known).sum() / known.sum().clamp_min(1.0);
+  return (x * known).sum() / known.sum().clamp_min(1e-6);  // `known` may hold weights below 1
 }
 
 torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path) {
@@ -179,6 +181,19 @@ std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double
   const double heading = person_yaw - robot_yaw;
   return {scaled(c * dx + s * dy), scaled(-s * dx + c * dy), static_cast<float>(std::cos(heading)),
           static_cast<float>(std::sin(heading))};
+}
+
+torch::Tensor person_within(const torch::Tensor& aux_targets, double distance) {
+  const torch::Tensor xy = aux_targets.slice(1, 0, 2) * 4.0;  // aux_target's scale undone
+  return (xy.pow(2).sum(-1) < distance * distance).to(torch::kFloat32);
+}
+
+torch::Tensor person_unseen(const torch::Tensor& aux_targets) {
+  const episode::TerminationParams judge;
+  const torch::Tensor x = aux_targets.select(1, 0) * 4.0, y = aux_targets.select(1, 1) * 4.0;
+  const torch::Tensor outside = torch::atan2(y, x).abs() > judge.camera_hfov / 2;
+  const torch::Tensor far = (x.pow(2) + y.pow(2)) > judge.lost_distance * judge.lost_distance;
+  return torch::logical_or(outside, far).to(torch::kFloat32);
 }
 
 Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, std::int64_t width)
@@ -287,19 +302,20 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   optimizer_.zero_grad();
   const torch::Tensor known = r.aux_known.reshape({T * N});
   const torch::Tensor teacher = r.teacher_actions.reshape({T * N});
+  const torch::Tensor labels = r.aux_targets.reshape({T * N, kAuxTargets});
+  const torch::Tensor near = person_within(labels, config_.teacher_near_distance) * known;
   torch::Tensor total = l.total, aux_loss, imitation;
   const float w_teacher = teacher_weight(config_, env_steps);
   if (config_.teacher_coef > 0.0f) {  // measured to the end of a decay, learnt while its weight lasts
-    imitation = teacher_loss(all_logits, teacher, known);
+    imitation = teacher_loss(all_logits, teacher,
+                             config_.teacher_near_weight == 1.0f ? known
+                                                                 : known + (config_.teacher_near_weight - 1.0f) * near);
     if (w_teacher > 0.0f) total = total + w_teacher * imitation;
   }
   if (aux_) {
     // Squared error summed over the targets, averaged over the steps that have a label.
     aux_optimizer_->zero_grad();
-    const torch::Tensor err = (aux_->forward(torch::stack(hidden).reshape({T * N, -1})) -
-                               r.aux_targets.reshape({T * N, kAuxTargets}))
-                                  .pow(2)
-                                  .sum(-1);
+    const torch::Tensor err = (aux_->forward(torch::stack(hidden).reshape({T * N, -1})) - labels).pow(2).sum(-1);
     aux_loss = masked_mean(err, known);
     total = total + config_.aux_coef * aux_loss;
   }
@@ -345,7 +361,16 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
     torch::NoGradGuard no_grad;
     s.teacher_loss = imitation.item<double>();
     s.teacher_weight = w_teacher;
-    s.teacher_agreement = masked_mean((all_logits.argmax(-1) == teacher).to(torch::kFloat32), known).item<double>();
+    const torch::Tensor agree = (all_logits.argmax(-1) == teacher).to(torch::kFloat32);
+    s.teacher_agreement = masked_mean(agree, known).item<double>();
+    const double labelled = known.sum().item<double>();
+    auto over = [&](const torch::Tensor& where, double& share, double& agreement) {
+      const double n = where.sum().item<double>();
+      share = labelled > 0 ? n / labelled : 0.0;
+      agreement = n > 0 ? (agree * where).sum().item<double>() / n : std::nan("");
+    };
+    over(near, s.near_share, s.near_agreement);
+    over(person_unseen(labels) * known, s.unseen_share, s.unseen_agreement);
   }
   s.policy_loss = l.policy.item<double>();
   s.value_loss = l.value.item<double>();

@@ -17,6 +17,7 @@
 // episode's own, seeded from the RESET's seed and the episode's index: an episode draws
 // the same numbers whichever environment runs it and whatever runs beside it.
 #include <chrono>
+#include <cmath>
 #include <functional>
 #include <cstdio>
 #include <cstring>
@@ -28,6 +29,9 @@
 #include <memory>
 #include <numeric>
 #include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
 
 #include "agent_node.hpp"
 #include "update_worker.hpp"
@@ -67,6 +71,14 @@ struct EnvSlot {
   std::mt19937_64 actions;  // the running episode's draws of sampled actions...
   std::mt19937_64 drive;    // ...and of the teacher taking over
 };
+
+// A share for train_log.csv: empty where there is none (NaN).
+std::string cell(double v) {
+  if (std::isnan(v)) return "";
+  std::ostringstream out;  // as the other cells are written
+  out << v;
+  return out.str();
+}
 
 // An evaluating environment's group waits this long for a straggler before the others go on alone.
 constexpr auto kBatchWait = std::chrono::milliseconds(20);
@@ -136,10 +148,22 @@ class Agent {
       const auto& c = net_->config();
       for (auto& r : rollouts_) r = std::make_unique<a2c::Rollout>(options_.training.a2c.rollout, n, c.height, c.width);
       fs::create_directories(options_.out);
-      log_.open(fs::path(options_.out) / "train_log.csv", std::ios::app);
-      if (log_.tellp() == 0)
-        log_ << "update,env_steps,episodes,policy_loss,value_loss,entropy,mean_return,grad_norm,steps_per_s,"
-                "mean_episode_reward,aux_loss,teacher_loss,teacher_agreement\n";
+      const fs::path log_file = fs::path(options_.out) / "train_log.csv";
+      const std::string header =
+          "update,env_steps,episodes,policy_loss,value_loss,entropy,mean_return,grad_norm,steps_per_s,"
+          "mean_episode_reward,aux_loss,teacher_loss,teacher_agreement,near_share,near_agreement,unseen_share,"
+          "unseen_agreement";
+      if (fs::exists(log_file) && fs::file_size(log_file) > 0) {
+        // Rows go on where a restarted run left off, in the columns its header names.
+        std::ifstream in(log_file);
+        std::string first;
+        std::getline(in, first);
+        if (first != header)
+          throw std::runtime_error(log_file.string() +
+                                   ": its columns are an older version's; move it aside to go on in this folder");
+      }
+      log_.open(log_file, std::ios::app);
+      if (log_.tellp() == 0) log_ << header << "\n";
       lstm_ = net_->initial_state(n);
     }
     std::fprintf(stderr, "a2c_agent: %s, %zu environment(s), %s; %s\n", options_.mode.c_str(), envs_.size(),
@@ -428,7 +452,8 @@ class Agent {
          << st.value_loss << "," << st.entropy << "," << st.mean_return << "," << st.grad_norm << ","
          << (secs > 0 ? static_cast<double>(state_.env_steps - steps_at_start_) / secs : 0.0) << ","
          << mean_recent().value_or(0.0) << "," << st.aux_loss << "," << st.teacher_loss << ","
-         << st.teacher_agreement << "\n";
+         << st.teacher_agreement << "," << st.near_share << "," << cell(st.near_agreement) << ","
+         << st.unseen_share << "," << cell(st.unseen_agreement) << "\n";
     if (state_.updates % 20 == 0) log_.flush();
   }
 

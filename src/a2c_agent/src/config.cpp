@@ -72,6 +72,14 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
   add_step_range(app, "--teacher-decay", c.teacher_decay_start, c.teacher_decay_end,
                  "learning only: START END, environment steps over which the teacher's weight falls linearly to 0 "
                  "(default: constant)");
+  app.add_option("--teacher-near-weight", c.teacher_near_weight,
+                 "learning only: the teacher's cross-entropy counts this many times over at the steps where the person "
+                 "is within --teacher-near-distance of the robot (1: every step alike)")
+      ->capture_default_str();
+  app.add_option("--teacher-near-distance", c.teacher_near_distance,
+                 "learning only: m; where --teacher-near-weight applies, and where the log's near-person agreement is "
+                 "measured")
+      ->capture_default_str();
   app.add_option("--pg-coef", c.pg_coef,
                  "weight of the policy-gradient term (1: the paper's; 0 with a teacher: the actor learns by imitation "
                  "alone)")
@@ -122,6 +130,8 @@ std::string check_training_options(const TrainingOptions& o) {
         outside("--collision-penalty", c.collision_penalty, 0.0, 1e6),
         outside("--critic-warmup", static_cast<double>(c.critic_warmup), 0.0, 1e6),
         outside("--aux-coef", c.aux_coef, 0.0, 100.0), outside("--teacher-coef", c.teacher_coef, 0.0, 100.0),
+        outside("--teacher-near-weight", c.teacher_near_weight, 0.0, 100.0, true),
+        outside("--teacher-near-distance", c.teacher_near_distance, 0.0, 6.0, true),
         outside("--pg-coef", c.pg_coef, 0.0, 100.0), outside("--teacher-drive", c.teacher_drive, 0.0, 1.0),
         outside("--teacher-clearance", o.teacher_clearance, 0.0, 5.0),
         outside("--checkpoint-every", o.checkpoint_every, 1.0, 1e6)})
@@ -137,6 +147,7 @@ std::string check_training_options(const TrainingOptions& o) {
              ": END must be past START";
     if (!teacher) return "--teacher-decay needs a teacher (--teacher-coef > 0)";
   }
+  if (c.teacher_near_weight != 1.0f && !teacher) return "--teacher-near-weight needs a teacher (--teacher-coef > 0)";
   if (c.teacher_drive > 0.0 && !teacher) return "--teacher-drive needs a teacher (--teacher-coef > 0)";
   if (c.pg_coef == 0.0f && !teacher) return "--pg-coef 0 needs a teacher (--teacher-coef > 0)";
   if (!o.teacher_worlds.empty() && !teacher) return "--safe-teacher (a2c_agent --teacher-world) needs a teacher (--teacher-coef > 0)";
@@ -161,6 +172,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["aux_coef"] = c.aux_coef;
   j["teacher_coef"] = c.teacher_coef;
   j["teacher_decay"] = {c.teacher_decay_start, c.teacher_decay_end};
+  j["teacher_near"] = {c.teacher_near_weight, c.teacher_near_distance};
   j["pg_coef"] = c.pg_coef;
   j["teacher_drive"] = {c.teacher_drive, c.teacher_drive_end};
   j["value_norm"] = c.value_norm;
@@ -234,6 +246,14 @@ TrainingOptions read_training_options(const std::string& file) {
   c.teacher_decay_end = decay[1];
   c.teacher_drive = drive[0];
   c.teacher_drive_end = static_cast<std::uint64_t>(drive[1]);
+  seen.insert("teacher_near");  // absent in the files of runs before it existed: every step alike
+  if (j.contains("teacher_near")) {
+    std::vector<double> near;
+    take("teacher_near", near);
+    if (near.size() != 2) throw std::runtime_error(file + ": teacher_near holds two numbers (weight, distance)");
+    c.teacher_near_weight = static_cast<float>(near[0]);
+    c.teacher_near_distance = near[1];
+  }
   take("pg_coef", c.pg_coef);
   for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm},
                            {"advantage_norm", &c.advantage_norm},

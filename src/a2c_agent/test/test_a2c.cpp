@@ -296,6 +296,21 @@ TEST_F(A2C, TheAuxiliaryTargetIsThePersonInTheRobotFrame) {
   EXPECT_NEAR(aux_target(0.0, 0.0, 0.0, -20.0, 0.0, 0.0)[0], -1.5f, 1e-6);
 }
 
+TEST_F(A2C, ThePersonNearAndOutOfSightAreReadFromTheLabels) {
+  // 1 m ahead; 3 m ahead; 1.5 m at 40 degrees to the left (outside the 58-degree view);
+  // 5.5 m ahead (beyond the 5 m the judge sees); 1 m behind.
+  std::vector<std::array<float, kAuxTargets>> at = {
+      aux_target(0, 0, 0, 1.0, 0.0, 0), aux_target(0, 0, 0, 3.0, 0.0, 0),
+      aux_target(0, 0, 0, 1.5 * std::cos(0.698), 1.5 * std::sin(0.698), 0), aux_target(0, 0, 0, 5.5, 0.0, 0),
+      aux_target(0, 0, 0, -1.0, 0.0, 0)};
+  torch::Tensor labels = torch::zeros({5, kAuxTargets});
+  for (int i = 0; i < 5; ++i)
+    for (int k = 0; k < kAuxTargets; ++k) labels[i][k] = at[i][k];
+  EXPECT_TRUE(torch::equal(person_within(labels, 2.0), torch::tensor({1.0f, 0.0f, 1.0f, 0.0f, 1.0f})));
+  EXPECT_TRUE(torch::equal(person_within(labels, 3.5), torch::tensor({1.0f, 1.0f, 1.0f, 0.0f, 1.0f})));
+  EXPECT_TRUE(torch::equal(person_unseen(labels), torch::tensor({0.0f, 0.0f, 1.0f, 1.0f, 1.0f})));
+}
+
 // A rollout whose auxiliary labels depend on the frames (their mean brightness), with
 // environment 1's steps unlabelled and holding labels that would blow the loss up.
 Rollout labelled_rollout(const NetConfig& c, std::int64_t T, std::int64_t N) {
@@ -427,6 +442,11 @@ TEST_F(A2C, TheTeacherLossIsTheCrossEntropyOverLabelledStepsOnly) {
   EXPECT_NEAR(teacher_loss(logits, teacher, torch::ones({3})).item<double>(), (l5 - l3 + 2 * l5) / 3, 1e-5);
   EXPECT_NEAR(teacher_loss(logits, teacher, torch::tensor({1.0f, 0.0f, 0.0f})).item<double>(), l5 - l3, 1e-5);
   EXPECT_EQ(teacher_loss(logits, teacher, torch::zeros({3})).item<double>(), 0.0);
+  // Weights in place of 0 and 1: a weighted mean, whatever their scale.
+  EXPECT_NEAR(teacher_loss(logits, teacher, torch::tensor({3.0f, 1.0f, 0.0f})).item<double>(), (3 * (l5 - l3) + l5) / 4,
+              1e-5);
+  EXPECT_NEAR(teacher_loss(logits, teacher, torch::tensor({0.3f, 0.1f, 0.0f})).item<double>(), (3 * (l5 - l3) + l5) / 4,
+              1e-5);
 }
 
 TEST_F(A2C, ALearnerWithATeacherComesToActAsTheTeacherOnTheFramesItSees) {
@@ -465,6 +485,45 @@ TEST_F(A2C, ALearnerWithATeacherComesToActAsTheTeacherOnTheFramesItSees) {
   A2CConfig none;
   Learner plain(A2CNet(tiny()), none);
   EXPECT_EQ(plain.update(r, bootstrap).teacher_loss, 0.0);
+}
+
+TEST_F(A2C, TheTeachersStepsNearThePersonCountAsManyTimesAsTheirWeight) {
+  // Environment 0's person is 1 m ahead, environment 2's 3 m ahead (environment 1 unlabelled).
+  Rollout r = labelled_rollout(tiny(), 6, 3);
+  r.aux_targets.zero_();
+  r.aux_targets.select(1, 0).select(1, 0).fill_(0.25f);
+  r.aux_targets.select(1, 2).select(1, 0).fill_(0.75f);
+  r.teacher_actions.select(1, 0).fill_(1);
+  r.teacher_actions.select(1, 2).fill_(2);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  auto first_update = [&](float weight, const Rollout& rollout, std::vector<torch::Tensor>* after) {
+    A2CConfig c;
+    c.teacher_coef = 1.0f;
+    c.teacher_near_weight = weight;
+    torch::manual_seed(8);
+    Learner learner(A2CNet(tiny()), c);
+    const UpdateStats st = learner.update(rollout, bootstrap);
+    if (after)
+      for (const auto& p : learner.net()->parameters()) after->push_back(p.detach().clone());
+    return st;
+  };
+  std::vector<torch::Tensor> plain, weighed;
+  const UpdateStats one = first_update(1.0f, r, &plain), four = first_update(4.0f, r, &weighed);
+  EXPECT_NEAR(one.near_share, 0.5, 1e-9);
+  EXPECT_NEAR(one.unseen_share, 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(one.unseen_agreement)) << "no step out of sight: no agreement over them";
+  EXPECT_GE(one.near_agreement, 0.0);
+  EXPECT_LE(one.near_agreement, 1.0);
+  EXPECT_NE(one.teacher_loss, four.teacher_loss);
+  bool moved = false;
+  for (std::size_t i = 0; i < plain.size(); ++i) moved = moved || !torch::equal(plain[i], weighed[i]);
+  EXPECT_TRUE(moved) << "the weight changed no gradient";
+  // Where every labelled step is near, the weighted mean is the plain one.
+  Rollout all_near = r;
+  all_near.aux_targets = r.aux_targets.clone();
+  all_near.aux_targets.select(1, 2).select(1, 0).fill_(0.25f);
+  EXPECT_NEAR(first_update(4.0f, all_near, nullptr).teacher_loss, first_update(1.0f, all_near, nullptr).teacher_loss,
+              1e-6);
 }
 
 TEST_F(A2C, ADecayedTeacherWeighsLessAndThenNothing) {

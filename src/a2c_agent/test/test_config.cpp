@@ -40,7 +40,7 @@ TEST(TrainingOptions, TheDefaultsAreThePapersAndPassTheChecks) {
 TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   TrainingOptions o = parse({"--lr", "1e-07", "--lr-decay", "2000", "8000", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
-                             "20000", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
+                             "20000", "--teacher-near-weight", "3", "--teacher-near-distance", "1.5", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
                              "--advantage-norm", "--frame-norm"});
   o.teacher_worlds = {"a.world", "b.world"};
   o.seed = 42;
@@ -58,6 +58,8 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_EQ(r.a2c.teacher_decay_end, 5000u);
   EXPECT_DOUBLE_EQ(r.a2c.teacher_drive, 0.5);
   EXPECT_EQ(r.a2c.teacher_drive_end, 20000u);
+  EXPECT_FLOAT_EQ(r.a2c.teacher_near_weight, 3.0f);
+  EXPECT_DOUBLE_EQ(r.a2c.teacher_near_distance, 1.5);
   EXPECT_FLOAT_EQ(r.a2c.pg_coef, 0.0f);
   EXPECT_EQ(r.checkpoint_every, 7);
   EXPECT_FALSE(r.synchronous);
@@ -93,6 +95,13 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_FALSE(read_training_options(file).a2c.value_norm);
   EXPECT_FALSE(read_training_options(file).a2c.advantage_norm);
   EXPECT_FALSE(read_training_options(file).frame_norm);
+  // Nor did it weigh the teacher's steps near the person.
+  const auto near = old.find("  \"teacher_near\"");
+  ASSERT_NE(near, std::string::npos);
+  old.erase(near, old.find("],\n", near) + 3 - near);
+  std::ofstream(file) << old;
+  EXPECT_FLOAT_EQ(read_training_options(file).a2c.teacher_near_weight, 1.0f);
+  EXPECT_DOUBLE_EQ(read_training_options(file).a2c.teacher_near_distance, 2.0);
   fs::remove(file);
 }
 
@@ -105,6 +114,10 @@ TEST(TrainingOptions, EachRuleNamesItsFlag) {
   EXPECT_EQ(why({"--lr-decay", "500", "500"}), "--lr-decay 500 500: END must be past START");
   EXPECT_EQ(why({"--teacher-decay", "100", "500"}), "--teacher-decay needs a teacher (--teacher-coef > 0)");
   EXPECT_EQ(why({"--pg-coef", "0"}), "--pg-coef 0 needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(why({"--teacher-near-weight", "3"}), "--teacher-near-weight needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-near-weight", "0"}), "--teacher-near-weight 0: must be > 0 and <= 100");
+  EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-near-distance", "7"}),
+            "--teacher-near-distance 7: must be > 0 and <= 6");
   EXPECT_EQ(why({"--teacher-drive", "0.5", "100"}), "--teacher-drive needs a teacher (--teacher-coef > 0)");
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-drive", "1.5", "100"}), "--teacher-drive 1.5: must be in [0, 1]");
   EXPECT_THROW(parse({"--teacher-drive", "0.5", "0"}), CLI::ValidationError);

@@ -38,6 +38,13 @@ constexpr std::int64_t kAuxTargets = 4;
 std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double robot_yaw, double person_x,
                                           double person_y, double person_yaw);
 
+/// From aux_target labels [M, kAuxTargets]: 1 where the person is within `distance` m of
+/// the robot (distance <= 6, where the labels are clipped), else 0; [M] float.
+torch::Tensor person_within(const torch::Tensor& aux_targets, double distance);
+/// ...1 where the person is out of the camera's sight as the judge counts a step lost
+/// (outside its horizontal field of view, or farther than its lost distance), else 0.
+torch::Tensor person_unseen(const torch::Tensor& aux_targets);
+
 struct Losses {
   torch::Tensor policy;   ///< -mean(A * log pi(a|s)), A detached
   torch::Tensor value;    ///< mean((R - V)^2)
@@ -75,11 +82,16 @@ struct UpdateStats {
   double teacher_loss = 0;       ///< cross-entropy to the teacher's actions (0 without)
   double teacher_weight = 0;     ///< its weight in this update (teacher_weight())
   double teacher_agreement = 0;  ///< share of labelled steps where the policy's arg max is the teacher's
+  /// The labelled steps with the person within teacher_near_distance (person_within), and
+  /// out of sight (person_unseen): each one's share of the labelled steps, and the
+  /// agreement over it (NaN where it has none).
+  double near_share = 0, near_agreement = 0, unseen_share = 0, unseen_agreement = 0;
   double learning_rate = 0;      ///< the rate of this update's step (learning_rate_at())
 };
 
 /// The teacher's cross-entropy, mean over the steps with `known` = 1, from logits [M, A],
-/// teacher actions [M] (int64) and known [M] (float); 0 where nothing is labelled.
+/// teacher actions [M] (int64) and known [M] (float); 0 where nothing is labelled. With
+/// `known` holding weights (>= 0) rather than 0 and 1, the mean is weighted by them.
 torch::Tensor teacher_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions,
                            const torch::Tensor& known);
 

@@ -55,6 +55,14 @@ struct A2CConfig {
   /// collision penalty) alone refine what the obstacle-blind teacher cannot teach.
   std::uint64_t teacher_decay_start = 0;
   std::uint64_t teacher_decay_end = 0;
+  /// Learning only: the teacher's cross-entropy at the steps where the person is within
+  /// teacher_near_distance m of the robot (ground truth) counts this many times a step
+  /// farther away, the loss staying a weighted mean. Those steps are where the person may
+  /// walk back into a robot that goes on forward. 1 (the default): every step alike.
+  float teacher_near_weight = 1.0f;
+  /// ...and that distance, m; also where the log's near-person agreement is measured. The
+  /// default is the distance the oracle follows at, the reward's d.
+  double teacher_near_distance = 2.0;
   /// Weight of the policy-gradient term. The paper's: 1. At 0, with a teacher, the actor
   /// learns by imitation alone (DAgger on the learner's own rollouts); the critic still
   /// learns Eq. 1's values and the entropy bonus still applies.
