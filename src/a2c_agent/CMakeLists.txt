@@ -25,12 +25,12 @@ follow_add_library(a2c_config
 # The network, the A2C update and the policy/checkpoint files: the only sources that
 # include torch headers, besides the node.
 follow_add_library(a2c_core
-  SOURCES src/model.cpp src/a2c.cpp
+  SOURCES src/model.cpp src/a2c.cpp src/labels.cpp
   PUBLIC_DEPS a2c_returns a2c_config a2c_bf16 torch
   PRIVATE_DEPS follow_episode::follow_episode)
 
 follow_add_executable(a2c_agent
-  SOURCES src/main.cpp src/agent_node.cpp src/update_worker.cpp
+  SOURCES src/main.cpp src/agent_node.cpp src/update_worker.cpp src/train_log.cpp
   DEPS a2c_core a2c_allocator follow_node::follow_node follow_policies::follow_policies CLI11::CLI11)
 
 follow_add_executable(a2c_bench

@@ -10,7 +10,6 @@
 #include <stdexcept>
 
 #include "a2c_agent/returns.hpp"
-#include "follow_episode/params.hpp"
 #include "follow_episode/random.hpp"
 
 namespace follow::a2c {
@@ -171,29 +170,6 @@ Losses a2c_losses(const torch::Tensor& logits, const torch::Tensor& values, cons
 torch::Tensor teacher_loss(const torch::Tensor& logits, const torch::Tensor& teacher_actions,
                            const torch::Tensor& known) {
   return masked_mean(-torch::log_softmax(logits, -1).gather(1, teacher_actions.unsqueeze(1)).squeeze(1), known);
-}
-
-std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double robot_yaw, double person_x,
-                                          double person_y, double person_yaw) {
-  const double dx = person_x - robot_x, dy = person_y - robot_y;
-  const double c = std::cos(robot_yaw), s = std::sin(robot_yaw);
-  auto scaled = [](double v) { return static_cast<float>(std::clamp(v, -6.0, 6.0) / 4.0); };
-  const double heading = person_yaw - robot_yaw;
-  return {scaled(c * dx + s * dy), scaled(-s * dx + c * dy), static_cast<float>(std::cos(heading)),
-          static_cast<float>(std::sin(heading))};
-}
-
-torch::Tensor person_within(const torch::Tensor& aux_targets, double distance) {
-  const torch::Tensor xy = aux_targets.slice(1, 0, 2) * 4.0;  // aux_target's scale undone
-  return (xy.pow(2).sum(-1) < distance * distance).to(torch::kFloat32);
-}
-
-torch::Tensor person_unseen(const torch::Tensor& aux_targets) {
-  const episode::TerminationParams judge;
-  const torch::Tensor x = aux_targets.select(1, 0) * 4.0, y = aux_targets.select(1, 1) * 4.0;
-  const torch::Tensor outside = torch::atan2(y, x).abs() > judge.camera_hfov / 2;
-  const torch::Tensor far = (x.pow(2) + y.pow(2)) > judge.lost_distance * judge.lost_distance;
-  return torch::logical_or(outside, far).to(torch::kFloat32);
 }
 
 Rollout::Rollout(std::int64_t steps_, std::int64_t envs_, std::int64_t height, std::int64_t width)

@@ -17,7 +17,6 @@
 // episode's own, seeded from the RESET's seed and the episode's index: an episode draws
 // the same numbers whichever environment runs it and whatever runs beside it.
 #include <chrono>
-#include <cmath>
 #include <functional>
 #include <cstdio>
 #include <cstring>
@@ -29,11 +28,9 @@
 #include <memory>
 #include <numeric>
 #include <optional>
-#include <sstream>
-#include <stdexcept>
-#include <string>
 
 #include "agent_node.hpp"
+#include "train_log.hpp"
 #include "update_worker.hpp"
 
 #include "a2c_agent/a2c.hpp"
@@ -71,14 +68,6 @@ struct EnvSlot {
   std::mt19937_64 actions;  // the running episode's draws of sampled actions...
   std::mt19937_64 drive;    // ...and of the teacher taking over
 };
-
-// A share for train_log.csv: empty where there is none (NaN).
-std::string cell(double v) {
-  if (std::isnan(v)) return "";
-  std::ostringstream out;  // as the other cells are written
-  out << v;
-  return out.str();
-}
 
 // An evaluating environment's group waits this long for a straggler before the others go on alone.
 constexpr auto kBatchWait = std::chrono::milliseconds(20);
@@ -148,22 +137,7 @@ class Agent {
       const auto& c = net_->config();
       for (auto& r : rollouts_) r = std::make_unique<a2c::Rollout>(options_.training.a2c.rollout, n, c.height, c.width);
       fs::create_directories(options_.out);
-      const fs::path log_file = fs::path(options_.out) / "train_log.csv";
-      const std::string header =
-          "update,env_steps,episodes,policy_loss,value_loss,entropy,mean_return,grad_norm,steps_per_s,"
-          "mean_episode_reward,aux_loss,teacher_loss,teacher_agreement,near_share,near_agreement,unseen_share,"
-          "unseen_agreement";
-      if (fs::exists(log_file) && fs::file_size(log_file) > 0) {
-        // Rows go on where a restarted run left off, in the columns its header names.
-        std::ifstream in(log_file);
-        std::string first;
-        std::getline(in, first);
-        if (first != header)
-          throw std::runtime_error(log_file.string() +
-                                   ": its columns are an older version's; move it aside to go on in this folder");
-      }
-      log_.open(log_file, std::ios::app);
-      if (log_.tellp() == 0) log_ << header << "\n";
+      log_ = a2c::open_train_log(fs::path(options_.out) / "train_log.csv");
       lstm_ = net_->initial_state(n);
     }
     std::fprintf(stderr, "a2c_agent: %s, %zu environment(s), %s; %s\n", options_.mode.c_str(), envs_.size(),
@@ -448,12 +422,9 @@ class Agent {
     updating_ += result.took;
     ++state_.updates;
     const double secs = std::chrono::duration<double>(Clock::now() - t0_).count();
-    log_ << state_.updates << "," << state_.env_steps << "," << state_.episodes << "," << st.policy_loss << ","
-         << st.value_loss << "," << st.entropy << "," << st.mean_return << "," << st.grad_norm << ","
-         << (secs > 0 ? static_cast<double>(state_.env_steps - steps_at_start_) / secs : 0.0) << ","
-         << mean_recent().value_or(0.0) << "," << st.aux_loss << "," << st.teacher_loss << ","
-         << st.teacher_agreement << "," << st.near_share << "," << cell(st.near_agreement) << ","
-         << st.unseen_share << "," << cell(st.unseen_agreement) << "\n";
+    a2c::write_train_log_row(log_, state_, st,
+                             secs > 0 ? static_cast<double>(state_.env_steps - steps_at_start_) / secs : 0.0,
+                             mean_recent().value_or(0.0));
     if (state_.updates % 20 == 0) log_.flush();
   }
 
