@@ -131,6 +131,7 @@ std::string check_training_options(const TrainingOptions& o) {
         outside("--critic-warmup", static_cast<double>(c.critic_warmup), 0.0, 1e6),
         outside("--aux-coef", c.aux_coef, 0.0, 100.0), outside("--teacher-coef", c.teacher_coef, 0.0, 100.0),
         outside("--teacher-near-weight", c.teacher_near_weight, 0.0, 100.0, true),
+        // 6 m: where the learner's labels clip the person's position (labels.cpp, kClipMetres).
         outside("--teacher-near-distance", c.teacher_near_distance, 0.0, 6.0, true),
         outside("--pg-coef", c.pg_coef, 0.0, 100.0), outside("--teacher-drive", c.teacher_drive, 0.0, 1.0),
         outside("--teacher-clearance", o.teacher_clearance, 0.0, 5.0),

@@ -12,6 +12,7 @@ namespace follow::a2c {
 namespace {
 
 // aux_target's positions: metres clipped to +-kClipMetres, then divided by kMetresPerUnit.
+// --teacher-near-distance is bounded by kClipMetres in config.cpp (no torch there to read it).
 constexpr double kClipMetres = 6.0;
 constexpr double kMetresPerUnit = 4.0;
 
