@@ -38,7 +38,7 @@ follow_add_executable(deploy_bench
 
 follow_add_gtest(test_image_input SOURCES test/test_image_input.cpp DEPS deploy_core)
 follow_add_gtest(test_safety SOURCES test/test_safety.cpp DEPS deploy_core)
-follow_add_gtest(test_policy_runner SOURCES test/test_policy_runner.cpp DEPS deploy_policy TIMEOUT 120
+follow_add_gtest(test_policy_runner SOURCES test/test_policy_runner.cpp DEPS deploy_policy a2c_agent::a2c_core TIMEOUT 120
   DEFINITIONS FOLLOW_SHIPPED_POLICY="${a2c_agent_DIR}/../policy/follow_a2c.pt")
 
 follow_export_package(DEPENDENCIES follow_episode)

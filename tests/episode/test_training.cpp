@@ -86,6 +86,36 @@ TEST_F(Training, ARunLeavesCheckpointsAPolicyThatEvalLoadsAndResumes) {
       << slurp(dir_ / "eval2" / "config.json");
 }
 
+// --prev-action: a network whose LSTM also takes the action before each frame trains (the
+// teacher driving some steps, so some actions fed are the teacher's), evaluates from its
+// policy file, and its checkpoint refuses to resume into a network without the input.
+TEST_F(Training, ANetworkThatTakesThePreviousActionTrainsEvaluatesAndKeepsItsInputs) {
+  const auto run = dir_ / "train", again = dir_ / "resumed", eval = dir_ / "eval";
+  auto t = start({"train", "--recipe", "paper", "--prev-action", "--episodes", "4", "--envs", "2", "--rollout", "5",
+                  "--teacher-coef", "1", "--teacher-drive", "0.5", "1000000", "--checkpoint-every", "2", "--out",
+                  run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  EXPECT_NE(slurp(run / "logs" / "policy.log").find("the previous action into the LSTM"), std::string::npos)
+      << slurp(run / "logs" / "policy.log");
+  EXPECT_TRUE(follow::a2c::read_training_options((run / "agent_config.json").string()).prev_action);
+  EXPECT_GE(counter(run / "agent" / "latest.json", "updates"), 1u);
+  EXPECT_EQ(slurp(run / "agent" / "train_log.csv").find("nan"), std::string::npos);
+  auto e = start({"eval", "test_base_square", "--policy", (run / "agent" / "policy.pt").string(), "--episodes", "1",
+                  "--out", eval.string()});
+  const auto se = e.wait_for(120s);
+  ASSERT_TRUE(se && se->ok()) << (se ? se->describe() : "did not finish") << slurp(eval / "logs" / "policy.log");
+  EXPECT_NE(slurp(eval / "logs" / "policy.log").find("the previous action into the LSTM"), std::string::npos);
+  EXPECT_EQ(follow::reward::read_episode_csv((eval / "episodes.csv").string()).episodes.size(), 1u);
+  auto r = start({"train", "--episodes", "2", "--envs", "1", "--rollout", "5", "--resume",
+                  (run / "agent" / "latest.pt").string(), "--out", again.string()});
+  const auto sr = r.wait_for(120s);
+  ASSERT_TRUE(sr) << "did not finish";
+  EXPECT_FALSE(sr->ok());
+  const std::string log = slurp(again / "logs" / "policy.log");
+  EXPECT_NE(log.find("latest.pt: the checkpoint's network takes the previous action"), std::string::npos) << log;
+}
+
 // The auxiliary and teacher losses learn from the ground truth the learner reads beside
 // the frames: with no labels paired with the frames their losses would be 0.
 TEST_F(Training, TheTeacherAndAuxiliaryLossesGetTheirLabelsFromTheSimulator) {

@@ -16,10 +16,13 @@ namespace follow::a2c {
 
 namespace {
 // Format 1: the paper's input, frames in [0, 1]. Format 2 adds "frame_norm" (each frame
-// standardised); files without it stay format 1, so every file an older build wrote still
-// reads and an older build refuses a format 2 file rather than feeding it other inputs.
+// standardised); format 3 adds "prev_action" (the LSTM takes the previous action) and
+// always holds "frame_norm". A file is written at the lowest format that says what it
+// holds, so every file an older build wrote still reads, and an older build refuses a file
+// it would feed other inputs.
 constexpr std::int64_t kPolicyFormat = 1;
 constexpr std::int64_t kFrameNormFormat = 2;
+constexpr std::int64_t kPrevActionFormat = 3;
 // value_norm: how far the returns' statistics move toward each update's (about the last 50
 // updates count), and the least variance they keep (rewards scaled by 0.1 give returns of
 // tens).
@@ -127,24 +130,29 @@ torch::Tensor read_tensor(torch::serialize::InputArchive& archive, const std::st
 }
 
 void write_net_header(torch::serialize::OutputArchive& archive, const NetConfig& c) {
-  archive.write("follow_policy_format", torch::tensor(c.frame_norm ? kFrameNormFormat : kPolicyFormat));
+  const std::int64_t format = c.prev_action ? kPrevActionFormat : c.frame_norm ? kFrameNormFormat : kPolicyFormat;
+  archive.write("follow_policy_format", torch::tensor(format));
   archive.write("net_config", config_tensor(c));
-  if (c.frame_norm) archive.write("frame_norm", torch::tensor(std::int64_t{1}));
+  if (format >= kFrameNormFormat) archive.write("frame_norm", torch::tensor(std::int64_t{c.frame_norm ? 1 : 0}));
+  if (format >= kPrevActionFormat) archive.write("prev_action", torch::tensor(std::int64_t{1}));
+}
+
+bool read_switch(torch::serialize::InputArchive& archive, const std::string& key, const std::string& path) {
+  const torch::Tensor n = read_tensor(archive, key, path);
+  if (n.numel() != 1 || n.scalar_type() != torch::kInt64 || (n.item<std::int64_t>() != 0 && n.item<std::int64_t>() != 1))
+    fail(path, key + " is not 0 or 1");
+  return n.item<std::int64_t>() == 1;
 }
 
 NetConfig read_net_header(torch::serialize::InputArchive& archive, const std::string& path) {
   const torch::Tensor format = read_tensor(archive, "follow_policy_format", path);
   const std::int64_t f = format.numel() == 1 ? format.item<std::int64_t>() : -1;
-  if (f != kPolicyFormat && f != kFrameNormFormat)
-    fail(path, "policy format " + std::to_string(f) + ", this build reads " + std::to_string(kPolicyFormat) + " and " +
-                   std::to_string(kFrameNormFormat));
+  if (f < kPolicyFormat || f > kPrevActionFormat)
+    fail(path, "policy format " + std::to_string(f) + ", this build reads " + std::to_string(kPolicyFormat) + " to " +
+                   std::to_string(kPrevActionFormat));
   NetConfig c = config_from(read_tensor(archive, "net_config", path), path);
-  if (f == kFrameNormFormat) {
-    const torch::Tensor n = read_tensor(archive, "frame_norm", path);
-    if (n.numel() != 1 || n.scalar_type() != torch::kInt64 || (n.item<std::int64_t>() != 0 && n.item<std::int64_t>() != 1))
-      fail(path, "frame_norm is not 0 or 1");
-    c.frame_norm = n.item<std::int64_t>() == 1;
-  }
+  if (f >= kFrameNormFormat) c.frame_norm = read_switch(archive, "frame_norm", path);
+  if (f >= kPrevActionFormat) c.prev_action = read_switch(archive, "prev_action", path);
   return c;
 }
 
@@ -241,7 +249,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
     for (std::int64_t t = 0; t < T; ++t) {
       state = mask_state(state, r.starts[t]);
       StepOutput out = net_->recur(features[t], state);
-      state = {out.state.h.to(torch::kFloat32), out.state.c.to(torch::kFloat32)};
+      state = net_->took({out.state.h.to(torch::kFloat32), out.state.c.to(torch::kFloat32)}, r.actions[t]);
       logits.push_back(out.logits.to(torch::kFloat32));
       values.push_back(out.value.to(torch::kFloat32));
       hidden.push_back(state.h);
@@ -254,7 +262,7 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   std::vector<float> own_bootstrap;
   if (bootstrap.empty()) {
     torch::NoGradGuard no_grad;
-    const LstmState after = mask_state({state.h.detach(), state.c.detach()}, r.last_starts);
+    const LstmState after = mask_state({state.h.detach(), state.c.detach(), state.action}, r.last_starts);
     const torch::Tensor v = net_->step(frames_to_input(r.last_frames, c), after).value.contiguous();
     own_bootstrap.assign(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
     for (float& b : own_bootstrap) b = static_cast<float>(mean + sd * b);
@@ -443,6 +451,10 @@ TrainingState load_checkpoint(Learner& learner, const std::string& path) {
   if (c.height != mine.height || c.width != mine.width || c.hidden != mine.hidden || c.actions != mine.actions ||
       c.conv_channels != mine.conv_channels || c.conv_layers != mine.conv_layers)
     fail(path, "the checkpoint's network differs from the one being trained");
+  if (c.prev_action != mine.prev_action)
+    fail(path, std::string("the checkpoint's network ") + (c.prev_action ? "takes" : "does not take") +
+                   " the previous action and the one being trained " + (mine.prev_action ? "does" : "does not") +
+                   " (--prev-action)");
   torch::serialize::InputArchive weights, optim;
   if (!archive.try_read("net", weights) || !archive.try_read("optimizer", optim))
     fail(path, "not a training checkpoint (no optimizer state; a policy file?)");

@@ -111,6 +111,7 @@ class Agent {
     } else {
       a2c::NetConfig net_config;
       net_config.frame_norm = options_.training.frame_norm;
+      net_config.prev_action = options_.training.prev_action;
       learner_ = std::make_unique<a2c::Learner>(a2c::A2CNet(net_config), options_.training.a2c);
       if (!learner_->bf16_declined().empty())
         std::fprintf(stderr, "a2c_agent: --bf16-update: %s; the update runs in 32 bits\n",
@@ -261,19 +262,24 @@ class Agent {
   // One forward pass for environments `idx` from their state `s`; their state moves on.
   a2c::StepOutput forward(const std::vector<std::int64_t>& idx, const torch::Tensor& obs, const a2c::LstmState& s) {
     a2c::StepOutput out = net_->step(obs, s);
-    const torch::Tensor index = torch::tensor(idx, torch::kInt64);
-    lstm_.h.index_copy_(0, index, out.state.h);
-    lstm_.c.index_copy_(0, index, out.state.c);
+    a2c::copy_state(lstm_, torch::tensor(idx, torch::kInt64), out.state);
     ++forward_passes_;
     return out;
   }
 
   a2c::LstmState state_of(const std::vector<std::int64_t>& idx, const torch::Tensor& starts) {
     const torch::Tensor index = torch::tensor(idx, torch::kInt64);
-    return a2c::mask_state({lstm_.h.index_select(0, index), lstm_.c.index_select(0, index)}, starts);
+    return a2c::mask_state(a2c::select_state(lstm_, index), starts);
   }
 
-  void send(EnvSlot& e, int a) {
+  // Environment k takes action a (and its network's state keeps it, where it takes the last).
+  void send(std::size_t k, int a) {
+    EnvSlot& e = envs_[k];
+    if (lstm_.action.defined()) {
+      auto row = lstm_.action[static_cast<std::int64_t>(k)];
+      row.zero_();
+      row[a] = 1.0f;
+    }
     e.start = false;
     e.ready.reset();
     e.awaiting = true;
@@ -308,7 +314,8 @@ class Agent {
       const a2c::StepOutput out = forward(idx, a2c::frames_to_input(frames, net_->config()), state_of(idx, starts));
       for (std::size_t j = 0; j < idx.size(); ++j) {
         EnvSlot& e = envs_[static_cast<std::size_t>(idx[j])];
-        send(e, a2c::choose_action(out.logits[static_cast<std::int64_t>(j)], !options_.sample, e.actions));
+        send(static_cast<std::size_t>(idx[j]),
+             a2c::choose_action(out.logits[static_cast<std::int64_t>(j)], !options_.sample, e.actions));
       }
     }
   }
@@ -322,7 +329,9 @@ class Agent {
     auto [frames, starts] = gather(idx);
     const a2c::LstmState s = state_of(idx, starts);
     if (row_ == rollout().steps) end_rollout(frames, starts);
-    if (row_ == 0) rollout().initial = {s.h.detach().clone(), s.c.detach().clone()};
+    if (row_ == 0)
+      rollout().initial = {s.h.detach().clone(), s.c.detach().clone(),
+                           s.action.defined() ? s.action.clone() : torch::Tensor()};
     a2c::StepOutput out;
     {
       torch::NoGradGuard no_grad;
@@ -345,7 +354,7 @@ class Agent {
       r.own.data_ptr<float>()[i] = driven ? 0.0f : 1.0f;
       r.actions[row_][j] = a;
       e.transition = static_cast<std::size_t>(i);
-      send(e, a);
+      send(static_cast<std::size_t>(j), a);
     }
     ++row_;
   }

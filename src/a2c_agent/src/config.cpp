@@ -108,6 +108,10 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
                "learning only: the network standardises each frame (mean 0, deviation 1) rather than scaling it to "
                "[0, 1], so brightness and contrast do not change its input (default: off, the paper's; the policy "
                "file records it)");
+  app.add_flag("--prev-action", o.prev_action,
+               "learning only: the network's LSTM also takes the action taken before each frame (one-hot, zeros at an "
+               "episode's start), so it knows how it has just moved where the frame cannot tell (default: off, the "
+               "paper's; the policy file records it)");
   app.add_option("--teacher-clearance", o.teacher_clearance,
                  "m from the robot's centre a teacher that keeps clear keeps from walls and obstacles")
       ->capture_default_str();
@@ -180,6 +184,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["advantage_norm"] = c.advantage_norm;
   j["bf16_update"] = c.bf16_update;
   j["frame_norm"] = o.frame_norm;
+  j["prev_action"] = o.prev_action;
   j["teacher_clearance"] = o.teacher_clearance;
   j["teacher_worlds"] = o.teacher_worlds;
   if (!o.teacher_pool.empty()) j["teacher_pool"] = o.teacher_pool;
@@ -259,7 +264,8 @@ TrainingOptions read_training_options(const std::string& file) {
   for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm},
                            {"advantage_norm", &c.advantage_norm},
                            {"bf16_update", &c.bf16_update},
-                           {"frame_norm", &o.frame_norm}}) {
+                           {"frame_norm", &o.frame_norm},
+                           {"prev_action", &o.prev_action}}) {
     seen.insert(key);  // absent in the files of runs before they existed: off
     if (j.contains(key)) take(key, *flag);
   }

@@ -799,6 +799,124 @@ TEST_F(A2C, PolicyAndCheckpointFilesRecordTheFrameNormalisation) {
   EXPECT_TRUE(load_checkpoint(plain, ckpt).frame_norm);
 }
 
+TEST_F(A2C, ThePreviousActionGoesIntoTheLstmAndStartsAtZero) {
+  NetConfig c = tiny();
+  c.prev_action = true;
+  torch::manual_seed(8);
+  A2CNet net(c);
+  A2CNet plain(tiny());
+  // 2 convolutions of 4 channels over 16x16: 4x4x4 = 64 features, and the 3 actions beside them.
+  EXPECT_EQ(net->named_parameters()["lstm.weight_ih"].size(1), 64 + 3);
+  EXPECT_DOUBLE_EQ(forward_flops(c) - forward_flops(tiny()), 2.0 * 3 * 4 * 8);
+  torch::NoGradGuard no_grad;
+  const LstmState zero = net->initial_state(2);
+  ASSERT_TRUE(zero.action.defined());
+  EXPECT_TRUE(torch::equal(zero.action, torch::zeros({2, 3})));
+  EXPECT_FALSE(plain->initial_state(2).action.defined());
+  const auto obs = torch::rand({2, 3, 16, 16});
+  const StepOutput first = net->step(obs, zero);
+  EXPECT_FALSE(first.state.action.defined()) << "the caller records the action it takes";
+  EXPECT_THROW(net->step(obs, first.state), c10::Error);
+  const LstmState left = net->took(first.state, torch::tensor({1, 1}, torch::kInt64));
+  const LstmState right = net->took(first.state, torch::tensor({2, 0}, torch::kInt64));
+  EXPECT_TRUE(torch::equal(right.action, torch::tensor({{0.0f, 0.0f, 1.0f}, {1.0f, 0.0f, 0.0f}})));
+  EXPECT_TRUE(torch::equal(left.h, first.state.h));
+  // The same frame after another action: other logits.
+  EXPECT_FALSE(torch::allclose(net->step(obs, left).logits, net->step(obs, right).logits));
+  // An episode's start forgets the action with the rest of the state.
+  const LstmState reset = mask_state(right, torch::tensor({true, false}));
+  EXPECT_TRUE(torch::equal(reset.action, torch::tensor({{0.0f, 0.0f, 0.0f}, {1.0f, 0.0f, 0.0f}})));
+  // Rows selected and copied back keep their actions.
+  LstmState all = net->initial_state(3);
+  copy_state(all, torch::tensor({2}, torch::kInt64), select_state(right, torch::tensor({0}, torch::kInt64)));
+  EXPECT_TRUE(torch::equal(all.action[2], torch::tensor({0.0f, 0.0f, 1.0f})));
+  EXPECT_TRUE(torch::equal(all.h[2], right.h[0]));
+  // A network without the input ignores what is taken.
+  EXPECT_FALSE(plain->took(plain->initial_state(2), torch::tensor({1, 2}, torch::kInt64)).action.defined());
+  EXPECT_NE(net->describe().find("previous action"), std::string::npos) << net->describe();
+}
+
+TEST_F(A2C, TheLearnerFeedsEachStepTheActionTakenBeforeIt) {
+  // The learner's own bootstrap, from its pass through the rollout, equals the one a caller
+  // gets by stepping the frames with each step's action taken in: the same update.
+  NetConfig c = tiny();
+  c.prev_action = true;
+  Rollout r = fixed_rollout(c, 5, 3);
+  r.initial.action = torch::one_hot(torch::tensor({0, 1, 2}, torch::kInt64), 3).to(torch::kFloat32);
+  r.dones[static_cast<std::size_t>(5 * 3 - 1)] = 0.0f;
+  r.starts[0].fill_(false);
+  r.starts[3][1] = true;
+  r.last_frames = torch::randint(0, 256, {3, c.height, c.width, 3}, torch::kInt64).to(torch::kUInt8);
+  auto learner_from = [&](std::uint64_t seed) {
+    torch::manual_seed(seed);
+    return Learner(A2CNet(c), A2CConfig{});
+  };
+  Learner explicit_one = learner_from(9), own = learner_from(9), wrong = learner_from(9);
+  auto bootstrap = [&](Learner& l, bool with_actions) {
+    torch::NoGradGuard no_grad;
+    auto& net = l.net();
+    LstmState s = r.initial;
+    for (std::int64_t t = 0; t < r.steps; ++t) {
+      s = net->step(frames_to_input(r.frames[t], net->config()), mask_state(s, r.starts[t])).state;
+      s = net->took(s, with_actions ? r.actions[t] : torch::zeros({3}, torch::kInt64));
+    }
+    const torch::Tensor v = net->step(frames_to_input(r.last_frames, net->config()), mask_state(s, r.last_starts)).value;
+    return std::vector<float>(v.data_ptr<float>(), v.data_ptr<float>() + v.numel());
+  };
+  const std::vector<float> right = bootstrap(explicit_one, true), other = bootstrap(wrong, false);
+  ASSERT_NE(right, other) << "the actions make a difference to the values";
+  const UpdateStats a = explicit_one.update(r, right), b = own.update(r, {});
+  EXPECT_NEAR(a.mean_return, b.mean_return, 1e-6);
+  const auto pa = explicit_one.net()->parameters(), pb = own.net()->parameters();
+  for (std::size_t i = 0; i < pa.size(); ++i) EXPECT_TRUE(torch::allclose(pa[i], pb[i], 1e-5, 1e-6)) << i;
+  // The update reaches the LSTM's weights of the action inputs.
+  torch::manual_seed(9);
+  A2CNet before(c);
+  const torch::Tensor was = before->named_parameters()["lstm.weight_ih"].slice(1, 64, 67);
+  const torch::Tensor now = own.net()->named_parameters()["lstm.weight_ih"].slice(1, 64, 67);
+  EXPECT_FALSE(torch::allclose(was, now));
+}
+
+TEST_F(A2C, PolicyAndCheckpointFilesRecordThePreviousActionInput) {
+  NetConfig c = tiny();
+  c.prev_action = true;
+  c.frame_norm = true;
+  torch::manual_seed(10);
+  A2CNet net(c);
+  const std::string path = (dir_ / "policy.pt").string();
+  save_policy(net, path);
+  A2CNet loaded = load_policy(path);
+  EXPECT_TRUE(loaded->config().prev_action);
+  EXPECT_TRUE(loaded->config().frame_norm);
+  {
+    torch::NoGradGuard no_grad;
+    const auto obs = torch::rand({1, 3, 16, 16});
+    const auto s = net->took(net->initial_state(1), torch::tensor({2}, torch::kInt64));
+    EXPECT_TRUE(torch::equal(net->step(obs, s).logits, loaded->step(obs, s).logits));
+  }
+  NetConfig unnormed = c;
+  unnormed.frame_norm = false;
+  A2CNet half(unnormed);
+  save_policy(half, path, true);
+  EXPECT_TRUE(load_policy(path)->config().prev_action);
+  EXPECT_FALSE(load_policy(path)->config().frame_norm);
+  // A checkpoint resumes only into a network that takes the same inputs.
+  const std::string ckpt = (dir_ / "latest.pt").string();
+  Learner plain(A2CNet(tiny()), A2CConfig{}), with(A2CNet(c), A2CConfig{});
+  save_checkpoint(plain, TrainingState{}, ckpt);
+  try {
+    load_checkpoint(with, ckpt);
+    FAIL() << "a checkpoint without the previous action resumed into a network with it";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(ckpt + ": ", 0), 0u) << what;
+    EXPECT_NE(what.find("--prev-action"), std::string::npos) << what;
+  }
+  save_checkpoint(with, TrainingState{}, ckpt);
+  EXPECT_THROW(load_checkpoint(plain, ckpt), std::runtime_error);
+  EXPECT_NO_THROW(load_checkpoint(with, ckpt));
+}
+
 TEST_F(A2C, BadPolicyFilesGetOneLineNamingTheFile) {
   const std::string text = (dir_ / "notes.txt").string();
   std::ofstream(text) << "not a policy\n";

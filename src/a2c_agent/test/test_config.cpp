@@ -41,7 +41,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   TrainingOptions o = parse({"--lr", "1e-07", "--lr-decay", "2000", "8000", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
                              "20000", "--teacher-near-weight", "3", "--teacher-near-distance", "1.5", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
-                             "--advantage-norm", "--frame-norm"});
+                             "--advantage-norm", "--frame-norm", "--prev-action"});
   o.teacher_worlds = {"a.world", "b.world"};
   o.seed = 42;
   ASSERT_EQ(check_training_options(o), "");
@@ -66,6 +66,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_TRUE(r.a2c.value_norm);
   EXPECT_TRUE(r.a2c.advantage_norm);
   EXPECT_TRUE(r.frame_norm);
+  EXPECT_TRUE(r.prev_action);
   EXPECT_EQ(r.seed, 42u);
   EXPECT_EQ(r.teacher_worlds, o.teacher_worlds);
   // No floor stays no floor; the paper's synchronous A2C is the default.
@@ -85,8 +86,8 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   old.erase(at, old.find('\n', at) - at + 1);
   std::ofstream(file) << old;
   EXPECT_TRUE(read_training_options(file).synchronous);
-  // Nor did it normalise values, advantages or frames.
-  for (const char* key : {"  \"value_norm\"", "  \"advantage_norm\"", "  \"frame_norm\""}) {
+  // Nor did it normalise values, advantages or frames, or feed the LSTM the last action.
+  for (const char* key : {"  \"value_norm\"", "  \"advantage_norm\"", "  \"frame_norm\"", "  \"prev_action\""}) {
     const auto k = old.find(key);
     ASSERT_NE(k, std::string::npos) << key;
     old.erase(k, old.find('\n', k) - k + 1);
@@ -95,6 +96,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_FALSE(read_training_options(file).a2c.value_norm);
   EXPECT_FALSE(read_training_options(file).a2c.advantage_norm);
   EXPECT_FALSE(read_training_options(file).frame_norm);
+  EXPECT_FALSE(read_training_options(file).prev_action);
   // Nor did it weigh the teacher's steps near the person.
   const auto near = old.find("  \"teacher_near\"");
   ASSERT_NE(near, std::string::npos);

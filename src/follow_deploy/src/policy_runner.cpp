@@ -41,11 +41,12 @@ int PolicyRunner::act(const episode::Frame& frame) {
   const auto pixels = torch::from_blob(const_cast<std::uint8_t*>(frame.rgb.data()),
                                        {1, height(), width(), 3}, torch::kUInt8);
   const a2c::StepOutput out = impl_->net->step(a2c::frames_to_input(pixels, impl_->net->config()), impl_->state);
-  impl_->state = out.state;
   const auto logits = out.logits[0].contiguous();
   const float* l = logits.data_ptr<float>();
   for (int i = 0; i < 3; ++i) logits_[static_cast<std::size_t>(i)] = l[i];
-  return static_cast<int>(logits.argmax().item<std::int64_t>());
+  const std::int64_t action = logits.argmax().item<std::int64_t>();
+  impl_->state = impl_->net->took(out.state, torch::tensor({action}, torch::kInt64));
+  return static_cast<int>(action);
 }
 
 }  // namespace follow::deploy

@@ -113,6 +113,9 @@ struct TrainingOptions {
   /// A new network standardises each frame (NetConfig::frame_norm); on --resume this
   /// run's setting wins over the checkpoint's.
   bool frame_norm = false;
+  /// A new network's LSTM takes the previous action (NetConfig::prev_action). A checkpoint
+  /// resumes only into a network that does as it did.
+  bool prev_action = false;
 };
 
 /// Binds every training flag (--lr ... --teacher-clearance, --checkpoint-every, --resume)

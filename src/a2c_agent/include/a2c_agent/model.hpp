@@ -21,11 +21,21 @@ struct NetConfig {
   /// rather than scaled to [0, 1]: a frame twice as bright, or with half the contrast,
   /// gives the same input. Off in the paper's network and in files before it existed.
   bool frame_norm = false;
+  /// The LSTM also takes the action taken before each frame, one-hot (zeros at an
+  /// episode's first frame), beside the frame's features: the network knows how it has
+  /// just moved when the frame alone cannot tell (the person out of view, a wall filling
+  /// it). Off in the paper's network and in files before it existed.
+  bool prev_action = false;
 };
 
 struct LstmState {
   torch::Tensor h;  ///< [N, hidden]
   torch::Tensor c;
+  /// [N, actions] float: the one-hot action taken since h and c were made (zeros before
+  /// an episode's first action), where the network takes it (NetConfig::prev_action);
+  /// undefined otherwise. recur() hands it back undefined: the caller sets it with
+  /// A2CNetImpl::took once the action is chosen.
+  torch::Tensor action{};  // {h, c} alone leaves it undefined
 };
 
 struct StepOutput {
@@ -44,6 +54,9 @@ class A2CNetImpl : public torch::nn::Module {
   /// The LSTM and both heads on encoded features.
   StepOutput recur(const torch::Tensor& features, const LstmState& state);
   LstmState initial_state(std::int64_t batch) const;
+  /// `state` with the actions ([N] int64) just taken recorded for the next step, where the
+  /// network takes them (config().prev_action); `state` itself otherwise.
+  LstmState took(const LstmState& state, const torch::Tensor& actions) const;
   /// The critic head's weight and bias (what a critic warm-up trains).
   std::vector<torch::Tensor> critic_parameters() { return critic_->parameters(); }
   const NetConfig& config() const { return config_; }
@@ -73,7 +86,13 @@ double first_conv_flops(const NetConfig& config);
 torch::Tensor frames_to_input(const torch::Tensor& frames, const NetConfig& config);
 inline constexpr float kFrameNormMinStd = 0.02f;
 
-/// Zeroes the LSTM state rows where `reset` ([N] bool) is true (an episode starts there).
+/// Zeroes the LSTM state rows (and the previous action's, where it has one) where `reset`
+/// ([N] bool) is true (an episode starts there).
 LstmState mask_state(const LstmState& s, const torch::Tensor& reset);
+
+/// The rows `index` ([K] int64) of `s`, its previous actions with them where it has them.
+LstmState select_state(const LstmState& s, const torch::Tensor& index);
+/// `rows` into `s`'s rows `index`, in place; the previous actions too where both have them.
+void copy_state(LstmState& s, const torch::Tensor& index, const LstmState& rows);
 
 }  // namespace follow::a2c

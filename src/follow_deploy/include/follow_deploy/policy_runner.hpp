@@ -21,7 +21,8 @@ class PolicyRunner {
   PolicyRunner& operator=(const PolicyRunner&) = delete;
 
   /// The action (0 forward, 1 left, 2 right) for `frame`, which must be the network's
-  /// width x height rgb8; the LSTM state moves on.
+  /// width x height rgb8; the LSTM state moves on (with this action, for a network that
+  /// takes the previous one: the action chosen, whatever a safety layer makes of it).
   int act(const episode::Frame& frame);
   /// The actor's logits of the last act().
   const std::array<float, 3>& logits() const { return logits_; }
