@@ -144,6 +144,21 @@ std::string suite_markdown(const std::vector<RunSummary>& rows, const std::strin
   return o.str();
 }
 
+void count_turns(TurnReversals& t, const std::string& actions, bool person_lost) {
+  auto reversed = [&](std::size_t i) {
+    return (actions[i - 1] == '1' && actions[i] == '2') || (actions[i - 1] == '2' && actions[i] == '1');
+  };
+  t.steps += static_cast<int>(actions.size());
+  for (std::size_t i = 1; i < actions.size(); ++i) t.reversals += reversed(i) ? 1 : 0;
+  if (!person_lost) return;
+  ++t.lost;
+  // The pairs of neighbours among the last kAlternatingWindow actions.
+  const std::size_t n = actions.size(), window = static_cast<std::size_t>(kAlternatingWindow);
+  int last = 0;
+  for (std::size_t i = n > window ? n - window + 1 : 1; i < n; ++i) last += reversed(i) ? 1 : 0;
+  if (last >= kAlternatingReversals) ++t.lost_alternating;
+}
+
 RunSummary pooled(const std::vector<RunSummary>& runs, const std::string& name) {
   RunSummary s;
   s.scenario = name;
@@ -157,6 +172,10 @@ RunSummary pooled(const std::vector<RunSummary>& runs, const std::string& name) 
     s.mean_length += r.mean_length * r.episodes;
     s.mean_distance_error += r.mean_distance_error * r.episodes;
     s.mean_in_view += r.mean_in_view * r.episodes;
+    s.turns.steps += r.turns.steps;
+    s.turns.reversals += r.turns.reversals;
+    s.turns.lost += r.turns.lost;
+    s.turns.lost_alternating += r.turns.lost_alternating;
   }
   return finished(s);
 }
@@ -251,6 +270,24 @@ std::string generalization_markdown(const std::vector<std::vector<LabelledRun>>&
       o << b;
     }
     o << "\n\n";
+    // How the policies turned, where their runs kept action logs.
+    std::ostringstream turns;
+    for (const auto& s : suites) {
+      std::vector<RunSummary> w;
+      for (const auto& r : s)
+        if (r.group == "worlds") w.push_back(r.summary);
+      const RunSummary p = pooled(w, "worlds");
+      if (p.turns.steps == 0) continue;
+      char b[192];
+      std::snprintf(b, sizeof b, " %s %.2f of steps, lost %d of %d times alternating;", p.policy.c_str(),
+                    static_cast<double>(p.turns.reversals) / p.turns.steps, p.turns.lost_alternating, p.turns.lost);
+      turns << b;
+    }
+    if (!turns.str().empty())
+      o << "Turns reversed (left after right or right after left), and the episodes that lost the person with the "
+           "policy alternating (at least "
+        << kAlternatingReversals << " reversals in its last " << kAlternatingWindow << " actions):" << turns.str()
+        << "\n\n";
     for (const char* key : {"room", "path", "turns", "timing", "obstacles", "light", "walls", "person_height", "room_size"}) {
       std::vector<std::string> values;
       std::set<std::string> seen;

@@ -123,10 +123,35 @@ void write_worst_sheet(const fs::path& dir, const std::vector<LabelledRun>& runs
 
 }  // namespace
 
+namespace {
+
+// The run's turns, from its action log, over the episodes of `episodes` (each its latest
+// attempt) that the log holds; none where it kept no log or the log cannot be read.
+TurnReversals read_turns(const fs::path& dir, const std::vector<reward::EpisodeMetrics>& episodes) {
+  TurnReversals t;
+  const fs::path log = dir / "actions.jsonl";
+  if (!fs::exists(log)) return t;
+  try {
+    const auto records = node::read_episode_log(log.string());
+    for (const auto& e : episodes) {
+      const auto it = records.find(e.id.episode);
+      if (it == records.end() || it->second.attempt != e.id.attempt) continue;
+      count_turns(t, it->second.actions, e.failed && e.cause == episode::Cause::kPersonLost);
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "orchestrator: %s (its turns left out of the report)\n", e.what());
+    return {};
+  }
+  return t;
+}
+
+}  // namespace
+
 RunSummary summarise_run(const fs::path& dir, const std::string& scenario, const std::string& policy, int retried) {
   const auto all = read_episodes(dir);
   const auto episodes = latest_attempts(all);
-  const auto summary = summarise(scenario, policy, episodes, retried);
+  auto summary = summarise(scenario, policy, episodes, retried);
+  summary.turns = read_turns(dir, episodes);
   std::ofstream(dir / "summary.json") << to_json(summary) << "\n";
   const std::string report = to_markdown(summary, "Run directory: " + dir.string() + ".");
   std::ofstream(dir / "report.md") << report;
@@ -142,8 +167,10 @@ RunSummary summarise_run(const fs::path& dir, const std::string& scenario, const
 
 RunSummary read_summary(const fs::path& dir) {
   const RunConfig c = read_config(dir);
-  return summarise(c.scenario, c.policy, latest_attempts(read_episodes(dir)),
-                   count_retries((dir / "run_log.jsonl").string()));
+  const auto episodes = latest_attempts(read_episodes(dir));
+  RunSummary s = summarise(c.scenario, c.policy, episodes, count_retries((dir / "run_log.jsonl").string()));
+  s.turns = read_turns(dir, episodes);
+  return s;
 }
 
 RunSummary summarise_dir(const fs::path& dir) {

@@ -88,5 +88,45 @@ TEST(Generalization, BreaksWorldsDownByLabelAndSetsPoliciesSideBySide) {
   EXPECT_EQ(worst.front()->summary.scenario, "w1");
 }
 
+TEST(Generalization, CountsTurnsReversedAndTheLostEpisodesThatEndAlternating) {
+  TurnReversals t;
+  count_turns(t, "0012", false);  // one reversal: right after left
+  EXPECT_EQ(t.steps, 4);
+  EXPECT_EQ(t.reversals, 1);
+  EXPECT_EQ(t.lost, 0);
+  // Lost, its last 8 actions 0 1 2 1 2 1 2 0: 5 of their 7 neighbours reverse the turn.
+  count_turns(t, "0000000001212120", true);
+  EXPECT_EQ(t.steps, 4 + 16);
+  EXPECT_EQ(t.reversals, 1 + 5);
+  EXPECT_EQ(t.lost, 1);
+  EXPECT_EQ(t.lost_alternating, 1);
+  // Lost turning one way: not alternating; the alternation before its last 8 does not count.
+  count_turns(t, "1212121211111111", true);
+  EXPECT_EQ(t.reversals, 1 + 5 + 8);
+  EXPECT_EQ(t.lost, 2);
+  EXPECT_EQ(t.lost_alternating, 1);
+  // Four reversals in the last 8 are not enough; a short episode counts what it has.
+  count_turns(t, "00012121", true);
+  count_turns(t, "212121", true);
+  EXPECT_EQ(t.steps, 50);
+  EXPECT_EQ(t.reversals, 23);
+  EXPECT_EQ(t.lost, 4);
+  EXPECT_EQ(t.lost_alternating, 2);
+  RunSummary a = run("a", "x", 4, 1, 0), b = run("b", "x", 4, 1, 0);
+  a.turns = t;
+  b.turns = {10, 2, 1, 1};
+  const TurnReversals p = pooled({a, b}, "both").turns;
+  EXPECT_EQ(p.steps, t.steps + 10);
+  EXPECT_EQ(p.reversals, t.reversals + 2);
+  EXPECT_EQ(p.lost_alternating, 3);
+  std::vector<LabelledRun> suite{{a, "worlds", "", {{"family", "rooms-v1"}, {"split", "validation"}}},
+                                 {b, "worlds", "", {{"family", "rooms-v1"}, {"split", "validation"}}}};
+  const std::string md = generalization_markdown({suite}, "note");
+  EXPECT_NE(md.find("x 0.42 of steps, lost 3 of 5 times alternating"), std::string::npos) << md;
+  // Runs that kept no action log say nothing of turns.
+  suite[0].summary.turns = suite[1].summary.turns = {};
+  EXPECT_EQ(generalization_markdown({suite}, "note").find("Turns reversed"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace follow::orchestrator

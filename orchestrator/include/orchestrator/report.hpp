@@ -16,6 +16,22 @@ struct Interval {
 };
 Interval wilson_interval(int successes, int trials, double z = 1.959964);
 
+/// How the policy turned, from its actions (actions.jsonl): the steps whose turn reverses
+/// the one before (left after right, right after left), and the episodes where the person
+/// was lost with the policy alternating (at least kAlternatingReversals of the turns
+/// among its last kAlternatingWindow actions reversing the one before): a policy that has
+/// not kept which side the person left by.
+struct TurnReversals {
+  int steps = 0;
+  int reversals = 0;
+  int lost = 0;              ///< episodes that ended with the person lost (and an action log)
+  int lost_alternating = 0;  ///< ...of them, those that ended alternating
+};
+inline constexpr int kAlternatingWindow = 8;
+inline constexpr int kAlternatingReversals = 5;
+/// Adds one episode's actions (a digit an action: 0 forward, 1 left, 2 right).
+void count_turns(TurnReversals& t, const std::string& actions, bool person_lost);
+
 struct RunSummary {
   std::string scenario;
   std::string policy;
@@ -29,6 +45,7 @@ struct RunSummary {
   double mean_in_view = 0.0;
   std::map<std::string, int> causes;  ///< failure causes and their counts
   int retried = 0;                    ///< episodes run again after a node failed
+  TurnReversals turns;                ///< empty where the run kept no action log
 };
 
 RunSummary summarise(const std::string& scenario, const std::string& policy,
