@@ -259,24 +259,24 @@ std::string generalization_markdown(const std::vector<std::vector<LabelledRun>>&
       << " " << split << " split\n\n";
     table(o, suites, "worlds", {"all " + kind + " worlds"}, [](const LabelledRun& r, const std::string&) { return r.group == "worlds"; },
           false);
-    o << "Mean accumulated reward (Eq. 1) over them:";
+    // Each policy's worlds pooled: their reward, and how the policy turned where its runs
+    // kept action logs.
+    std::vector<RunSummary> world_pools;
     for (const auto& s : suites) {
       std::vector<RunSummary> w;
       for (const auto& r : s)
         if (r.group == "worlds") w.push_back(r.summary);
-      const RunSummary p = pooled(w, "worlds");
+      world_pools.push_back(pooled(w, "worlds"));
+    }
+    o << "Mean accumulated reward (Eq. 1) over them:";
+    for (const RunSummary& p : world_pools) {
       char b[96];
       std::snprintf(b, sizeof b, " %s %.1f (length %.1f);", p.policy.c_str(), p.mean_accumulated_reward, p.mean_length);
       o << b;
     }
     o << "\n\n";
-    // How the policies turned, where their runs kept action logs.
     std::ostringstream turns;
-    for (const auto& s : suites) {
-      std::vector<RunSummary> w;
-      for (const auto& r : s)
-        if (r.group == "worlds") w.push_back(r.summary);
-      const RunSummary p = pooled(w, "worlds");
+    for (const RunSummary& p : world_pools) {
       if (p.turns.steps == 0) continue;
       char b[192];
       std::snprintf(b, sizeof b, " %s %.2f of steps, lost %d of %d times alternating;", p.policy.c_str(),

@@ -121,10 +121,6 @@ void write_worst_sheet(const fs::path& dir, const std::vector<LabelledRun>& runs
   write_scenario_sheet(files, captions, (dir / "plots" / "worst_worlds.png").string(), 4);
 }
 
-}  // namespace
-
-namespace {
-
 // The run's turns, from its action log, over the episodes of `episodes` (each its latest
 // attempt) that the log holds; none where it kept no log or the log cannot be read.
 TurnReversals read_turns(const fs::path& dir, const std::vector<reward::EpisodeMetrics>& episodes) {

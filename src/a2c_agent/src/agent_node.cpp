@@ -275,11 +275,7 @@ class Agent {
   // Environment k takes action a (and its network's state keeps it, where it takes the last).
   void send(std::size_t k, int a) {
     EnvSlot& e = envs_[k];
-    if (lstm_.action.defined()) {
-      auto row = lstm_.action[static_cast<std::int64_t>(k)];
-      row.zero_();
-      row[a] = 1.0f;
-    }
+    if (lstm_.action.defined()) lstm_.action[static_cast<std::int64_t>(k)].zero_()[a] = 1.0f;
     e.start = false;
     e.ready.reset();
     e.awaiting = true;
