@@ -291,9 +291,11 @@ UpdateStats Learner::update(const Rollout& r, const std::vector<float>& bootstra
   torch::Tensor total = l.total, aux_loss, imitation;
   const float w_teacher = teacher_weight(config_, env_steps);
   if (config_.teacher_coef > 0.0f) {  // measured to the end of a decay, learnt while its weight lasts
-    imitation = teacher_loss(all_logits, teacher,
-                             config_.teacher_near_weight == 1.0f ? known
-                                                                 : known + (config_.teacher_near_weight - 1.0f) * near);
+    torch::Tensor weights = known;
+    if (config_.teacher_near_weight != 1.0f) weights = weights * (1.0f + (config_.teacher_near_weight - 1.0f) * near);
+    if (config_.teacher_aside_weight != 1.0f)
+      weights = weights * (1.0f + (config_.teacher_aside_weight - 1.0f) * person_aside(labels, config_.teacher_aside_angle));
+    imitation = teacher_loss(all_logits, teacher, weights);
     if (w_teacher > 0.0f) total = total + w_teacher * imitation;
   }
   if (aux_) {

@@ -80,6 +80,13 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
                  "learning only: m; where --teacher-near-weight applies, and where the log's near-person agreement is "
                  "measured")
       ->capture_default_str();
+  app.add_option("--teacher-aside-weight", c.teacher_aside_weight,
+                 "learning only: the teacher's cross-entropy counts this many times over at the steps where the person "
+                 "is more than --teacher-aside-angle off the robot's heading, in sight or not (1: every step alike)")
+      ->capture_default_str();
+  app.add_option("--teacher-aside-angle", c.teacher_aside_angle,
+                 "learning only: rad; where --teacher-aside-weight applies (the default: the teacher's turn threshold)")
+      ->capture_default_str();
   app.add_option("--pg-coef", c.pg_coef,
                  "weight of the policy-gradient term (1: the paper's; 0 with a teacher: the actor learns by imitation "
                  "alone)")
@@ -137,6 +144,8 @@ std::string check_training_options(const TrainingOptions& o) {
         outside("--teacher-near-weight", c.teacher_near_weight, 0.0, 100.0, true),
         // 6 m: where the learner's labels clip the person's position (labels.cpp, kClipMetres).
         outside("--teacher-near-distance", c.teacher_near_distance, 0.0, 6.0, true),
+        outside("--teacher-aside-weight", c.teacher_aside_weight, 0.0, 100.0, true),
+        outside("--teacher-aside-angle", c.teacher_aside_angle, 0.0, M_PI, true),
         outside("--pg-coef", c.pg_coef, 0.0, 100.0), outside("--teacher-drive", c.teacher_drive, 0.0, 1.0),
         outside("--teacher-clearance", o.teacher_clearance, 0.0, 5.0),
         outside("--checkpoint-every", o.checkpoint_every, 1.0, 1e6)})
@@ -153,6 +162,7 @@ std::string check_training_options(const TrainingOptions& o) {
     if (!teacher) return "--teacher-decay needs a teacher (--teacher-coef > 0)";
   }
   if (c.teacher_near_weight != 1.0f && !teacher) return "--teacher-near-weight needs a teacher (--teacher-coef > 0)";
+  if (c.teacher_aside_weight != 1.0f && !teacher) return "--teacher-aside-weight needs a teacher (--teacher-coef > 0)";
   if (c.teacher_drive > 0.0 && !teacher) return "--teacher-drive needs a teacher (--teacher-coef > 0)";
   if (c.pg_coef == 0.0f && !teacher) return "--pg-coef 0 needs a teacher (--teacher-coef > 0)";
   if (!o.teacher_worlds.empty() && !teacher) return "--safe-teacher (a2c_agent --teacher-world) needs a teacher (--teacher-coef > 0)";
@@ -178,6 +188,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["teacher_coef"] = c.teacher_coef;
   j["teacher_decay"] = {c.teacher_decay_start, c.teacher_decay_end};
   j["teacher_near"] = {c.teacher_near_weight, c.teacher_near_distance};
+  j["teacher_aside"] = {c.teacher_aside_weight, c.teacher_aside_angle};
   j["pg_coef"] = c.pg_coef;
   j["teacher_drive"] = {c.teacher_drive, c.teacher_drive_end};
   j["value_norm"] = c.value_norm;
@@ -259,6 +270,14 @@ TrainingOptions read_training_options(const std::string& file) {
     if (near.size() != 2) throw std::runtime_error(file + ": teacher_near holds two numbers (weight, distance)");
     c.teacher_near_weight = static_cast<float>(near[0]);
     c.teacher_near_distance = near[1];
+  }
+  seen.insert("teacher_aside");  // likewise
+  if (j.contains("teacher_aside")) {
+    std::vector<double> aside;
+    take("teacher_aside", aside);
+    if (aside.size() != 2) throw std::runtime_error(file + ": teacher_aside holds two numbers (weight, angle)");
+    c.teacher_aside_weight = static_cast<float>(aside[0]);
+    c.teacher_aside_angle = aside[1];
   }
   take("pg_coef", c.pg_coef);
   for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm},

@@ -1,5 +1,6 @@
 // The simulator's ground truth as the learner reads it: the auxiliary head's targets, and
-// which of them put the person near the robot or out of its camera's sight.
+// which of them put the person near the robot, aside of its heading or out of its camera's
+// sight.
 #include <torch/torch.h>
 
 #include <algorithm>
@@ -21,6 +22,12 @@ torch::Tensor squared_distance(const torch::Tensor& aux_targets) {
   return (aux_targets.slice(1, 0, 2) * kMetresPerUnit).pow(2).sum(-1);
 }
 
+// The person's bearing from the robot's heading, rad in (-pi, pi]; [M]. It needs no scale
+// undone: both coordinates carry the same one.
+torch::Tensor bearing(const torch::Tensor& aux_targets) {
+  return torch::atan2(aux_targets.select(1, 1), aux_targets.select(1, 0));
+}
+
 }  // namespace
 
 std::array<float, kAuxTargets> aux_target(double robot_x, double robot_y, double robot_yaw, double person_x,
@@ -39,11 +46,13 @@ torch::Tensor person_within(const torch::Tensor& aux_targets, double distance) {
 
 torch::Tensor person_unseen(const torch::Tensor& aux_targets) {
   const episode::TerminationParams judge;
-  // The bearing needs no scale undone: both coordinates carry the same one.
-  const torch::Tensor bearing = torch::atan2(aux_targets.select(1, 1), aux_targets.select(1, 0));
-  const torch::Tensor outside = bearing.abs() > judge.camera_hfov / 2;
+  const torch::Tensor outside = bearing(aux_targets).abs() > judge.camera_hfov / 2;
   const torch::Tensor far = squared_distance(aux_targets) > judge.lost_distance * judge.lost_distance;
   return torch::logical_or(outside, far).to(torch::kFloat32);
+}
+
+torch::Tensor person_aside(const torch::Tensor& aux_targets, double angle) {
+  return (bearing(aux_targets).abs() > angle).to(torch::kFloat32);
 }
 
 }  // namespace follow::a2c

@@ -309,6 +309,14 @@ TEST_F(A2C, ThePersonNearAndOutOfSightAreReadFromTheLabels) {
   EXPECT_TRUE(torch::equal(person_within(labels, 2.0), torch::tensor({1.0f, 0.0f, 1.0f, 0.0f, 1.0f})));
   EXPECT_TRUE(torch::equal(person_within(labels, 3.5), torch::tensor({1.0f, 1.0f, 1.0f, 0.0f, 1.0f})));
   EXPECT_TRUE(torch::equal(person_unseen(labels), torch::tensor({0.0f, 0.0f, 1.0f, 1.0f, 1.0f})));
+  EXPECT_TRUE(torch::equal(person_aside(labels, 0.25), torch::tensor({0.0f, 0.0f, 1.0f, 0.0f, 1.0f})));
+  EXPECT_TRUE(torch::equal(person_aside(labels, 0.8), torch::tensor({0.0f, 0.0f, 0.0f, 0.0f, 1.0f})));
+  // 0.3 rad to the right: aside of 0.25 rad, and in sight.
+  const auto right = aux_target(0, 0, 0, 2.0 * std::cos(-0.3), 2.0 * std::sin(-0.3), 0);
+  torch::Tensor one = torch::zeros({1, kAuxTargets});
+  for (int k = 0; k < kAuxTargets; ++k) one[0][k] = right[k];
+  EXPECT_EQ(person_aside(one, 0.25).item<float>(), 1.0f);
+  EXPECT_EQ(person_unseen(one).item<float>(), 0.0f);
 }
 
 // A rollout whose auxiliary labels depend on the frames (their mean brightness), with
@@ -524,6 +532,45 @@ TEST_F(A2C, TheTeachersStepsNearThePersonCountAsManyTimesAsTheirWeight) {
   all_near.aux_targets.select(1, 2).select(1, 0).fill_(0.25f);
   EXPECT_NEAR(first_update(4.0f, all_near, nullptr).teacher_loss, first_update(1.0f, all_near, nullptr).teacher_loss,
               1e-6);
+}
+
+TEST_F(A2C, TheTeachersStepsAsideOfTheHeadingWeighAsTheirWeightTimesTheNearWeight) {
+  // Environment 0's person is 1 m ahead and 1 m to the left (aside, and near); environment
+  // 2's 3 m straight ahead (neither); environment 1 unlabelled. Six steps each.
+  Rollout r = labelled_rollout(tiny(), 6, 3);
+  r.aux_targets.zero_();
+  r.aux_targets.select(1, 0).select(1, 0).fill_(0.25f);
+  r.aux_targets.select(1, 0).select(1, 1).fill_(0.25f);
+  r.aux_targets.select(1, 2).select(1, 0).fill_(0.75f);
+  r.teacher_actions.select(1, 0).fill_(1);
+  r.teacher_actions.select(1, 2).fill_(0);
+  const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
+  // The loss is measured before the step, from the same initial weights each time.
+  auto loss = [&](float near, float aside) {
+    A2CConfig c;
+    c.teacher_coef = 1.0f;
+    c.teacher_near_weight = near;
+    c.teacher_aside_weight = aside;
+    torch::manual_seed(8);
+    Learner learner(A2CNet(tiny()), c);
+    return learner.update(r, bootstrap).teacher_loss;
+  };
+  // L(w) = (w A + B) / (6 w + 6), A and B the two environments' summed cross-entropies.
+  const double l1 = loss(1.0f, 1.0f), l4 = loss(1.0f, 4.0f);
+  const double a = (30.0 * l4 - 12.0 * l1) / 3.0, b = 12.0 * l1 - a;
+  ASSERT_GT(a, 0.0);
+  ASSERT_GT(b, 0.0);
+  EXPECT_NE(l1, l4) << "the weight changed nothing";
+  EXPECT_NEAR(loss(1.0f, 2.0f), (2.0 * a + b) / 18.0, 1e-5) << "not a weighted mean";
+  EXPECT_NEAR(loss(3.0f, 4.0f), (12.0 * a + b) / 78.0, 1e-5) << "the near and aside weights do not multiply";
+  // A wider angle leaves environment 0 out: every labelled step alike again.
+  A2CConfig wide;
+  wide.teacher_coef = 1.0f;
+  wide.teacher_aside_weight = 4.0f;
+  wide.teacher_aside_angle = 1.0;
+  torch::manual_seed(8);
+  Learner learner(A2CNet(tiny()), wide);
+  EXPECT_NEAR(learner.update(r, bootstrap).teacher_loss, l1, 1e-6);
 }
 
 TEST_F(A2C, ADecayedTeacherWeighsLessAndThenNothing) {

@@ -40,7 +40,8 @@ TEST(TrainingOptions, TheDefaultsAreThePapersAndPassTheChecks) {
 TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   TrainingOptions o = parse({"--lr", "1e-07", "--lr-decay", "2000", "8000", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
-                             "20000", "--teacher-near-weight", "3", "--teacher-near-distance", "1.5", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
+                             "20000", "--teacher-near-weight", "3", "--teacher-near-distance", "1.5", "--teacher-aside-weight", "2.5",
+                             "--teacher-aside-angle", "0.4", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
                              "--advantage-norm", "--frame-norm", "--prev-action"});
   o.teacher_worlds = {"a.world", "b.world"};
   o.seed = 42;
@@ -60,6 +61,8 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_EQ(r.a2c.teacher_drive_end, 20000u);
   EXPECT_FLOAT_EQ(r.a2c.teacher_near_weight, 3.0f);
   EXPECT_DOUBLE_EQ(r.a2c.teacher_near_distance, 1.5);
+  EXPECT_FLOAT_EQ(r.a2c.teacher_aside_weight, 2.5f);
+  EXPECT_DOUBLE_EQ(r.a2c.teacher_aside_angle, 0.4);
   EXPECT_FLOAT_EQ(r.a2c.pg_coef, 0.0f);
   EXPECT_EQ(r.checkpoint_every, 7);
   EXPECT_FALSE(r.synchronous);
@@ -104,6 +107,13 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   std::ofstream(file) << old;
   EXPECT_FLOAT_EQ(read_training_options(file).a2c.teacher_near_weight, 1.0f);
   EXPECT_DOUBLE_EQ(read_training_options(file).a2c.teacher_near_distance, 2.0);
+  // Nor those aside of the heading.
+  const auto aside = old.find("  \"teacher_aside\"");
+  ASSERT_NE(aside, std::string::npos);
+  old.erase(aside, old.find("],\n", aside) + 3 - aside);
+  std::ofstream(file) << old;
+  EXPECT_FLOAT_EQ(read_training_options(file).a2c.teacher_aside_weight, 1.0f);
+  EXPECT_DOUBLE_EQ(read_training_options(file).a2c.teacher_aside_angle, 0.25);
   fs::remove(file);
 }
 
@@ -120,6 +130,9 @@ TEST(TrainingOptions, EachRuleNamesItsFlag) {
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-near-weight", "0"}), "--teacher-near-weight 0: must be > 0 and <= 100");
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-near-distance", "7"}),
             "--teacher-near-distance 7: must be > 0 and <= 6");
+  EXPECT_EQ(why({"--teacher-aside-weight", "3"}), "--teacher-aside-weight needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-aside-weight", "-1"}).rfind("--teacher-aside-weight -1: must be > 0", 0), 0u);
+  EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-aside-angle", "4"}).rfind("--teacher-aside-angle 4: must be > 0", 0), 0u);
   EXPECT_EQ(why({"--teacher-drive", "0.5", "100"}), "--teacher-drive needs a teacher (--teacher-coef > 0)");
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-drive", "1.5", "100"}), "--teacher-drive 1.5: must be in [0, 1]");
   EXPECT_THROW(parse({"--teacher-drive", "0.5", "0"}), CLI::ValidationError);

@@ -44,6 +44,9 @@ torch::Tensor person_within(const torch::Tensor& aux_targets, double distance);
 /// ...1 where the person is out of the camera's sight as the judge counts a step lost
 /// (outside its horizontal field of view, or farther than its lost distance), else 0.
 torch::Tensor person_unseen(const torch::Tensor& aux_targets);
+/// ...1 where the person is more than `angle` rad off the robot's heading, in sight or out
+/// of it, else 0: the steps where the teacher turns toward them.
+torch::Tensor person_aside(const torch::Tensor& aux_targets, double angle);
 
 struct Losses {
   torch::Tensor policy;   ///< -mean(A * log pi(a|s)), A detached

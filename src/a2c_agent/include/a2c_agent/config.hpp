@@ -63,6 +63,14 @@ struct A2CConfig {
   /// ...and that distance, m; also where the log's near-person agreement is measured. The
   /// default is the distance the oracle follows at, the reward's d.
   double teacher_near_distance = 2.0;
+  /// Learning only: likewise at the steps where the person is more than teacher_aside_angle
+  /// rad off the robot's heading (ground truth), in sight or out of it: where the teacher
+  /// turns toward them, and where a policy that walks on loses them. The two weights
+  /// multiply where both apply. 1 (the default): every step alike.
+  float teacher_aside_weight = 1.0f;
+  /// ...and that angle, rad. The default is the teacher's own turn threshold
+  /// (oracle_action's).
+  double teacher_aside_angle = 0.25;
   /// Weight of the policy-gradient term. The paper's: 1. At 0, with a teacher, the actor
   /// learns by imitation alone (DAgger on the learner's own rollouts); the critic still
   /// learns Eq. 1's values and the entropy bonus still applies.
