@@ -263,22 +263,19 @@ TrainingOptions read_training_options(const std::string& file) {
   c.teacher_decay_end = decay[1];
   c.teacher_drive = drive[0];
   c.teacher_drive_end = static_cast<std::uint64_t>(drive[1]);
-  seen.insert("teacher_near");  // absent in the files of runs before it existed: every step alike
-  if (j.contains("teacher_near")) {
-    std::vector<double> near;
-    take("teacher_near", near);
-    if (near.size() != 2) throw std::runtime_error(file + ": teacher_near holds two numbers (weight, distance)");
-    c.teacher_near_weight = static_cast<float>(near[0]);
-    c.teacher_near_distance = near[1];
-  }
-  seen.insert("teacher_aside");  // likewise
-  if (j.contains("teacher_aside")) {
-    std::vector<double> aside;
-    take("teacher_aside", aside);
-    if (aside.size() != 2) throw std::runtime_error(file + ": teacher_aside holds two numbers (weight, angle)");
-    c.teacher_aside_weight = static_cast<float>(aside[0]);
-    c.teacher_aside_angle = aside[1];
-  }
+  // A weight and where it applies; absent in the files of runs before it existed: every step alike.
+  auto take_weight = [&](const char* key, const char* second, float& weight, double& where) {
+    seen.insert(key);
+    if (!j.contains(key)) return;
+    std::vector<double> v;
+    take(key, v);
+    if (v.size() != 2)
+      throw std::runtime_error(file + ": " + key + " holds two numbers (weight, " + second + ")");
+    weight = static_cast<float>(v[0]);
+    where = v[1];
+  };
+  take_weight("teacher_near", "distance", c.teacher_near_weight, c.teacher_near_distance);
+  take_weight("teacher_aside", "angle", c.teacher_aside_weight, c.teacher_aside_angle);
   take("pg_coef", c.pg_coef);
   for (auto [key, flag] : {std::pair<const char*, bool*>{"value_norm", &c.value_norm},
                            {"advantage_norm", &c.advantage_norm},

@@ -100,20 +100,18 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_FALSE(read_training_options(file).a2c.advantage_norm);
   EXPECT_FALSE(read_training_options(file).frame_norm);
   EXPECT_FALSE(read_training_options(file).prev_action);
-  // Nor did it weigh the teacher's steps near the person.
-  const auto near = old.find("  \"teacher_near\"");
-  ASSERT_NE(near, std::string::npos);
-  old.erase(near, old.find("],\n", near) + 3 - near);
+  // Nor did it weigh the teacher's steps near the person, or aside of the heading.
+  for (const char* key : {"  \"teacher_near\"", "  \"teacher_aside\""}) {
+    const auto k = old.find(key);
+    ASSERT_NE(k, std::string::npos) << key;
+    old.erase(k, old.find("],\n", k) + 3 - k);
+  }
   std::ofstream(file) << old;
-  EXPECT_FLOAT_EQ(read_training_options(file).a2c.teacher_near_weight, 1.0f);
-  EXPECT_DOUBLE_EQ(read_training_options(file).a2c.teacher_near_distance, 2.0);
-  // Nor those aside of the heading.
-  const auto aside = old.find("  \"teacher_aside\"");
-  ASSERT_NE(aside, std::string::npos);
-  old.erase(aside, old.find("],\n", aside) + 3 - aside);
-  std::ofstream(file) << old;
-  EXPECT_FLOAT_EQ(read_training_options(file).a2c.teacher_aside_weight, 1.0f);
-  EXPECT_DOUBLE_EQ(read_training_options(file).a2c.teacher_aside_angle, 0.25);
+  const TrainingOptions plain = read_training_options(file);
+  EXPECT_FLOAT_EQ(plain.a2c.teacher_near_weight, 1.0f);
+  EXPECT_DOUBLE_EQ(plain.a2c.teacher_near_distance, 2.0);
+  EXPECT_FLOAT_EQ(plain.a2c.teacher_aside_weight, 1.0f);
+  EXPECT_DOUBLE_EQ(plain.a2c.teacher_aside_angle, 0.25);
   fs::remove(file);
 }
 
@@ -171,6 +169,9 @@ TEST(TrainingOptions, ABadFileFailsNamingItAndTheKey) {
   std::string out_of_range = good;
   out_of_range.replace(out_of_range.find("\"rollout\": 20"), 13, "\"rollout\": 0");
   EXPECT_EQ(error_of(out_of_range).rfind(file + ": --rollout 0:", 0), 0u);
+  std::string three = good;
+  three.insert(three.find("\"teacher_aside\": [") + 18, "7.0, ");
+  EXPECT_EQ(error_of(three), file + ": teacher_aside holds two numbers (weight, angle)");
   fs::remove(file);
 }
 
