@@ -546,11 +546,12 @@ TEST_F(A2C, TheTeachersStepsAsideOfTheHeadingWeighAsTheirWeightTimesTheNearWeigh
   r.teacher_actions.select(1, 2).fill_(0);
   const std::vector<float> bootstrap = {0.0f, 0.0f, 0.0f};
   // The loss is measured before the step, from the same initial weights each time.
-  auto loss = [&](float near, float aside) {
+  auto loss = [&](float near, float aside, double angle = 0.25) {
     A2CConfig c;
     c.teacher_coef = 1.0f;
     c.teacher_near_weight = near;
     c.teacher_aside_weight = aside;
+    c.teacher_aside_angle = angle;
     torch::manual_seed(8);
     Learner learner(A2CNet(tiny()), c);
     return learner.update(r, bootstrap).teacher_loss;
@@ -564,13 +565,7 @@ TEST_F(A2C, TheTeachersStepsAsideOfTheHeadingWeighAsTheirWeightTimesTheNearWeigh
   EXPECT_NEAR(loss(1.0f, 2.0f), (2.0 * a + b) / 18.0, 1e-5) << "not a weighted mean";
   EXPECT_NEAR(loss(3.0f, 4.0f), (12.0 * a + b) / 78.0, 1e-5) << "the near and aside weights do not multiply";
   // A wider angle leaves environment 0 out: every labelled step alike again.
-  A2CConfig wide;
-  wide.teacher_coef = 1.0f;
-  wide.teacher_aside_weight = 4.0f;
-  wide.teacher_aside_angle = 1.0;
-  torch::manual_seed(8);
-  Learner learner(A2CNet(tiny()), wide);
-  EXPECT_NEAR(learner.update(r, bootstrap).teacher_loss, l1, 1e-6);
+  EXPECT_NEAR(loss(1.0f, 4.0f, 1.0), l1, 1e-6);
 }
 
 TEST_F(A2C, ADecayedTeacherWeighsLessAndThenNothing) {
