@@ -65,6 +65,7 @@ struct EnvSlot {
   Clock::time_point ready_at;                     // when its ready frame came
   double episode_return = 0.0;
   std::optional<follow::policies::ClearanceMap> map;  // its world, for a teacher that keeps clear
+  follow::policies::PersonLead lead;                  // where its teacher aims
   std::mt19937_64 actions;  // the running episode's draws of sampled actions...
   std::mt19937_64 drive;    // ...and of the teacher taking over
 };
@@ -86,6 +87,7 @@ class Agent {
     safe_teacher_.clearance = options_.training.teacher_clearance;
     for (const auto& ns : namespaces) {
       EnvSlot e;
+      e.lead = follow::policies::PersonLead(options_.training.teacher_lead);
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", ground_truth()});
       e.link->add_to(waiter_);
       envs_.push_back(std::move(e));
@@ -342,7 +344,7 @@ class Agent {
       const std::int64_t i = row_ * n + j;
       r.frames[row_][j].copy_(frames[j]);
       r.starts[row_][j] = e.start;
-      if (ground_truth()) label(r, i, *e.ready, teacher_map(e));
+      if (ground_truth()) label(r, i, *e.ready, teacher_map(e), e.lead);
       // DAgger's mixture: the teacher's action in place of the learner's draw, where it has one.
       const bool driven = drive > 0.0 && r.aux_known.data_ptr<float>()[i] > 0.0f &&
                           follow::episode::uniform(e.drive, 0.0, 1.0) < drive;
@@ -374,14 +376,15 @@ class Agent {
 
   // The labels of rollout entry i (time-major), where the step came with the ground truth.
   void label(a2c::Rollout& r, std::int64_t i, const follow::node::PolicyStep& step,
-             const follow::policies::ClearanceMap* map) {
+             const follow::policies::ClearanceMap* map, follow::policies::PersonLead& lead) {
     const auto& robot = step.robot;
     const auto& person = step.person;
     r.aux_known.data_ptr<float>()[i] = robot && person ? 1.0f : 0.0f;
     if (!robot || !person) return;
     const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
     std::copy(t.begin(), t.end(), r.aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
-    const Eigen::Vector3d at(person->x, person->y, 0.0);
+    const Eigen::Vector3d at =
+        lead(static_cast<double>(step.time_ns) * 1e-9, Eigen::Vector3d(person->x, person->y, 0.0), step.step == 0);
     r.teacher_actions.data_ptr<std::int64_t>()[i] = map ? follow::policies::safe_oracle_action(*robot, at, *map, safe_teacher_)
                                                         : follow::policies::oracle_action(*robot, at);
   }

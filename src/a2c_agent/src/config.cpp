@@ -122,6 +122,10 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
   app.add_option("--teacher-clearance", o.teacher_clearance,
                  "m from the robot's centre a teacher that keeps clear keeps from walls and obstacles")
       ->capture_default_str();
+  app.add_option("--teacher-lead", o.teacher_lead,
+                 "learning only: s ahead the teacher aims, at where the person will be at the velocity they kept over "
+                 "the last step, so that it turns toward where they are going (0: where they stand, the oracle's own)")
+      ->capture_default_str();
   app.add_flag("--synchronous,!--overlap-update", o.synchronous,
                "--synchronous: the paper's strictly synchronous A2C, the environments waiting while the learner "
                "updates (the default); --overlap-update: the update runs on its own thread beside the next rollout, "
@@ -148,6 +152,7 @@ std::string check_training_options(const TrainingOptions& o) {
         outside("--teacher-aside-angle", c.teacher_aside_angle, 0.0, M_PI, true),
         outside("--pg-coef", c.pg_coef, 0.0, 100.0), outside("--teacher-drive", c.teacher_drive, 0.0, 1.0),
         outside("--teacher-clearance", o.teacher_clearance, 0.0, 5.0),
+        outside("--teacher-lead", o.teacher_lead, 0.0, 5.0),
         outside("--checkpoint-every", o.checkpoint_every, 1.0, 1e6)})
     if (!why.empty()) return why;
   if (std::isnan(c.reward_floor)) return "--reward-floor: not a number";
@@ -164,6 +169,7 @@ std::string check_training_options(const TrainingOptions& o) {
   if (c.teacher_near_weight != 1.0f && !teacher) return "--teacher-near-weight needs a teacher (--teacher-coef > 0)";
   if (c.teacher_aside_weight != 1.0f && !teacher) return "--teacher-aside-weight needs a teacher (--teacher-coef > 0)";
   if (c.teacher_drive > 0.0 && !teacher) return "--teacher-drive needs a teacher (--teacher-coef > 0)";
+  if (o.teacher_lead > 0.0 && !teacher) return "--teacher-lead needs a teacher (--teacher-coef > 0)";
   if (c.pg_coef == 0.0f && !teacher) return "--pg-coef 0 needs a teacher (--teacher-coef > 0)";
   if (!o.teacher_worlds.empty() && !teacher) return "--safe-teacher (a2c_agent --teacher-world) needs a teacher (--teacher-coef > 0)";
   if (!o.teacher_pool.empty() && !teacher) return "--safe-teacher (a2c_agent --teacher-pool) needs a teacher (--teacher-coef > 0)";
@@ -197,6 +203,7 @@ void write_training_options(const std::string& file, const TrainingOptions& o) {
   j["frame_norm"] = o.frame_norm;
   j["prev_action"] = o.prev_action;
   j["teacher_clearance"] = o.teacher_clearance;
+  j["teacher_lead"] = o.teacher_lead;
   j["teacher_worlds"] = o.teacher_worlds;
   if (!o.teacher_pool.empty()) j["teacher_pool"] = o.teacher_pool;
   j["seed"] = o.seed;
@@ -286,6 +293,8 @@ TrainingOptions read_training_options(const std::string& file) {
     if (j.contains(key)) take(key, *flag);
   }
   take("teacher_clearance", o.teacher_clearance);
+  seen.insert("teacher_lead");  // absent in the files of runs before it existed: where the person stands
+  if (j.contains("teacher_lead")) take("teacher_lead", o.teacher_lead);
   take("teacher_worlds", o.teacher_worlds);
   seen.insert("teacher_pool");  // only where the environments play a pool of worlds
   if (j.contains("teacher_pool")) take("teacher_pool", o.teacher_pool);

@@ -41,7 +41,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   TrainingOptions o = parse({"--lr", "1e-07", "--lr-decay", "2000", "8000", "--gamma", "0.95", "--rollout", "40", "--reward-floor", "-3.5",
                              "--teacher-coef", "1", "--teacher-decay", "1000", "5000", "--teacher-drive", "0.5",
                              "20000", "--teacher-near-weight", "3", "--teacher-near-distance", "1.5", "--teacher-aside-weight", "2.5",
-                             "--teacher-aside-angle", "0.4", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
+                             "--teacher-aside-angle", "0.4", "--teacher-lead", "0.5", "--pg-coef", "0", "--checkpoint-every", "7", "--overlap-update", "--value-norm",
                              "--advantage-norm", "--frame-norm", "--prev-action"});
   o.teacher_worlds = {"a.world", "b.world"};
   o.seed = 42;
@@ -63,6 +63,7 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_DOUBLE_EQ(r.a2c.teacher_near_distance, 1.5);
   EXPECT_FLOAT_EQ(r.a2c.teacher_aside_weight, 2.5f);
   EXPECT_DOUBLE_EQ(r.a2c.teacher_aside_angle, 0.4);
+  EXPECT_DOUBLE_EQ(r.teacher_lead, 0.5);
   EXPECT_FLOAT_EQ(r.a2c.pg_coef, 0.0f);
   EXPECT_EQ(r.checkpoint_every, 7);
   EXPECT_FALSE(r.synchronous);
@@ -100,6 +101,12 @@ TEST(TrainingOptions, FlagsGoThroughTheFileUnchanged) {
   EXPECT_FALSE(read_training_options(file).a2c.advantage_norm);
   EXPECT_FALSE(read_training_options(file).frame_norm);
   EXPECT_FALSE(read_training_options(file).prev_action);
+  // Nor did its teacher lead the person.
+  const auto lead = old.find("  \"teacher_lead\": 0.0,\n");
+  ASSERT_NE(lead, std::string::npos) << old;
+  old.erase(lead, old.find('\n', lead) - lead + 1);
+  std::ofstream(file) << old;
+  EXPECT_DOUBLE_EQ(read_training_options(file).teacher_lead, 0.0);
   // Nor did it weigh the teacher's steps near the person, or aside of the heading.
   for (const char* key : {"  \"teacher_near\"", "  \"teacher_aside\""}) {
     const auto k = old.find(key);
@@ -131,6 +138,8 @@ TEST(TrainingOptions, EachRuleNamesItsFlag) {
   EXPECT_EQ(why({"--teacher-aside-weight", "3"}), "--teacher-aside-weight needs a teacher (--teacher-coef > 0)");
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-aside-weight", "-1"}).rfind("--teacher-aside-weight -1: must be > 0", 0), 0u);
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-aside-angle", "4"}).rfind("--teacher-aside-angle 4: must be > 0", 0), 0u);
+  EXPECT_EQ(why({"--teacher-lead", "0.5"}), "--teacher-lead needs a teacher (--teacher-coef > 0)");
+  EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-lead", "-0.5"}), "--teacher-lead -0.5: must be in [0, 5]");
   EXPECT_EQ(why({"--teacher-drive", "0.5", "100"}), "--teacher-drive needs a teacher (--teacher-coef > 0)");
   EXPECT_EQ(why({"--teacher-coef", "1", "--teacher-drive", "1.5", "100"}), "--teacher-drive 1.5: must be in [0, 1]");
   EXPECT_THROW(parse({"--teacher-drive", "0.5", "0"}), CLI::ValidationError);

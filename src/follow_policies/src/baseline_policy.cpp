@@ -8,6 +8,8 @@
 //           bound, and the check that a scenario is feasible at all);
 //   safe-oracle: the same, keeping clear of the walls and obstacles of each environment's
 //           world (--world FILE[,FILE...]): the teacher of `orchestrator train --safe-teacher`;
+//           either with --lead S aims at where the person will be S seconds on, at the
+//           velocity they kept over the last step (`--teacher-lead` of training);
 //   vision: OpenCV's HOG person detector on the camera frame and the oracle's rule on its
 //           estimate of bearing and distance;
 //   tracker: a colour tracker of the person, learnt from the first frame of each episode
@@ -50,6 +52,7 @@ struct Env {
   std::unique_ptr<follow::policies::VisionFollower> vision;
   std::unique_ptr<follow::policies::ColourTracker> tracker;
   std::optional<follow::policies::ClearanceMap> map;  // safe-oracle: its world's walls and obstacles
+  follow::policies::PersonLead lead;                  // oracle, safe-oracle: where they aim
   std::mt19937_64 rng;
 };
 
@@ -57,7 +60,7 @@ class BaselinePolicy {
  public:
   BaselinePolicy(dds::Participant& p, std::string kind, const std::vector<std::string>& namespaces,
                  const follow::policies::TrackerOptions& camera, const std::string& episode_log, const std::string& actions,
-                 const std::vector<std::string>& worlds)
+                 const std::vector<std::string>& worlds, double lead)
       : kind_(std::move(kind)) {
     if (!episode_log.empty()) log_ = std::make_unique<follow::node::EpisodeLog>(episode_log);
     if (kind_ == "replay") replay_ = follow::node::read_episode_log(actions);
@@ -65,6 +68,7 @@ class BaselinePolicy {
     if (kind_ == "safe-oracle") maps = follow::policies::load_clearance_maps(worlds, namespaces.size(), "--world");
     for (const auto& ns : namespaces) {
       Env e;
+      e.lead = follow::policies::PersonLead(lead);
       // The vision follower sees the camera alone; the oracle reads the ground truth.
       const bool truth = kind_ == "oracle" || kind_ == "safe-oracle";
       e.link = std::make_unique<follow::node::EnvLink>(p, ns, follow::node::EnvLinkOptions{"policy", truth});
@@ -102,10 +106,14 @@ class BaselinePolicy {
       if (e.tracker) e.tracker->reset();
     }
     int a = 0;
+    const bool truth = kind_ == "oracle" || e.map;
+    const Eigen::Vector3d aim =
+        truth ? e.lead(static_cast<double>(s.time_ns) * 1e-9, Eigen::Vector3d(s.person->x, s.person->y, 0.0), s.step == 0)
+              : Eigen::Vector3d::Zero();
     if (kind_ == "oracle") {
-      a = follow::policies::oracle_action(*s.robot, Eigen::Vector3d(s.person->x, s.person->y, 0.0));
+      a = follow::policies::oracle_action(*s.robot, aim);
     } else if (e.map) {
-      a = follow::policies::safe_oracle_action(*s.robot, Eigen::Vector3d(s.person->x, s.person->y, 0.0), *e.map);
+      a = follow::policies::safe_oracle_action(*s.robot, aim, *e.map);
     } else if (e.vision) {
       const auto d = e.vision->detect(s.image.rgb.data(), static_cast<int>(s.image.width),
                                       static_cast<int>(s.image.height));
@@ -162,6 +170,12 @@ int main(int argc, char** argv) {
   follow::policies::TrackerOptions tracker;
   std::string episode_log, actions;
   std::vector<std::string> worlds;
+  double lead = 0.0;
+  app.add_option("--lead", lead,
+                 "oracle, safe-oracle: aim at where the person will be this many seconds on, at the velocity they kept "
+                 "over the last step (0: where they stand)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5.0));
   app.add_option("--world", worlds, "safe-oracle: the world file of each environment (one for all, or one per namespace)")
       ->delimiter(',')
       ->check(CLI::ExistingFile);
@@ -187,7 +201,9 @@ int main(int argc, char** argv) {
     if (kind == "replay" && actions.empty()) throw std::runtime_error("--kind replay needs --actions FILE");
     if (kind == "safe-oracle" && worlds.empty()) throw std::runtime_error("--kind safe-oracle needs --world FILE");
     tracker.horizontal_fov = hfov_deg * M_PI / 180.0;
-    BaselinePolicy node(p, kind, flags.namespaces, tracker, episode_log, actions, worlds);
+    if (lead > 0.0 && kind != "oracle" && kind != "safe-oracle")
+      throw std::runtime_error("--lead is the oracle's and the safe oracle's, not --kind " + kind + "'s");
+    BaselinePolicy node(p, kind, flags.namespaces, tracker, episode_log, actions, worlds, lead);
     return node.spin();
   });
 }

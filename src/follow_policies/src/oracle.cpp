@@ -12,4 +12,13 @@ int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, do
   return bearing > 0 ? 1 : 2;
 }
 
+Eigen::Vector3d PersonLead::operator()(double t, const Eigen::Vector3d& now, bool start) {
+  Eigen::Vector3d aim = now;
+  if (lead_ > 0.0 && have_ && !start && t > t_) aim = now + (now - last_) * (lead_ / (t - t_));
+  have_ = true;
+  t_ = t;
+  last_ = now;
+  return aim;
+}
+
 }  // namespace follow::policies

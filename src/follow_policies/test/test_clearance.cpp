@@ -108,5 +108,26 @@ TEST(SafeTeacher, MovingAwayFromAWallItIsAlreadyTooCloseToIsAllowed) {
   EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(-0.4, 0, 0.2, 4)}))), 0);
 }
 
+TEST(PersonLead, LeadsAlongTheLastStepsVelocityAndForgetsItAtAnEpisodesStart) {
+  PersonLead lead(0.5);
+  const Eigen::Vector3d a(2.0, 0.0, 0.0), b(2.0, -0.5, 0.0);
+  EXPECT_TRUE(lead(10.0, a, true).isApprox(a)) << "no velocity yet at the first state";
+  // 0.5 m to the right in 0.5 s: 1 m/s, so 0.5 m further on half a second ahead.
+  EXPECT_TRUE(lead(10.5, b, false).isApprox(Eigen::Vector3d(2.0, -1.0, 0.0)));
+  EXPECT_TRUE(lead(11.0, b, false).isApprox(b)) << "standing still: where they are";
+  EXPECT_TRUE(lead(11.5, a, true).isApprox(a)) << "a new episode does not take the last one's state";
+  PersonLead none;
+  none(0.0, a, true);
+  EXPECT_TRUE(none(0.5, b, false).isApprox(b)) << "lead 0 is the oracle's own";
+  // Ahead of the robot and walking right: the plain oracle turns left toward where the
+  // person stands; the leading one turns right, toward where they will be.
+  const episode::Pose2 robot{0.0, 0.0, 0.0};
+  PersonLead led(0.5);
+  led(0.0, Eigen::Vector3d(1.2, 0.25, 0.0), true);
+  const Eigen::Vector3d now(1.2, 0.05, 0.0);
+  EXPECT_EQ(oracle_action(robot, now), 1);
+  EXPECT_EQ(oracle_action(robot, led(0.5, now, false)), 2);
+}
+
 }  // namespace
 }  // namespace follow::policies
