@@ -19,7 +19,7 @@ include(CTest)
 # The pure tier: reports, the graph check, the sequencer and supervisor (time handed in),
 # and the run directory's files.
 follow_add_library(orchestrator_core
-  SOURCES src/report.cpp src/graph.cpp src/sequencer.cpp src/supervisor.cpp src/run_dir.cpp src/recipes.cpp
+  SOURCES src/report.cpp src/exits.cpp src/graph.cpp src/sequencer.cpp src/supervisor.cpp src/run_dir.cpp src/recipes.cpp
   PUBLIC_DEPS reward_monitor::reward_monitor_core follow_episode::follow_episode
   PRIVATE_DEPS nlohmann_json::nlohmann_json)
 
@@ -50,7 +50,7 @@ follow_add_executable(follow_scenarios
 # and processes only), summaries and bench write what runs leave behind, staged runs a
 # staged recipe's stages one after the other, cpu_time reads what node processes use.
 follow_add_executable(orchestrator
-  SOURCES src/main.cpp src/launch.cpp src/run.cpp src/run_restart.cpp src/summaries.cpp src/bench.cpp src/deploy_check.cpp src/staged.cpp src/cpu_time.cpp
+  SOURCES src/main.cpp src/launch.cpp src/run.cpp src/run_restart.cpp src/summaries.cpp src/exits_run.cpp src/bench.cpp src/deploy_check.cpp src/staged.cpp src/cpu_time.cpp
   DEPS orchestrator_core orchestrator_plots orchestrator_procedural orchestrator_bag follow_node::follow_node sim_bridge::sim_bridge_core
        a2c_agent::a2c_config a2c_agent::a2c_bf16 CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
@@ -58,6 +58,7 @@ target_compile_definitions(orchestrator PRIVATE FOLLOW_SOURCE_DIR="${CMAKE_CURRE
 follow_add_gtest(test_procedural SOURCES test/test_procedural.cpp DEPS orchestrator_procedural TIMEOUT 300
   DEFINITIONS FOLLOW_SCENARIOS_DIR="${FOLLOW_SCENARIOS_DIR}")
 follow_add_gtest(test_report SOURCES test/test_report.cpp DEPS orchestrator_core)
+follow_add_gtest(test_exits SOURCES test/test_exits.cpp DEPS orchestrator_core)
 follow_add_gtest(test_graph SOURCES test/test_graph.cpp DEPS orchestrator_core)
 follow_add_gtest(test_supervisor SOURCES test/test_supervisor.cpp DEPS orchestrator_core)
 follow_add_gtest(test_run_dir SOURCES test/test_run_dir.cpp DEPS orchestrator_core)

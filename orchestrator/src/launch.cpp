@@ -283,6 +283,7 @@ std::vector<NodeSpec> plan_nodes(const std::vector<const scenario::Scenario*>& m
       for (const auto& w : world_files(mix, envs)) worlds += (worlds.empty() ? "" : ",") + w;
       argv.insert(argv.end(), {"--world", worlds});
     }
+    if (policy.oracle_lead > 0.0) argv.insert(argv.end(), {"--lead", exact(policy.oracle_lead)});
   }
   argv.insert(argv.end(), {"--episode-log", (dir / "actions.jsonl").string(), "--namespace", all_namespaces});
   add("policy", "policy", argv);

@@ -95,6 +95,13 @@ int main(int argc, char** argv) {
     sub->add_option("--realtime", realtime, "sim_bridge steps on its own at this real-time factor (demo: 1)")
         ->check(CLI::Range(0.0, 1000.0));
   }
+  double oracle_lead = 0.0;
+  for (CLI::App* sub : {eval, demo})
+    sub->add_option("--oracle-lead", oracle_lead,
+                    "--policy oracle or safe-oracle: aim at where the person will be this many seconds on, at the "
+                    "velocity they kept over the last step (0: where they stand; --teacher-lead of train)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 5.0));
   bool record = false;
   for (CLI::App* sub : {eval, demo})
     sub->add_flag("--record", record,
@@ -204,6 +211,21 @@ int main(int argc, char** argv) {
                      "side by side")
       ->required()
       ->check(CLI::ExistingDirectory);
+  auto* exits = app.add_subcommand(
+      "exits", "play a run's (or a suite's runs') logged episodes again on ground truth: where the person left the "
+               "view, and what the policy and the teacher did then (DIR/exits.md, DIR/exits.csv)");
+  std::string exits_dir;
+  double exits_clearance = 0.42;
+  exits->add_option("run_dir", exits_dir, "run directory, or a folder of them (a suite)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  exits->add_option("--teacher-clearance", exits_clearance, "m the safe teacher keeps from walls and obstacles")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5.0));
+  double exits_lead = 0.0;
+  exits->add_option("--teacher-lead", exits_lead, "s ahead of the person the teacher aims (train --teacher-lead)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 5.0));
   std::string compare_out;
   report->add_option("--out", compare_out, "with several generalization suites: the Markdown file to write (default: print)");
   train->add_option("--recipe", recipe_name,
@@ -250,6 +272,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*report) return o::report_dirs(report_dirs, compare_out);
+    if (*exits) return o::write_exits(exits_dir, exits_clearance, exits_lead);
     if (*keystore) {
       follow::dds::create_keystore(keystore_dir, keystore_options);
       for (const auto& e : keystore_options.enclaves) follow::dds::check_enclave(keystore_dir, e);
@@ -419,6 +442,11 @@ int main(int argc, char** argv) {
     } else {
       settings.plan.kind = policy;
     }
+    if (oracle_lead > 0.0) {
+      if (settings.plan.kind != "oracle" && settings.plan.kind != "safe-oracle")
+        throw std::runtime_error("--oracle-lead: only with --policy oracle or safe-oracle");
+      settings.plan.oracle_lead = oracle_lead;
+    }
     const std::string label =
         training ? "a2c-train" : (settings.plan.policy_file.empty() ? policy : sample ? "a2c-sampled" : "a2c");
     // One run directory a scenario; a suite's runs lie in one folder with its own report.
@@ -451,6 +479,11 @@ int main(int argc, char** argv) {
     const int domain = o::claim_domain();
     follow::node::install_shutdown_handlers();
     settings.policy = policy;
+    if (oracle_lead > 0.0) {  // said in config.json and the reports; the folder keeps the plain name
+      char lead[48];
+      std::snprintf(lead, sizeof lead, " (lead %g s)", oracle_lead);
+      settings.policy += lead;
+    }
     settings.realtime = realtime;
     settings.envs = envs;
     settings.domain = domain;

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <optional>
+#include <stdexcept>
 #include <sstream>
 #include <system_error>
 
@@ -19,6 +20,7 @@
 #include "reward_monitor/judge.hpp"
 #include "reward_monitor/reward.hpp"
 #include "follow_episode/actions.hpp"
+#include "follow_policies/clearance.hpp"
 #include "follow_policies/oracle.hpp"
 #include "sim_bridge/episode_sim.hpp"
 
@@ -128,6 +130,62 @@ OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel
   }
   out.mean_reward = episodes > 0 ? reward_sum / episodes : 0.0;
   out.mean_length = episodes > 0 ? length_sum / episodes : 0.0;
+  return out;
+}
+
+TrackedEpisode track_episode(const scenario::Scenario& s, const sim::RobotModel& robot, std::uint64_t seed,
+                             std::uint32_t episode, const std::string& actions, double teacher_clearance,
+                             double teacher_lead) {
+  reward::RewardParams rp;
+  rp = s.reward;
+  reward::TerminationParams tp;
+  tp = s.termination;
+  tp.camera_hfov = robot.camera.horizontal_fov;
+  reward::EpisodeJudge judge(tp);
+  const policies::ClearanceMap map(s.world);
+  policies::SafeTeacherOptions teacher;
+  teacher.clearance = teacher_clearance;
+  policies::PersonLead lead(teacher_lead);
+  sim::EpisodeSim env(s, robot);
+  TrackedEpisode out;
+  out.world = s.name;
+  out.episode = episode;
+  out.half_fov = 0.5 * tp.camera_hfov;
+  auto record = [&](const sim::SimStep& st, bool in_view, const reward::RewardTerms& terms) {
+    TrackStep t;
+    t.robot_x = st.robot.x;
+    t.robot_y = st.robot.y;
+    t.robot_yaw = st.robot.yaw;
+    const Eigen::Vector3d p = st.person.X_WH.translation();
+    t.person_x = p.x();
+    t.person_y = p.y();
+    t.distance = terms.distance;
+    t.bearing = terms.bearing;
+    t.in_view = in_view;
+    t.teacher = policies::safe_oracle_action(st.robot, lead(st.time, p, out.steps.empty()), map, teacher);
+    out.steps.push_back(t);
+  };
+  auto terms_of = [&](const sim::SimStep& st) {
+    return reward::compute_reward(rp, {st.robot.x, st.robot.y, st.robot.yaw}, pose2(st.person.X_WH));
+  };
+  const sim::SimStep& first = env.reset(seed, episode);
+  judge.reset();
+  const reward::RewardTerms t0 = terms_of(first);
+  record(first, judge.in_view(t0), t0);
+  reward::Verdict v;
+  for (std::size_t k = 0; k < actions.size() && !v.finished(); ++k) {
+    const int a = actions[k] - '0';
+    if (a < 0 || a >= episode::kActionCount)
+      throw std::runtime_error("episode " + std::to_string(episode) + ": action " + std::to_string(k) + " is '" +
+                               std::string(1, actions[k]) + "', not 0, 1 or 2");
+    out.steps.back().action = a;
+    const auto& next = env.step(episode::kPaperActions[a].linear, episode::kPaperActions[a].angular);
+    const reward::RewardTerms terms = terms_of(next);
+    v = judge.judge(terms, worst_contact(next.contacts));
+    record(next, v.person_in_view, terms);
+  }
+  out.status = v.status;
+  out.cause = v.cause;
   return out;
 }
 

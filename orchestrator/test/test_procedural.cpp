@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -48,6 +49,46 @@ TEST(Procedural, AKeptScenarioPassesTheOracleCheckAndRecordsIt) {
   EXPECT_EQ(again.check.successes, c.check.successes);
   EXPECT_EQ(again.generated.sdf, c.generated.sdf);
   fs::remove_all(dir);
+}
+
+TEST(Procedural, AnEpisodeDrivenByTheTeacherItTracksIsPlayedAgainStateForState) {
+  const auto robot = sim::load_robot_model(FOLLOW_DEFAULT_URDF);
+  const auto s = scenario::load_scenario(std::string(FOLLOW_SCENARIOS_DIR) + "/test_base_square.yaml");
+  std::string actions;
+  TrackedEpisode t = track_episode(s, robot, s.seed, 2, actions);
+  ASSERT_EQ(t.steps.size(), 1u);
+  EXPECT_TRUE(t.steps[0].in_view) << "the robot starts facing the person";
+  EXPECT_EQ(t.steps[0].action, -1);
+  EXPECT_NEAR(t.half_fov, 0.5 * robot.camera.horizontal_fov, 1e-12);
+  // Each replay one action longer: the teacher's at the last state reached.
+  while (t.status == episode::Status::kRunning && actions.size() < 200) {
+    actions += static_cast<char>('0' + t.steps.back().teacher);
+    t = track_episode(s, robot, s.seed, 2, actions);
+  }
+  ASSERT_NE(t.status, episode::Status::kRunning);
+  ASSERT_EQ(t.length(), static_cast<int>(actions.size()));
+  int in_view = 0;
+  for (int k = 0; k <= t.length(); ++k) {
+    const TrackStep& st = t.steps[static_cast<std::size_t>(k)];
+    EXPECT_EQ(st.action, k < t.length() ? actions[static_cast<std::size_t>(k)] - '0' : -1) << "state " << k;
+    EXPECT_NEAR(st.distance, std::hypot(st.person_x - st.robot_x, st.person_y - st.robot_y), 1e-9) << "state " << k;
+    in_view += st.in_view ? 1 : 0;
+  }
+  EXPECT_GE(in_view, t.length() * 9 / 10) << "the teacher keeps the person in view";
+  // A shorter log plays the same first states and stops where it runs out.
+  const TrackedEpisode part = track_episode(s, robot, s.seed, 2, actions.substr(0, 12));
+  ASSERT_EQ(part.length(), 12);
+  EXPECT_EQ(part.status, episode::Status::kRunning);
+  for (std::size_t k = 0; k < part.steps.size(); ++k) {
+    EXPECT_DOUBLE_EQ(part.steps[k].robot_x, t.steps[k].robot_x) << "state " << k;
+    EXPECT_DOUBLE_EQ(part.steps[k].person_y, t.steps[k].person_y) << "state " << k;
+  }
+  try {
+    track_episode(s, robot, s.seed, 2, "01x");
+    ADD_FAILURE() << "a log with a letter for an action was played";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("action 2 is 'x'"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Procedural, GenerateSplitWritesEveryFileAndIsByteIdenticalOnASecondRun) {

@@ -86,6 +86,23 @@ inline std::uint64_t counter(const fs::path& json, const std::string& key) {
   return at == std::string::npos ? 0 : std::stoull(s.substr(at + k.size()));
 }
 
+// The states of an exits.csv where the policy acted, and those where it took the teacher's action.
+inline std::pair<int, int> teacher_agreement(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // world,episode,step,in_view,distance,bearing,action,teacher,...
+  int acted = 0, agreed = 0;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::stringstream ss(line);
+    for (std::string v; std::getline(ss, v, ',');) f.push_back(v);
+    if (f.size() < 8 || f[6] == "-1") continue;
+    ++acted;
+    agreed += f[6] == f[7] ? 1 : 0;
+  }
+  return {acted, agreed};
+}
+
 class Orchestrator : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -5,6 +5,7 @@
 // as the next run starts; bad input fails at once, before anything is spawned.
 #include "orchestrator_fixture.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 
@@ -51,6 +52,30 @@ TEST_F(Orchestrator, TheSafeOracleFollowsThroughARoomWithObstacles) {
   ASSERT_EQ(csv.episodes.size(), 2u);
   for (const auto& e : csv.episodes) EXPECT_EQ(e.length, 150) << "episode " << e.id.episode << " failed";
   EXPECT_NE(slurp(dir_ / "config.json").find("\"policy\":\"safe-oracle\""), std::string::npos);
+}
+
+TEST_F(Orchestrator, TheSafeOracleThatLeadsIsTheTeacherExitsAsksWithTheSameLead) {
+  // baseline_policy aims half a second ahead of the person over DDS; the in-process replay's
+  // teacher with the same lead takes the action it took at (nearly) every state, the one
+  // without a lead at far fewer: the lead is the same rule in both, and changes decisions.
+  const auto run = dir_ / "lead";
+  auto a = start({"eval", "test_base_square", "--policy", "safe-oracle", "--oracle-lead", "0.5", "--episodes", "2",
+                  "--envs", "2", "--out", run.string()});
+  const auto sa = a.wait_for(120s);
+  ASSERT_TRUE(sa && sa->ok()) << (sa ? sa->describe() : "did not finish");
+  EXPECT_NE(slurp(run / "config.json").find("\"policy\":\"safe-oracle (lead 0.5 s)\""), std::string::npos);
+  auto led = start({"exits", run.string(), "--teacher-lead", "0.5"});
+  const auto sl = led.wait_for(60s);
+  ASSERT_TRUE(sl && sl->code == 0) << slurp(run / "exits.md");
+  // A tie at a state (the person straight ahead, exactly 2 m off) may break either way.
+  const auto [acted, agreed] = teacher_agreement(run / "exits.csv");
+  ASSERT_GT(acted, 200);
+  EXPECT_GE(agreed, acted * 98 / 100);
+  auto plain = start({"exits", run.string()});
+  const auto sp = plain.wait_for(60s);
+  ASSERT_TRUE(sp && sp->code == 0) << slurp(run / "exits.md");
+  const auto [plain_acted, plain_agreed] = teacher_agreement(run / "exits.csv");
+  EXPECT_LT(plain_agreed, plain_acted * 9 / 10);
 }
 
 TEST_F(Orchestrator, KilledSimBridgeIsRestartedAndItsEpisodeRunAgain) {
@@ -187,6 +212,19 @@ TEST_F(Orchestrator, ReplayingARunsActionsReproducesItsObservationsAndATamperedL
   ASSERT_TRUE(sr.has_value());
   EXPECT_EQ(sr->code, 0) << slurp(dir_ / "replay" / "actions.jsonl") << "\n---\n" << slurp(run / "actions.jsonl");
   EXPECT_EQ(sorted_episode_lines(dir_ / "replay" / "episodes.csv"), sorted_episode_lines(run / "episodes.csv"));
+
+  // The same actions played again in process on ground truth, without the nodes: every
+  // episode ends as the run's did, and each of its states is a line of exits.csv.
+  auto x = start({"exits", run.string()});
+  const auto sx = x.wait_for(120s);
+  ASSERT_TRUE(sx.has_value());
+  EXPECT_EQ(sx->code, 0) << slurp(run / "exits.md");
+  EXPECT_NE(slurp(run / "exits.md").find("4 finished episodes"), std::string::npos) << slurp(run / "exits.md");
+  const auto episodes = follow::reward::read_episode_csv((run / "episodes.csv").string()).episodes;
+  std::size_t states = 0;
+  for (const auto& e : episodes) states += static_cast<std::size_t>(e.length) + 1;
+  const std::string csv = slurp(run / "exits.csv");
+  EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), states + 1);
 
   // Change the first action of one episode: the replay now sees other frames.
   std::string log = slurp(run / "actions.jsonl");
@@ -498,6 +536,8 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
         std::vector<std::string>{"eval", "test_base_square", "--episodes", "0", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "--policy", "clairvoyant", "--out", dir_.string()},
         std::vector<std::string>{"eval", "test_base_square", "--envs", "65", "--out", dir_.string()},
+        std::vector<std::string>{"eval", "test_base_square", "--policy", "random", "--oracle-lead", "0.5", "--out", dir_.string()},
+        std::vector<std::string>{"exits", "/nonexistent/run"},
         std::vector<std::string>{"eval", "test_base_square", "no_such_scenario", "--out", dir_.string()},
         std::vector<std::string>{"train", "--resume", "/nonexistent/latest.pt", "--out", dir_.string()},
         std::vector<std::string>{"train", "train_base_square", "train_l_room_both_ways", "--allow-lookalikes", "--envs", "1", "--out",
@@ -508,6 +548,7 @@ TEST_F(Orchestrator, BadInputFailsBeforeAnythingIsSpawned) {
         std::vector<std::string>{"train", "--recipe", "paper", "--teacher-drive", "0.5", "1000", "--out", dir_.string()},
         std::vector<std::string>{"train", "--recipe", "paper", "--teacher-coef", "1", "--teacher-drive", "1.5", "1000", "--out", dir_.string()},
         std::vector<std::string>{"train", "--recipe", "paper", "--pg-coef", "0", "--out", dir_.string()},
+        std::vector<std::string>{"train", "--recipe", "paper", "--teacher-lead", "0.5", "--out", dir_.string()},
         std::vector<std::string>{"train", "--train-worlds", "3", "--pg-coef", "0", "--out", dir_.string()},
         std::vector<std::string>{"train", "--recipe", "no_such_recipe", "--out", dir_.string()},
         std::vector<std::string>{"train", "train_randomized_turns", "--out", dir_.string()},

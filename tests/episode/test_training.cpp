@@ -188,6 +188,29 @@ TEST_F(Training, TheTeacherCanDriveTheLearnersEpisodes) {
   EXPECT_EQ(options.a2c.rollout, 10);
 }
 
+// With --teacher-lead the learner's teacher aims where the person is going: driving every
+// step, it takes the action the in-process replay's teacher with the same lead takes.
+TEST_F(Training, ATeacherThatLeadsDrivesAsTheReplaysTeacherWithTheSameLead) {
+  const auto run = dir_ / "train";
+  auto t = start({"train", "--recipe", "paper", "--episodes", "2", "--envs", "2", "--rollout", "10", "--teacher-coef", "1",
+                  "--pg-coef", "0", "--teacher-drive", "1", "1000000", "--safe-teacher", "--teacher-lead", "0.5", "--out",
+                  run.string()});
+  const auto st = t.wait_for(240s);
+  ASSERT_TRUE(st && st->ok()) << (st ? st->describe() : "did not finish") << slurp(run / "logs" / "policy.log");
+  EXPECT_DOUBLE_EQ(follow::a2c::read_training_options((run / "agent_config.json").string()).teacher_lead, 0.5);
+  for (const char* lead : {"0.5", "0"}) {
+    auto x = start({"exits", run.string(), "--teacher-lead", lead});
+    const auto sx = x.wait_for(60s);
+    ASSERT_TRUE(sx && sx->code == 0) << slurp(run / "exits.md");
+    const auto [acted, agreed] = teacher_agreement(run / "exits.csv");
+    ASSERT_GT(acted, 100);
+    if (std::string(lead) == "0.5")
+      EXPECT_GE(agreed, acted * 98 / 100) << "a tie may break either way, nothing more";
+    else
+      EXPECT_LT(agreed, acted * 9 / 10) << "without the lead the teacher decides otherwise";
+  }
+}
+
 // Several scenarios named together train one run on their mix: environment k runs the
 // (k mod n)th, each episode's CSV line names its own, and the run is named after them all.
 TEST_F(Training, ScenariosNamedTogetherShareOutTheEnvironments) {

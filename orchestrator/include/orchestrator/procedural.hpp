@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "follow_scenario/procedural.hpp"
+#include "orchestrator/exits.hpp"
 #include "sim_bridge/robot_model.hpp"
 
 namespace follow::orchestrator {
@@ -25,6 +26,16 @@ struct OracleCheck {
 
 /// Episodes 0 .. episodes-1 of `scenario` under its own seed, driven by the oracle.
 OracleCheck check_with_oracle(const scenario::Scenario& scenario, const sim::RobotModel& robot, int episodes);
+
+/// Episode `episode` of a run seeded `seed` on `scenario`, its logged `actions` (a digit
+/// each) played again on ground truth and judged as reward_monitor judges them, with the
+/// safe teacher (on the scenario's world, keeping `teacher_clearance` m, aiming
+/// `teacher_lead` s ahead of the person: follow_policies::PersonLead) asked at every
+/// state. It stops where the judge ends the episode or where the actions run out; a digit
+/// that is not an action throws std::runtime_error naming it.
+TrackedEpisode track_episode(const scenario::Scenario& scenario, const sim::RobotModel& robot, std::uint64_t seed,
+                             std::uint32_t episode, const std::string& actions, double teacher_clearance = 0.42,
+                             double teacher_lead = 0.0);
 
 /// One kept scenario: its files in a folder, the draw that was kept and the check.
 struct CheckedScenario {

@@ -59,6 +59,13 @@ bool is_generalization_folder(const std::filesystem::path& dir);
 /// side by side go to `compare_out` (stdout when empty). Returns the exit status.
 int report_dirs(const std::vector<std::string>& dirs, const std::string& compare_out);
 
+/// `orchestrator exits DIR`: every finished episode of a run directory, or of each run in a
+/// folder of them, played again from its actions.jsonl on ground truth (track_episode,
+/// the safe teacher keeping `teacher_clearance` and aiming `teacher_lead` s ahead), and DIR/exits.md and DIR/exits.csv
+/// written from them (exits.hpp). A replay that does not end as episodes.csv says is left
+/// out and named. 0 when every replay agreed, else 3.
+int write_exits(const std::filesystem::path& dir, double teacher_clearance, double teacher_lead = 0.0);
+
 /// Every episode of the original log against its replay: same steps, same hash. 0 when
 /// all reproduced, else 3.
 int compare_replay(const std::filesystem::path& original, const std::filesystem::path& replayed);
