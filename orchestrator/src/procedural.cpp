@@ -39,6 +39,13 @@ reward::Contact worst_contact(const std::vector<sim::ContactEvent>& contacts) {
   return worst;
 }
 
+// The scenario's termination as reward_monitor judges it: with the robot camera's field of view.
+reward::TerminationParams judged_termination(const scenario::Scenario& s, const sim::RobotModel& robot) {
+  reward::TerminationParams tp = s.termination;
+  tp.camera_hfov = robot.camera.horizontal_fov;
+  return tp;
+}
+
 reward::Pose2 pose2(const Eigen::Isometry3d& X) {
   const Eigen::Vector3d f = X.linear().col(0);
   return {X.translation().x(), X.translation().y(), std::atan2(f.y(), f.x())};
@@ -99,12 +106,8 @@ void write_scenario_sheet(const std::vector<std::string>& files, const std::vect
 }
 
 OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel& robot, int episodes) {
-  reward::RewardParams rp;
-  rp = s.reward;
-  reward::TerminationParams tp;
-  tp = s.termination;
-  tp.camera_hfov = robot.camera.horizontal_fov;
-  reward::EpisodeJudge judge(tp);
+  const reward::RewardParams rp = s.reward;
+  reward::EpisodeJudge judge(judged_termination(s, robot));
   sim::EpisodeSim env(s, robot);
   OracleCheck out;
   double reward_sum = 0, length_sum = 0;
@@ -136,11 +139,8 @@ OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel
 TrackedEpisode track_episode(const scenario::Scenario& s, const sim::RobotModel& robot, std::uint64_t seed,
                              std::uint32_t episode, const std::string& actions, double teacher_clearance,
                              double teacher_lead) {
-  reward::RewardParams rp;
-  rp = s.reward;
-  reward::TerminationParams tp;
-  tp = s.termination;
-  tp.camera_hfov = robot.camera.horizontal_fov;
+  const reward::RewardParams rp = s.reward;
+  const reward::TerminationParams tp = judged_termination(s, robot);
   reward::EpisodeJudge judge(tp);
   const policies::ClearanceMap map(s.world);
   policies::SafeTeacherOptions teacher;

@@ -20,42 +20,40 @@ TrackStep state(bool in_view, double bearing, double distance, int action, int t
   return s;
 }
 
+TrackedEpisode episode_of(const char* world, std::uint32_t index, std::vector<TrackStep> steps, Status status,
+                          Cause cause = Cause::kNone) {
+  TrackedEpisode e;
+  e.world = world;
+  e.episode = index;
+  e.half_fov = 0.5;
+  e.steps = std::move(steps);
+  e.status = status;
+  e.cause = cause;
+  return e;
+}
+
 // Out at the view's left edge, found again two steps later.
 TrackedEpisode found_again() {
-  TrackedEpisode e;
-  e.world = "w";
-  e.half_fov = 0.5;
-  e.steps = {state(true, 0.1, 2, 0, 0),   // walks on
-             state(true, 0.4, 2, 0, 1),   // walks on where the teacher turns: the person leaves
-             state(false, 0.6, 2, 1, 1),  // turns after them, as the teacher does
-             state(false, 0.55, 2, 2, 1), // turns back the other way, the teacher does not
-             state(true, 0.3, 2, 1, 1), state(true, 0.1, 2, -1, 1)};
-  e.status = Status::kSuccess;
-  return e;
+  return episode_of("w", 0,
+                    {state(true, 0.1, 2, 0, 0),    // walks on
+                     state(true, 0.4, 2, 0, 1),    // walks on where the teacher turns: the person leaves
+                     state(false, 0.6, 2, 1, 1),   // turns after them, as the teacher does
+                     state(false, 0.55, 2, 2, 1),  // turns back the other way, the teacher does not
+                     state(true, 0.3, 2, 1, 1), state(true, 0.1, 2, -1, 1)},
+                    Status::kSuccess);
 }
 
 // Beyond the lost distance, then alternating until the judge gives up.
 TrackedEpisode lost_far() {
-  TrackedEpisode e;
-  e.world = "w";
-  e.episode = 1;
-  e.half_fov = 0.5;
-  e.steps = {state(true, -0.3, 4.8, 2, 2)};
-  for (int j = 1; j <= 10; ++j) e.steps.push_back(state(false, -0.2, 6.0, j == 10 ? -1 : j == 1 ? 0 : j % 2 ? 1 : 2, 0));
-  e.status = Status::kFailure;
-  e.cause = Cause::kPersonLost;
-  return e;
+  std::vector<TrackStep> steps = {state(true, -0.3, 4.8, 2, 2)};
+  for (int j = 1; j <= 10; ++j) steps.push_back(state(false, -0.2, 6.0, j == 10 ? -1 : j == 1 ? 0 : j % 2 ? 1 : 2, 0));
+  return episode_of("w", 1, steps, Status::kFailure, Cause::kPersonLost);
 }
 
 // Out of view at the last state, a collision ending it.
 TrackedEpisode ended_by_collision() {
-  TrackedEpisode e;
-  e.world = "v";
-  e.half_fov = 0.5;
-  e.steps = {state(true, -0.05, 1.0, 1, 2), state(false, 0.7, 0.6, -1, 1)};
-  e.status = Status::kFailure;
-  e.cause = Cause::kCollisionObstacle;
-  return e;
+  return episode_of("v", 0, {state(true, -0.05, 1.0, 1, 2), state(false, 0.7, 0.6, -1, 1)}, Status::kFailure,
+                    Cause::kCollisionObstacle);
 }
 
 TEST(Exits, BucketsCountStepsSinceTheExit) {
