@@ -384,7 +384,7 @@ class Agent {
     const auto t = a2c::aux_target(robot->x, robot->y, robot->yaw, person->x, person->y, person->yaw);
     std::copy(t.begin(), t.end(), r.aux_targets.data_ptr<float>() + i * a2c::kAuxTargets);
     const Eigen::Vector3d at =
-        lead(static_cast<double>(step.time_ns) * 1e-9, Eigen::Vector3d(person->x, person->y, 0.0), step.step == 0);
+        lead(static_cast<double>(step.time_ns) * 1e-9, *robot, Eigen::Vector3d(person->x, person->y, 0.0), step.step == 0);
     r.teacher_actions.data_ptr<std::int64_t>()[i] = map ? follow::policies::safe_oracle_action(*robot, at, *map, safe_teacher_)
                                                         : follow::policies::oracle_action(*robot, at);
   }

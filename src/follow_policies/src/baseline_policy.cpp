@@ -8,8 +8,8 @@
 //           bound, and the check that a scenario is feasible at all);
 //   safe-oracle: the same, keeping clear of the walls and obstacles of each environment's
 //           world (--world FILE[,FILE...]): the teacher of `orchestrator train --safe-teacher`;
-//           either with --lead S aims at where the person will be S seconds on, at the
-//           velocity they kept over the last step (`--teacher-lead` of training);
+//           either with --lead S turns toward where the person will be S seconds on, at
+//           the velocity they kept over the last step (`--teacher-lead` of training);
 //   vision: OpenCV's HOG person detector on the camera frame and the oracle's rule on its
 //           estimate of bearing and distance;
 //   tracker: a colour tracker of the person, learnt from the first frame of each episode
@@ -108,7 +108,8 @@ class BaselinePolicy {
     int a = 0;
     const bool truth = kind_ == "oracle" || e.map;
     const Eigen::Vector3d aim =
-        truth ? e.lead(static_cast<double>(s.time_ns) * 1e-9, Eigen::Vector3d(s.person->x, s.person->y, 0.0), s.step == 0)
+        truth ? e.lead(static_cast<double>(s.time_ns) * 1e-9, *s.robot, Eigen::Vector3d(s.person->x, s.person->y, 0.0),
+                       s.step == 0)
               : Eigen::Vector3d::Zero();
     if (kind_ == "oracle") {
       a = follow::policies::oracle_action(*s.robot, aim);

@@ -12,9 +12,14 @@ int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, do
   return bearing > 0 ? 1 : 2;
 }
 
-Eigen::Vector3d PersonLead::operator()(double t, const Eigen::Vector3d& now, bool start) {
+Eigen::Vector3d PersonLead::operator()(double t, const episode::Pose2& robot, const Eigen::Vector3d& now, bool start) {
   Eigen::Vector3d aim = now;
-  if (lead_ > 0.0 && have_ && !start && t > t_) aim = now + (now - last_) * (lead_ / (t - t_));
+  if (lead_ > 0.0 && have_ && !start && t > t_) {
+    const Eigen::Vector3d at(robot.x, robot.y, now.z());
+    const Eigen::Vector3d ahead = now + (now - last_) * (lead_ / (t - t_));
+    const double d = (now - at).norm(), far = (ahead - at).norm();
+    if (far > 1e-9) aim = at + (ahead - at) * (d / far);
+  }
   have_ = true;
   t_ = t;
   last_ = now;

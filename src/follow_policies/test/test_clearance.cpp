@@ -108,25 +108,37 @@ TEST(SafeTeacher, MovingAwayFromAWallItIsAlreadyTooCloseToIsAllowed) {
   EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(-0.4, 0, 0.2, 4)}))), 0);
 }
 
-TEST(PersonLead, LeadsAlongTheLastStepsVelocityAndForgetsItAtAnEpisodesStart) {
+TEST(PersonLead, TurnsTheWayThePersonGoesAtTheDistanceTheyStandAndForgetsAtAnEpisodesStart) {
   PersonLead lead(0.5);
+  const episode::Pose2 origin{0.0, 0.0, 0.0};
   const Eigen::Vector3d a(2.0, 0.0, 0.0), b(2.0, -0.5, 0.0);
-  EXPECT_TRUE(lead(10.0, a, true).isApprox(a)) << "no velocity yet at the first state";
-  // 0.5 m to the right in 0.5 s: 1 m/s, so 0.5 m further on half a second ahead.
-  EXPECT_TRUE(lead(10.5, b, false).isApprox(Eigen::Vector3d(2.0, -1.0, 0.0)));
-  EXPECT_TRUE(lead(11.0, b, false).isApprox(b)) << "standing still: where they are";
-  EXPECT_TRUE(lead(11.5, a, true).isApprox(a)) << "a new episode does not take the last one's state";
+  EXPECT_TRUE(lead(10.0, origin, a, true).isApprox(a)) << "no velocity yet at the first state";
+  // 0.5 m to the right in 0.5 s: 1 m/s, so (2, -1) half a second ahead; the aim is that
+  // way, as far as the person stands now.
+  const Eigen::Vector3d aim = lead(10.5, origin, b, false);
+  EXPECT_NEAR(aim.norm(), b.norm(), 1e-12);
+  EXPECT_NEAR(std::atan2(aim.y(), aim.x()), std::atan2(-1.0, 2.0), 1e-12);
+  EXPECT_TRUE(lead(11.0, origin, b, false).isApprox(b)) << "standing still: where they are";
+  EXPECT_TRUE(lead(11.5, origin, a, true).isApprox(a)) << "a new episode does not take the last one's state";
+  // From another robot position the distance kept is the person's from it.
+  lead(12.0, origin, a, false);
+  const episode::Pose2 behind{-1.0, 0.0, 0.0};
+  EXPECT_NEAR((lead(12.5, behind, b, false) - Eigen::Vector3d(-1.0, 0.0, 0.0)).norm(), std::hypot(3.0, 0.5), 1e-12);
   PersonLead none;
-  none(0.0, a, true);
-  EXPECT_TRUE(none(0.5, b, false).isApprox(b)) << "lead 0 is the oracle's own";
-  // Ahead of the robot and walking right: the plain oracle turns left toward where the
-  // person stands; the leading one turns right, toward where they will be.
-  const episode::Pose2 robot{0.0, 0.0, 0.0};
+  none(0.0, origin, a, true);
+  EXPECT_TRUE(none(0.5, origin, b, false).isApprox(b)) << "lead 0 is the oracle's own";
+  // Close ahead of the robot and walking right: the plain oracle turns left toward where
+  // the person stands; the leading one turns right, the way they are going.
   PersonLead led(0.5);
-  led(0.0, Eigen::Vector3d(1.2, 0.25, 0.0), true);
+  led(0.0, origin, Eigen::Vector3d(1.2, 0.25, 0.0), true);
   const Eigen::Vector3d now(1.2, 0.05, 0.0);
-  EXPECT_EQ(oracle_action(robot, now), 1);
-  EXPECT_EQ(oracle_action(robot, led(0.5, now, false)), 2);
+  EXPECT_EQ(oracle_action(origin, now), 1);
+  EXPECT_EQ(oracle_action(origin, led(0.5, origin, now, false)), 2);
+  // Walking away beyond 2 m, straight ahead: walks on either way; the lead does not walk
+  // it into a person who is not yet 2 m off.
+  PersonLead away(0.5);
+  away(0.0, origin, Eigen::Vector3d(1.5, 0.0, 0.0), true);
+  EXPECT_EQ(oracle_action(origin, away(0.5, origin, Eigen::Vector3d(1.9, 0.0, 0.0), false)), 2);
 }
 
 }  // namespace

@@ -13,16 +13,17 @@ namespace follow::policies {
 int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, double distance = 2.0,
                   double turn_threshold = 0.25);
 
-/// Where a teacher that leads aims: the person `lead` s ahead along the velocity they kept
-/// since the previous state, the oracle's rule then asked about that point instead of
-/// where they stand. With lead 0 (the oracle's own) or at an episode's first state, the
-/// person where they are. One per environment, fed every state in order.
+/// Where a teacher that leads aims: toward where the person will be `lead` s ahead along
+/// the velocity they kept since the previous state, at the distance they stand now, so that
+/// the oracle's rule turns the way they are going and walks as before. With lead 0 (the
+/// oracle's own) or at an episode's first state, the person where they are. One per
+/// environment, fed every state in order.
 class PersonLead {
  public:
   explicit PersonLead(double lead = 0.0) : lead_(lead) {}
-  /// The point to follow at sim time `t` (s), the person standing at `now`; `start` marks
-  /// an episode's first state, which forgets the state before.
-  Eigen::Vector3d operator()(double t, const Eigen::Vector3d& now, bool start);
+  /// The point to follow at sim time `t` (s), the person standing at `now` and the robot at
+  /// `robot`; `start` marks an episode's first state, which forgets the state before.
+  Eigen::Vector3d operator()(double t, const episode::Pose2& robot, const Eigen::Vector3d& now, bool start);
   double lead() const { return lead_; }
 
  private:
