@@ -98,8 +98,8 @@ int main(int argc, char** argv) {
   double oracle_lead = 0.0;
   for (CLI::App* sub : {eval, demo})
     sub->add_option("--oracle-lead", oracle_lead,
-                    "--policy oracle or safe-oracle: aim at where the person will be this many seconds on, at the "
-                    "velocity they kept over the last step (0: where they stand; --teacher-lead of train)")
+                    "--policy oracle or safe-oracle: with the person close and nearly straight ahead, turn toward where "
+                    "they will be this many seconds on (0: the plain oracle; --teacher-lead of train)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 5.0));
   bool record = false;
@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5.0));
   double exits_lead = 0.0;
-  exits->add_option("--teacher-lead", exits_lead, "s ahead of the person the teacher aims (train --teacher-lead)")
+  exits->add_option("--teacher-lead", exits_lead, "the teacher's lead, s (train --teacher-lead)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5.0));
   std::string compare_out;

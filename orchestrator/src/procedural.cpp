@@ -162,7 +162,7 @@ TrackedEpisode track_episode(const scenario::Scenario& s, const sim::RobotModel&
     t.distance = terms.distance;
     t.bearing = terms.bearing;
     t.in_view = in_view;
-    t.teacher = policies::safe_oracle_action(st.robot, lead(st.time, p, out.steps.empty()), map, teacher);
+    t.teacher = policies::safe_oracle_action(st.robot, lead(st.time, st.robot, p, out.steps.empty()), map, teacher);
     out.steps.push_back(t);
   };
   auto terms_of = [&](const sim::SimStep& st) {

@@ -70,7 +70,7 @@ struct PolicyPlan {
   std::string kind;         ///< oracle | safe-oracle | vision | random (baseline_policy)
   std::string policy_file;  ///< a learned policy (a2c_agent --mode eval)
   bool sample = false;
-  double oracle_lead = 0.0;    ///< oracle, safe-oracle: s ahead they aim (baseline_policy --lead)
+  double oracle_lead = 0.0;    ///< oracle, safe-oracle: their lead, s (baseline_policy --lead)
   std::string replay_actions;  ///< an episode log to play (baseline_policy --kind replay)
   std::string agent_config;    ///< training: the options file (a2c_agent --mode train)
   /// deploy-check: policy_file runs in follow_deploy on TIAGo's topic names, live against

@@ -29,8 +29,8 @@ OracleCheck check_with_oracle(const scenario::Scenario& scenario, const sim::Rob
 
 /// Episode `episode` of a run seeded `seed` on `scenario`, its logged `actions` (a digit
 /// each) played again on ground truth and judged as reward_monitor judges them, with the
-/// safe teacher (on the scenario's world, keeping `teacher_clearance` m, aiming
-/// `teacher_lead` s ahead of the person: follow_policies::PersonLead) asked at every
+/// safe teacher (on the scenario's world, keeping `teacher_clearance` m, with a lead of
+/// `teacher_lead` s: follow_policies::PersonLead) asked at every
 /// state. It stops where the judge ends the episode or where the actions run out; a digit
 /// that is not an action throws std::runtime_error naming it.
 TrackedEpisode track_episode(const scenario::Scenario& scenario, const sim::RobotModel& robot, std::uint64_t seed,

@@ -61,7 +61,7 @@ int report_dirs(const std::vector<std::string>& dirs, const std::string& compare
 
 /// `orchestrator exits DIR`: every finished episode of a run directory, or of each run in a
 /// folder of them, played again from its actions.jsonl on ground truth (track_episode,
-/// the safe teacher keeping `teacher_clearance` and aiming `teacher_lead` s ahead), and DIR/exits.md and DIR/exits.csv
+/// the safe teacher keeping `teacher_clearance` with a lead of `teacher_lead` s), and DIR/exits.md and DIR/exits.csv
 /// written from them (exits.hpp). A replay that does not end as episodes.csv says is left
 /// out and named. 0 when every replay agreed, else 3.
 int write_exits(const std::filesystem::path& dir, double teacher_clearance, double teacher_lead = 0.0);

@@ -123,8 +123,9 @@ void add_training_flags(CLI::App& app, TrainingOptions& o) {
                  "m from the robot's centre a teacher that keeps clear keeps from walls and obstacles")
       ->capture_default_str();
   app.add_option("--teacher-lead", o.teacher_lead,
-                 "learning only: s ahead the teacher aims, at where the person will be at the velocity they kept over "
-                 "the last step, so that it turns toward where they are going (0: where they stand, the oracle's own)")
+                 "learning only: with the person close and nearly straight ahead, where the teacher would turn toward "
+                 "whichever side they stand on, it turns toward where they will be this many seconds on, at the "
+                 "velocity they kept over the last step (0: the plain teacher)")
       ->capture_default_str();
   app.add_flag("--synchronous,!--overlap-update", o.synchronous,
                "--synchronous: the paper's strictly synchronous A2C, the environments waiting while the learner "

@@ -8,8 +8,9 @@
 //           bound, and the check that a scenario is feasible at all);
 //   safe-oracle: the same, keeping clear of the walls and obstacles of each environment's
 //           world (--world FILE[,FILE...]): the teacher of `orchestrator train --safe-teacher`;
-//           either with --lead S turns toward where the person will be S seconds on, at
-//           the velocity they kept over the last step (`--teacher-lead` of training);
+//           either with --lead S, where it would turn either way (the person close and
+//           nearly straight ahead), turns toward where they will be S seconds on, at the
+//           velocity they kept over the last step (`--teacher-lead` of training);
 //   vision: OpenCV's HOG person detector on the camera frame and the oracle's rule on its
 //           estimate of bearing and distance;
 //   tracker: a colour tracker of the person, learnt from the first frame of each episode
@@ -173,8 +174,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> worlds;
   double lead = 0.0;
   app.add_option("--lead", lead,
-                 "oracle, safe-oracle: aim at where the person will be this many seconds on, at the velocity they kept "
-                 "over the last step (0: where they stand)")
+                 "oracle, safe-oracle: with the person close and nearly straight ahead, turn toward where they will be "
+                 "this many seconds on, at the velocity they kept over the last step (0: the plain oracle)")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 5.0));
   app.add_option("--world", worlds, "safe-oracle: the world file of each environment (one for all, or one per namespace)")

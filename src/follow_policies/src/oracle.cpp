@@ -16,9 +16,13 @@ Eigen::Vector3d PersonLead::operator()(double t, const episode::Pose2& robot, co
   Eigen::Vector3d aim = now;
   if (lead_ > 0.0 && have_ && !start && t > t_) {
     const Eigen::Vector3d at(robot.x, robot.y, now.z());
-    const Eigen::Vector3d ahead = now + (now - last_) * (lead_ / (t - t_));
-    const double d = (now - at).norm(), far = (ahead - at).norm();
-    if (far > 1e-9) aim = at + (ahead - at) * (d / far);
+    const double d = (now - at).norm();
+    const double bearing = std::remainder(std::atan2(now.y() - at.y(), now.x() - at.x()) - robot.yaw, 2 * M_PI);
+    if (d <= distance_ && std::abs(bearing) <= turn_threshold_) {  // the rule's turn either way
+      const Eigen::Vector3d ahead = now + (now - last_) * (lead_ / (t - t_));
+      const double far = (ahead - at).norm();
+      if (far > 1e-9) aim = at + (ahead - at) * (d / far);
+    }
   }
   have_ = true;
   t_ = t;

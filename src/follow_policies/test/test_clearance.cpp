@@ -108,37 +108,33 @@ TEST(SafeTeacher, MovingAwayFromAWallItIsAlreadyTooCloseToIsAllowed) {
   EXPECT_EQ(safe_oracle_action(robot, person, ClearanceMap(world_of({box(-0.4, 0, 0.2, 4)}))), 0);
 }
 
-TEST(PersonLead, TurnsTheWayThePersonGoesAtTheDistanceTheyStandAndForgetsAtAnEpisodesStart) {
-  PersonLead lead(0.5);
+TEST(PersonLead, TurnsTheWayThePersonGoesWhereTheOracleWouldTurnEitherWay) {
   const episode::Pose2 origin{0.0, 0.0, 0.0};
-  const Eigen::Vector3d a(2.0, 0.0, 0.0), b(2.0, -0.5, 0.0);
-  EXPECT_TRUE(lead(10.0, origin, a, true).isApprox(a)) << "no velocity yet at the first state";
-  // 0.5 m to the right in 0.5 s: 1 m/s, so (2, -1) half a second ahead; the aim is that
-  // way, as far as the person stands now.
-  const Eigen::Vector3d aim = lead(10.5, origin, b, false);
-  EXPECT_NEAR(aim.norm(), b.norm(), 1e-12);
-  EXPECT_NEAR(std::atan2(aim.y(), aim.x()), std::atan2(-1.0, 2.0), 1e-12);
-  EXPECT_TRUE(lead(11.0, origin, b, false).isApprox(b)) << "standing still: where they are";
-  EXPECT_TRUE(lead(11.5, origin, a, true).isApprox(a)) << "a new episode does not take the last one's state";
-  // From another robot position the distance kept is the person's from it.
-  lead(12.0, origin, a, false);
-  const episode::Pose2 behind{-1.0, 0.0, 0.0};
-  EXPECT_NEAR((lead(12.5, behind, b, false) - Eigen::Vector3d(-1.0, 0.0, 0.0)).norm(), std::hypot(3.0, 0.5), 1e-12);
-  PersonLead none;
-  none(0.0, origin, a, true);
-  EXPECT_TRUE(none(0.5, origin, b, false).isApprox(b)) << "lead 0 is the oracle's own";
   // Close ahead of the robot and walking right: the plain oracle turns left toward where
-  // the person stands; the leading one turns right, the way they are going.
-  PersonLead led(0.5);
-  led(0.0, origin, Eigen::Vector3d(1.2, 0.25, 0.0), true);
-  const Eigen::Vector3d now(1.2, 0.05, 0.0);
+  // the person stands; the leading one turns right, the way they are going, aiming that
+  // way as far off as the person stands now.
+  PersonLead lead(0.5);
+  const Eigen::Vector3d before(1.2, 0.25, 0.0), now(1.2, 0.05, 0.0);
+  EXPECT_TRUE(lead(10.0, origin, before, true).isApprox(before)) << "no velocity yet at the first state";
+  const Eigen::Vector3d aim = lead(10.5, origin, now, false);
+  EXPECT_NEAR(aim.norm(), now.norm(), 1e-12);
+  EXPECT_NEAR(std::atan2(aim.y(), aim.x()), std::atan2(-0.15, 1.2), 1e-12) << "0.4 m/s to the right, 0.5 s on";
   EXPECT_EQ(oracle_action(origin, now), 1);
-  EXPECT_EQ(oracle_action(origin, led(0.5, origin, now, false)), 2);
-  // Walking away beyond 2 m, straight ahead: walks on either way; the lead does not walk
-  // it into a person who is not yet 2 m off.
-  PersonLead away(0.5);
-  away(0.0, origin, Eigen::Vector3d(1.5, 0.0, 0.0), true);
-  EXPECT_EQ(oracle_action(origin, away(0.5, origin, Eigen::Vector3d(1.9, 0.0, 0.0), false)), 2);
+  EXPECT_EQ(oracle_action(origin, aim), 2);
+  EXPECT_TRUE(lead(11.0, origin, now, false).isApprox(now)) << "standing still: where they are";
+  EXPECT_TRUE(lead(11.5, origin, before, true).isApprox(before)) << "a new episode does not take the last one's state";
+  // Where the rule has a reason of its own it is left alone: the person farther than 2 m
+  // (walk), or more than 0.25 rad off the heading (turn toward them).
+  lead(12.0, origin, Eigen::Vector3d(2.5, 0.25, 0.0), false);
+  EXPECT_TRUE(lead(12.5, origin, Eigen::Vector3d(2.5, 0.05, 0.0), false).isApprox(Eigen::Vector3d(2.5, 0.05, 0.0)));
+  lead(13.0, origin, Eigen::Vector3d(1.0, 0.6, 0.0), false);
+  EXPECT_TRUE(lead(13.5, origin, Eigen::Vector3d(1.0, 0.4, 0.0), false).isApprox(Eigen::Vector3d(1.0, 0.4, 0.0)));
+  // The robot's heading counts: facing left, a person to its right beyond the threshold.
+  lead(14.0, {0.0, 0.0, 0.5}, before, false);
+  EXPECT_TRUE(lead(14.5, {0.0, 0.0, 0.5}, now, false).isApprox(now));
+  PersonLead none;
+  none(0.0, origin, before, true);
+  EXPECT_TRUE(none(0.5, origin, now, false).isApprox(now)) << "lead 0 is the oracle's own";
 }
 
 }  // namespace

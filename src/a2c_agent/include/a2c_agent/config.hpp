@@ -112,8 +112,9 @@ struct TrainingOptions {
   /// of the scenario each episode's RESET names, in place of teacher_worlds.
   std::string teacher_pool;
   double teacher_clearance = 0.42;  ///< m from the robot's centre
-  /// s ahead the teacher aims: where the person will be at the velocity they kept over the
-  /// last step (follow_policies::PersonLead); 0, where they stand, is the oracle's own.
+  /// s ahead the teacher looks where its rule would turn either way (the person close and
+  /// nearly straight ahead): it turns toward where they will be at the velocity they kept
+  /// over the last step (follow_policies::PersonLead); 0 is the plain teacher.
   double teacher_lead = 0.0;
   /// The paper's strictly synchronous A2C (the default): the environments wait while the
   /// learner updates, and every rollout is collected with the weights of the update just

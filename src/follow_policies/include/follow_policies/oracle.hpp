@@ -13,21 +13,24 @@ namespace follow::policies {
 int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, double distance = 2.0,
                   double turn_threshold = 0.25);
 
-/// Where a teacher that leads aims: toward where the person will be `lead` s ahead along
-/// the velocity they kept since the previous state, at the distance they stand now, so that
-/// the oracle's rule turns the way they are going and walks as before. With lead 0 (the
-/// oracle's own) or at an episode's first state, the person where they are. One per
-/// environment, fed every state in order.
+/// Where a teacher that leads aims. Where the oracle's rule turns whichever way the person
+/// stands only because they are close and nearly straight ahead (within `distance` and
+/// `turn_threshold`), it aims instead toward where they will be `lead` s ahead along the
+/// velocity they kept since the previous state, at the distance they stand now: so it turns
+/// the way they are going. Everywhere else, with lead 0 (the oracle's own) and at an
+/// episode's first state, it aims at the person where they are. One per environment, fed
+/// every state in order.
 class PersonLead {
  public:
-  explicit PersonLead(double lead = 0.0) : lead_(lead) {}
+  explicit PersonLead(double lead = 0.0, double distance = 2.0, double turn_threshold = 0.25)
+      : lead_(lead), distance_(distance), turn_threshold_(turn_threshold) {}
   /// The point to follow at sim time `t` (s), the person standing at `now` and the robot at
   /// `robot`; `start` marks an episode's first state, which forgets the state before.
   Eigen::Vector3d operator()(double t, const episode::Pose2& robot, const Eigen::Vector3d& now, bool start);
   double lead() const { return lead_; }
 
  private:
-  double lead_;
+  double lead_, distance_, turn_threshold_;
   bool have_ = false;
   double t_ = 0.0;
   Eigen::Vector3d last_ = Eigen::Vector3d::Zero();
