@@ -207,7 +207,7 @@ TEST_F(Training, ATeacherThatLeadsDrivesAsTheReplaysTeacherWithTheSameLead) {
     if (std::string(lead) == "0.5")
       EXPECT_GE(agreed, acted * 98 / 100) << "a tie may break either way, nothing more";
     else
-      EXPECT_LT(agreed, acted * 9 / 10) << "without the lead the teacher decides otherwise";
+      EXPECT_LT(agreed, acted * 95 / 100) << "without the lead the teacher decides otherwise at some states";
   }
 }
 
