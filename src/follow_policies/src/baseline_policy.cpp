@@ -107,15 +107,14 @@ class BaselinePolicy {
       if (e.tracker) e.tracker->reset();
     }
     int a = 0;
-    const bool truth = kind_ == "oracle" || e.map;
-    const Eigen::Vector3d aim =
-        truth ? e.lead(static_cast<double>(s.time_ns) * 1e-9, *s.robot, Eigen::Vector3d(s.person->x, s.person->y, 0.0),
-                       s.step == 0)
-              : Eigen::Vector3d::Zero();
+    auto aim = [&] {  // the oracles' point to follow, fed once a step
+      return e.lead(static_cast<double>(s.time_ns) * 1e-9, *s.robot, Eigen::Vector3d(s.person->x, s.person->y, 0.0),
+                    s.step == 0);
+    };
     if (kind_ == "oracle") {
-      a = follow::policies::oracle_action(*s.robot, aim);
+      a = follow::policies::oracle_action(*s.robot, aim());
     } else if (e.map) {
-      a = follow::policies::safe_oracle_action(*s.robot, aim, *e.map);
+      a = follow::policies::safe_oracle_action(*s.robot, aim(), *e.map);
     } else if (e.vision) {
       const auto d = e.vision->detect(s.image.rgb.data(), static_cast<int>(s.image.width),
                                       static_cast<int>(s.image.height));

@@ -77,7 +77,7 @@ int safe_oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& perso
                        const SafeTeacherOptions& o) {
   const int wanted = oracle_action(robot, person, o.follow_distance, o.turn_threshold);
   const double dx = person.x() - robot.x, dy = person.y() - robot.y;
-  const double bearing = std::remainder(std::atan2(dy, dx) - robot.yaw, 2 * M_PI);
+  const double bearing = bearing_to(robot, person);
   if (wanted != 0) {
     // Turning toward a person farther than the following distance, with the way toward
     // them blocked and the way ahead clear (and not away from them): walk on past the

@@ -4,11 +4,14 @@
 
 namespace follow::policies {
 
+double bearing_to(const episode::Pose2& robot, const Eigen::Vector3d& person) {
+  return std::remainder(std::atan2(person.y() - robot.y, person.x() - robot.x) - robot.yaw, 2 * M_PI);
+}
+
 int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, double distance, double turn_threshold) {
-  const double dx = person.x() - robot.x, dy = person.y() - robot.y;
-  const double bearing = std::remainder(std::atan2(dy, dx) - robot.yaw, 2 * M_PI);
+  const double bearing = bearing_to(robot, person);
   if (std::abs(bearing) > turn_threshold) return bearing > 0 ? 1 : 2;
-  if (std::hypot(dx, dy) > distance) return 0;
+  if (std::hypot(person.x() - robot.x, person.y() - robot.y) > distance) return 0;
   return bearing > 0 ? 1 : 2;
 }
 
@@ -17,8 +20,7 @@ Eigen::Vector3d PersonLead::operator()(double t, const episode::Pose2& robot, co
   if (lead_ > 0.0 && have_ && !start && t > t_) {
     const Eigen::Vector3d at(robot.x, robot.y, now.z());
     const double d = (now - at).norm();
-    const double bearing = std::remainder(std::atan2(now.y() - at.y(), now.x() - at.x()) - robot.yaw, 2 * M_PI);
-    if (d <= distance_ && std::abs(bearing) <= turn_threshold_) {  // the rule's turn either way
+    if (d <= distance_ && std::abs(bearing_to(robot, now)) <= turn_threshold_) {  // the rule's turn either way
       const Eigen::Vector3d ahead = now + (now - last_) * (lead_ / (t - t_));
       const double far = (ahead - at).norm();
       if (far > 1e-9) aim = at + (ahead - at) * (d / far);

@@ -43,8 +43,8 @@ std::vector<ClearanceMap> load_clearance_maps(const std::vector<std::string>& wo
 struct SafeTeacherOptions {
   double clearance = 0.42;  ///< m from the robot's centre: TIAGo's 0.27 m footprint and 0.15 m to spare
   double lookahead = 0.8;   ///< m of the way ahead checked before walking (two steps of 0.4 m)
-  double follow_distance = 2.0;  ///< the oracle's (oracle_action)
-  double turn_threshold = 0.25;
+  double follow_distance = kFollowDistance;  ///< the oracle's (oracle_action)
+  double turn_threshold = kTurnThreshold;
   double turn_step = 0.35;  ///< rad a turn action turns in one control period (0.7 rad/s for 0.5 s)
 };
 

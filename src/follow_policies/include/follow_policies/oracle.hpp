@@ -7,11 +7,19 @@
 
 namespace follow::policies {
 
+/// The oracle's rule's two numbers: the distance it follows at, m, and how far off the
+/// heading the person may be before it turns toward them, rad.
+inline constexpr double kFollowDistance = 2.0;
+inline constexpr double kTurnThreshold = 0.25;
+
+/// The person's bearing from the robot's heading, rad in (-pi, pi], left positive.
+double bearing_to(const episode::Pose2& robot, const Eigen::Vector3d& person);
+
 /// Turn toward the person when it is more than `turn_threshold` rad off the heading, else
 /// walk when farther than `distance`, else turn toward it. An index into
 /// episode::kPaperActions.
-int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, double distance = 2.0,
-                  double turn_threshold = 0.25);
+int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, double distance = kFollowDistance,
+                  double turn_threshold = kTurnThreshold);
 
 /// Where a teacher that leads aims. Where the oracle's rule turns whichever way the person
 /// stands only because they are close and nearly straight ahead (within `distance` and
@@ -22,12 +30,11 @@ int oracle_action(const episode::Pose2& robot, const Eigen::Vector3d& person, do
 /// every state in order.
 class PersonLead {
  public:
-  explicit PersonLead(double lead = 0.0, double distance = 2.0, double turn_threshold = 0.25)
+  explicit PersonLead(double lead = 0.0, double distance = kFollowDistance, double turn_threshold = kTurnThreshold)
       : lead_(lead), distance_(distance), turn_threshold_(turn_threshold) {}
   /// The point to follow at sim time `t` (s), the person standing at `now` and the robot at
   /// `robot`; `start` marks an episode's first state, which forgets the state before.
   Eigen::Vector3d operator()(double t, const episode::Pose2& robot, const Eigen::Vector3d& now, bool start);
-  double lead() const { return lead_; }
 
  private:
   double lead_, distance_, turn_threshold_;
