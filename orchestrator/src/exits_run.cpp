@@ -50,7 +50,8 @@ int write_exits(const fs::path& dir, double teacher_clearance, double teacher_le
   std::vector<std::string> diverged;
   std::string policy;
   int episodes = 0;
-  for (const auto& run : runs) {
+  for (std::size_t r = 0; r < runs.size(); ++r) {
+    const fs::path& run = runs[r];
     const RunConfig c = read_config(run);
     if (policy.empty()) policy = c.policy;
     const fs::path log = run / "actions.jsonl";
@@ -73,8 +74,7 @@ int write_exits(const fs::path& dir, double teacher_clearance, double teacher_le
       }
       tracked.push_back(std::move(t));
     }
-    std::fprintf(stderr, "\rexits: %zu of %zu runs played again", static_cast<std::size_t>(&run - runs.data()) + 1,
-                 runs.size());
+    std::fprintf(stderr, "\rexits: %zu of %zu runs played again", r + 1, runs.size());
   }
   std::fprintf(stderr, "\n");
   std::ostringstream md;

@@ -51,6 +51,11 @@ reward::Pose2 pose2(const Eigen::Isometry3d& X) {
   return {X.translation().x(), X.translation().y(), std::atan2(f.y(), f.x())};
 }
 
+// Eq. 1's terms and the geometry the judge reads, at a state of the episode.
+reward::RewardTerms terms_at(const reward::RewardParams& rp, const sim::SimStep& st) {
+  return reward::compute_reward(rp, {st.robot.x, st.robot.y, st.robot.yaw}, pose2(st.person.X_WH));
+}
+
 void write_file(const fs::path& p, const std::string& text) {
   std::ofstream f(p, std::ios::binary);
   f << text;
@@ -120,8 +125,7 @@ OracleCheck check_with_oracle(const scenario::Scenario& s, const sim::RobotModel
       const auto& st = env.state();
       const int a = policies::oracle_action(st.robot, st.person.X_WH.translation());
       const auto& next = env.step(episode::kPaperActions[a].linear, episode::kPaperActions[a].angular);
-      const reward::RewardTerms terms =
-          reward::compute_reward(rp, {next.robot.x, next.robot.y, next.robot.yaw}, pose2(next.person.X_WH));
+      const reward::RewardTerms terms = terms_at(rp, next);
       accumulated += terms.reward;
       v = judge.judge(terms, worst_contact(next.contacts));
     }
@@ -165,12 +169,9 @@ TrackedEpisode track_episode(const scenario::Scenario& s, const sim::RobotModel&
     t.teacher = policies::safe_oracle_action(st.robot, lead(st.time, st.robot, p, out.steps.empty()), map, teacher);
     out.steps.push_back(t);
   };
-  auto terms_of = [&](const sim::SimStep& st) {
-    return reward::compute_reward(rp, {st.robot.x, st.robot.y, st.robot.yaw}, pose2(st.person.X_WH));
-  };
   const sim::SimStep& first = env.reset(seed, episode);
   judge.reset();
-  const reward::RewardTerms t0 = terms_of(first);
+  const reward::RewardTerms t0 = terms_at(rp, first);
   record(first, judge.in_view(t0), t0);
   reward::Verdict v;
   for (std::size_t k = 0; k < actions.size() && !v.finished(); ++k) {
@@ -180,7 +181,7 @@ TrackedEpisode track_episode(const scenario::Scenario& s, const sim::RobotModel&
                                std::string(1, actions[k]) + "', not 0, 1 or 2");
     out.steps.back().action = a;
     const auto& next = env.step(episode::kPaperActions[a].linear, episode::kPaperActions[a].angular);
-    const reward::RewardTerms terms = terms_of(next);
+    const reward::RewardTerms terms = terms_at(rp, next);
     v = judge.judge(terms, worst_contact(next.contacts));
     record(next, v.person_in_view, terms);
   }
